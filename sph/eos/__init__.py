@@ -1,0 +1,31 @@
+"""Equations of state, registered by name. Both are p = B ((rho/rho0)^gamma - 1):
+
+* ``tait``   — gamma = 7, B = rho0 c0^2 / gamma (Monaghan 1994; Batchelor 1967);
+* ``linear`` — gamma = 1, B = k rho0, i.e. p = k (rho - rho0) (Müller et al. 2003, eq. 12).
+"""
+
+from sph.registry import Registry
+from sph.updates import tait_pressure
+
+EOS = Registry("equation of state")
+
+
+def _contribute(b, name):
+    c = b.consts
+    rho0, bb, gamma = c["rho0"], c["b_tait"], c["gamma"]
+
+    def eos(sim):
+        tait_pressure(sim.state.rho, sim.state.p, sim.nf, rho0, bb, gamma)
+
+    b.add_update("eos", eos)
+    b.parts.append(f"eos:{name}")
+
+
+@EOS.add("tait")
+def tait(b):
+    _contribute(b, "tait")
+
+
+@EOS.add("linear")
+def linear(b):
+    _contribute(b, "linear")

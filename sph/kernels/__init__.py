@@ -1,0 +1,62 @@
+"""Smoothing kernels, each registered by name.
+
+A kernel is a :class:`Kernel` record of three ``@njit`` scalar functions of ``(r, h, norm)``:
+
+* ``w``   — the value W(r),
+* ``f``   — the gradient factor F(r) = W'(r) / r, so that grad_i W_ij = F(r_ij) x_ij,
+* ``lap`` — the Laplacian W'' + (d - 1) W' / r in d dimensions (``None`` where unused),
+
+and ``norm(dim, h)``, the dimension-dependent normalisation constant passed as ``norm``.
+``support`` is the support radius in units of h.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from sph.registry import Registry
+
+KERNELS = Registry("kernel")
+
+
+@dataclass(frozen=True)
+class Kernel:
+    name: str
+    module: str
+    support: float
+    norm2d: Callable[[float], float]
+    norm3d: Callable[[float], float]
+    has_lap: bool = False
+
+    def norm(self, dim: int, h: float) -> float:
+        """Normalisation constant for smoothing length ``h`` in ``dim`` dimensions."""
+        if dim == 2:
+            return self.norm2d(h)
+        if dim == 3:
+            return self.norm3d(h)
+        raise ValueError(f"dim must be 2 or 3, got {dim}")
+
+    @property
+    def impl(self):
+        import importlib
+
+        return importlib.import_module(self.module)
+
+
+def get_kernel(name: str) -> Kernel:
+    return KERNELS.get(name)
+
+
+def _register_all():
+    from sph.kernels import (  # noqa: F401
+        cubic_spline,
+        poly6,
+        spiky,
+        viscosity,
+        wendland_c2,
+        wendland_c4,
+    )
+
+
+_register_all()

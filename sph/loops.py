@@ -1,0 +1,315 @@
+"""The one module that owns the neighbour loops.
+
+A :class:`Pass` is a list of :class:`Term` pair functions evaluated over every neighbour
+pair (i, j) within a cut-off. The loop over i, over the 3^dim cells around i and over the
+particles in them is generated here as Python source, specialised to the dimension, the
+kernels and the terms in use, written to a cache folder and compiled by Numba with
+``cache=True``. So a term a scheme does not use is never in the loop, and a second process
+loads the compiled pass from disk.
+
+Every pair function has the signature ``pair(i, j, r, xv, w, f, lap, s, *params)``: ``r``
+is |x_ij|, ``xv`` is x_ij . v_ij, ``w``/``f``/``lap`` are the values of the term's kernel
+(only those it declares are computed, the others are 0), ``s`` is the
+:class:`sph.state.State`. It returns a tuple with one number per declared slot. A slot
+``(kind, name)`` accumulates into the accumulator ``name``:
+
+* ``"s"``  — the number itself (a scalar sum),
+* ``"x"``  — the number times x_ij = x_i - x_j (a vector sum),
+* ``"v"``  — the number times v_i - vt_j (vt_j = v_j for fluid, the extrapolated wall
+  velocity for dummy walls; i is always fluid in such passes),
+* ``"vj"`` — the number times v_j,
+* ``"xx"`` — the number times x_ij x_ij^T (a dim x dim tensor sum).
+
+At the end of the pair loop the accumulators are stored into the State fields of the same
+name, or handed to the pass's finisher ``fin(i, s, *outputs, *accumulators, *params)``:
+``outputs`` are the State arrays it writes, accumulators come in order of first appearance
+(vectors as tuples, tensors as tuples of rows). Inside the parallel loop every write goes
+to an array bound before the loop, never through a State attribute: Numba's parfor
+lowering drops writes made through a namedtuple attribute.
+
+A pass with ``include_self`` also visits j = i (r = 0), for sums that hold a self term
+such as summation density.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import os
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from sph.kernels import get_kernel
+
+SLOT_KINDS = ("s", "x", "v", "vj", "xx")
+
+
+@dataclass(frozen=True)
+class Term:
+    """A registered pair function and how the loop feeds and collects it."""
+
+    name: str
+    module: str
+    kernel: str
+    needs: tuple = ("f",)  # kernel values the pair function reads: "w", "f", "lap"
+    params: tuple = ()  # names of scalar parameters, resolved from the scheme constants
+    slots: tuple = ()  # ((kind, accumulator), ...)
+    func: str = "pair"
+
+
+@dataclass(frozen=True)
+class Pass:
+    """Terms summed over neighbours in one loop.
+
+    ``targets`` is "fluid" (i < n_fluid) or "wall" (i >= n_fluid); ``sources`` is "all" or
+    "fluid" (j < n_fluid only).
+    """
+
+    name: str
+    terms: tuple
+    targets: str = "fluid"
+    sources: str = "all"
+    finisher: tuple | None = None  # (module, func, params, outputs)
+    include_self: bool = False
+    fastmath: bool = field(default=False, compare=True)
+
+    def accumulators(self) -> list[tuple[str, str]]:
+        """Unique (shape, name) accumulators in order of first appearance."""
+        seen: dict[str, str] = {}
+        for term in self.terms:
+            for kind, name in term.slots:
+                if kind not in SLOT_KINDS:
+                    raise ValueError(f"term {term.name}: slot kind must be one of {SLOT_KINDS}")
+                shape = {"s": "scalar", "xx": "tensor"}.get(kind, "vector")
+                if seen.setdefault(name, shape) != shape:
+                    raise ValueError(f"pass {self.name}: accumulator {name} used with two shapes")
+        return list((shape, name) for name, shape in seen.items())
+
+    def param_names(self) -> list[str]:
+        names = ["cutoff"]
+        for kname in self.kernel_names():
+            names += [f"h:{kname}", f"norm:{kname}"]
+        for term in self.terms:
+            names += [p for p in term.params if p not in names]
+        if self.finisher:
+            names += [p for p in self.finisher[2] if p not in names]
+        return names
+
+    def kernel_names(self) -> list[str]:
+        out = []
+        for term in self.terms:
+            if term.needs and term.kernel not in out:
+                out.append(term.kernel)
+        return out
+
+
+def _axis_block(d: int, indent: str) -> list[str]:
+    return [
+        f"{indent}for o{d} in range(-1, 2):",
+        f"{indent}    c{d} = cc[i, {d}] + o{d}",
+        f"{indent}    sh{d} = 0.0",
+        f"{indent}    if c{d} < 0:",
+        f"{indent}        if periodic[{d}] == 0:",
+        f"{indent}            continue",
+        f"{indent}        c{d} += nc[{d}]",
+        f"{indent}        sh{d} = -box[{d}]",
+        f"{indent}    elif c{d} >= nc[{d}]:",
+        f"{indent}        if periodic[{d}] == 0:",
+        f"{indent}            continue",
+        f"{indent}        c{d} -= nc[{d}]",
+        f"{indent}        sh{d} = box[{d}]",
+    ]
+
+
+def generate_source(p: Pass, dim: int) -> str:
+    """Python source of the compiled pass ``run(s, start, order, cc, nc, periodic, box, nf,
+    prm)``."""
+    params = p.param_names()
+    idx = {name: k for k, name in enumerate(params)}
+    kernels = p.kernel_names()
+    accs = p.accumulators()
+    D = range(dim)
+    lines = [
+        f"# generated by sph.loops for pass {p.name!r}, dim={dim}; do not edit",
+        "import numpy as np",
+        "from numba import njit, prange",
+    ]
+    for k, kname in enumerate(kernels):
+        mod = get_kernel(kname).module
+        lines.append(f"from {mod} import w as k{k}_w, f as k{k}_f, lap as k{k}_lap")
+    for t, term in enumerate(p.terms):
+        lines.append(f"from {term.module} import {term.func} as t{t}")
+    if p.finisher:
+        lines.append(f"from {p.finisher[0]} import {p.finisher[1]} as fin")
+    lines += [
+        "",
+        "",
+        f"@njit(cache=True, parallel=True, fastmath={p.fastmath})",
+        "def run(s, start, order, cc, nc, periodic, box, nf, prm):",
+        "    x = s.x",
+        "    v = s.v",
+        "    vt = s.vt",
+        "    n = x.shape[0]",
+        f"    rc2 = prm[{idx['cutoff']}] * prm[{idx['cutoff']}]",
+    ]
+    for k, kname in enumerate(kernels):
+        lines.append(f"    kh{k} = prm[{idx['h:' + kname]}]")
+        lines.append(f"    kn{k} = prm[{idx['norm:' + kname]}]")
+    for name in params:
+        if ":" not in name and name != "cutoff":
+            lines.append(f"    P_{name} = prm[{idx[name]}]")
+    if p.finisher:
+        written = list(p.finisher[3])
+    else:
+        written = [name for _, name in accs]
+    lines += [f"    w_{name} = s.{name}" for name in written]
+    lo, hi = ("0", "nf") if p.targets == "fluid" else ("nf", "n")
+    lines.append(f"    for i in prange({lo}, {hi}):")
+    ind = "        "
+    for shape, name in accs:
+        if shape == "scalar":
+            lines.append(f"{ind}a_{name} = 0.0")
+        elif shape == "vector":
+            lines += [f"{ind}a_{name}_{d} = 0.0" for d in D]
+        else:
+            lines += [f"{ind}a_{name}_{a}{b} = 0.0" for a in D for b in D]
+    lines += [f"{ind}xi{d} = x[i, {d}]" for d in D]
+    lines += [f"{ind}vi{d} = v[i, {d}]" for d in D]
+    for d in reversed(D):
+        lines += _axis_block(d, ind)
+        ind += "    "
+    strides = [" * ".join(f"nc[{e}]" for e in range(d)) for d in D[1:]]
+    key = " + ".join(["c0"] + [f"c{d + 1} * {st}" for d, st in enumerate(strides)])
+    lines += [
+        f"{ind}key = {key}",
+        f"{ind}for k in range(start[key], start[key + 1]):",
+        f"{ind}    j = order[k]",
+    ]
+    ind += "    "
+    if not p.include_self:
+        lines += [f"{ind}if j == i:", f"{ind}    continue"]
+    if p.sources == "fluid":
+        lines += [f"{ind}if j >= nf:", f"{ind}    continue"]
+    lines += [f"{ind}dx{d} = xi{d} - x[j, {d}] - sh{d}" for d in D]
+    lines += [
+        f"{ind}r2 = " + " + ".join(f"dx{d} * dx{d}" for d in D),
+        f"{ind}if r2 >= rc2:",
+        f"{ind}    continue",
+        f"{ind}r = np.sqrt(r2)",
+        f"{ind}xv = " + " + ".join(f"dx{d} * (vi{d} - v[j, {d}])" for d in D),
+    ]
+    if any(kind == "v" for term in p.terms for kind, _ in term.slots):
+        lines += [
+            f"{ind}if j < nf:",
+            *[f"{ind}    vtj{d} = v[j, {d}]" for d in D],
+            f"{ind}else:",
+            *[f"{ind}    vtj{d} = vt[j, {d}]" for d in D],
+        ]
+    computed = set()
+    for term in p.terms:
+        k = kernels.index(term.kernel) if term.needs else None
+        for q in term.needs:
+            if (k, q) not in computed:
+                lines.append(f"{ind}q{k}_{q} = k{k}_{q}(r, kh{k}, kn{k}, {dim})")
+                computed.add((k, q))
+    for t, term in enumerate(p.terms):
+        k = kernels.index(term.kernel) if term.needs else None
+        qs = [f"q{k}_{q}" if q in term.needs else "0.0" for q in ("w", "f", "lap")]
+        extra = "".join(f", P_{name}" for name in term.params)
+        lines.append(f"{ind}out{t} = t{t}(i, j, r, xv, {', '.join(qs)}, s{extra})")
+        for slot, (kind, name) in enumerate(term.slots):
+            val = f"out{t}[{slot}]"
+            if kind == "s":
+                lines.append(f"{ind}a_{name} += {val}")
+            elif kind == "x":
+                lines += [f"{ind}a_{name}_{d} += {val} * dx{d}" for d in D]
+            elif kind == "v":
+                lines += [f"{ind}a_{name}_{d} += {val} * (vi{d} - vtj{d})" for d in D]
+            elif kind == "vj":
+                lines += [f"{ind}a_{name}_{d} += {val} * v[j, {d}]" for d in D]
+            else:
+                lines += [f"{ind}a_{name}_{a}{b} += {val} * dx{a} * dx{b}" for a in D for b in D]
+    ind = "        "
+    if p.finisher:
+        args = []
+        for shape, name in accs:
+            if shape == "scalar":
+                args.append(f"a_{name}")
+            elif shape == "vector":
+                args.append("(" + ", ".join(f"a_{name}_{d}" for d in D) + ",)")
+            else:
+                rows = ["(" + ", ".join(f"a_{name}_{a}{b}" for b in D) + ",)" for a in D]
+                args.append("(" + ", ".join(rows) + ",)")
+        outs = "".join(f"w_{name}, " for name in written)
+        extra = "".join(f", P_{name}" for name in p.finisher[2])
+        lines.append(f"{ind}fin(i, s, {outs}{', '.join(args)}{extra})")
+    else:
+        for shape, name in accs:
+            if shape == "scalar":
+                lines.append(f"{ind}w_{name}[i] = a_{name}")
+            elif shape == "vector":
+                lines += [f"{ind}w_{name}[i, {d}] = a_{name}_{d}" for d in D]
+            else:
+                lines += [f"{ind}w_{name}[i, {a}, {b}] = a_{name}_{a}{b}" for a in D for b in D]
+    return "\n".join(lines) + "\n"
+
+
+def cache_dir() -> Path:
+    """Where generated passes live: ``$SPH_CACHE_DIR`` or ``~/.cache/sph-suite``."""
+    root = os.environ.get("SPH_CACHE_DIR") or os.path.join(
+        os.path.expanduser("~"), ".cache", "sph-suite"
+    )
+    path = Path(root) / "passes"
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+_LOADED: dict[str, object] = {}
+
+
+def compile_pass(p: Pass, dim: int):
+    """The compiled ``run`` function of pass ``p`` in ``dim`` dimensions (memoised)."""
+    src = generate_source(p, dim)
+    digest = hashlib.sha1(src.encode()).hexdigest()[:16]
+    if digest in _LOADED:
+        return _LOADED[digest]
+    modname = f"sph_pass_{p.name}_{digest}"
+    path = cache_dir() / f"{modname}.py"
+    if not path.exists() or path.read_text() != src:
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(src)
+        os.replace(tmp, path)
+    spec = importlib.util.spec_from_file_location(modname, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[modname] = module
+    spec.loader.exec_module(module)
+    _LOADED[digest] = module.run
+    return module.run
+
+
+class CompiledPass:
+    """A pass bound to its parameter values, ready to call on a state and a cell list."""
+
+    def __init__(self, p: Pass, dim: int, consts: dict[str, float]):
+        import numpy as np
+
+        self.spec = p
+        self.run = compile_pass(p, dim)
+        missing = [name for name in p.param_names() if name not in consts]
+        if missing:
+            raise KeyError(f"pass {p.name}: no value for parameters {missing}")
+        self.prm = np.array([float(consts[name]) for name in p.param_names()])
+
+    def __call__(self, state, cells, n_fluid: int):
+        self.run(
+            state,
+            cells.start,
+            cells.order,
+            cells.cc,
+            cells.nc,
+            cells.periodic,
+            cells.box,
+            n_fluid,
+            self.prm,
+        )

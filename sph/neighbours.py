@@ -1,0 +1,121 @@
+"""Cell linked list: particles counting-sorted by cell, cell size >= the kernel support.
+
+Building is O(N): cell coordinates in parallel, then a counting sort (histogram, prefix
+sum, scatter). A query visits the 3^dim cells around a particle; on a periodic axis the
+neighbour cell index wraps and the image shift is applied to the pair vector. The query
+loops themselves are generated, per pass, in :mod:`sph.loops`, the one module that owns
+the neighbour loops.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit, prange
+
+from sph.domain import Domain
+
+
+@dataclass
+class CellList:
+    """Grid geometry plus the sorted arrays of the last build."""
+
+    lo: np.ndarray  # grid origin (n_dim,)
+    cell: np.ndarray  # cell edge per axis (n_dim,)
+    nc: np.ndarray  # cells per axis (n_dim,), int64
+    periodic: np.ndarray  # (n_dim,) int64, 1 on periodic axes
+    box: np.ndarray  # period per axis (0 where not periodic)
+    cc: np.ndarray = None  # (n, dim) int64 cell coordinates of each particle
+    start: np.ndarray = None  # (n_cells + 1,) first sorted slot of each cell
+    order: np.ndarray = None  # (n,) particle indices sorted by cell
+    lin: np.ndarray = None  # (n,) linear cell index of each particle (scratch)
+
+    @classmethod
+    def for_domain(cls, domain: Domain, support: float, pad: float) -> CellList:
+        """A grid over the domain, widened by ``pad`` on non-periodic axes (walls, splashes).
+
+        On a periodic axis the cells tile the period exactly, which needs at least three
+        cells so that the 3-cell stencil never meets the same cell twice.
+        """
+        if support <= 0:
+            raise ValueError(f"support must be positive, got {support}")
+        dim = domain.dim
+        lo = np.empty(dim)
+        cell = np.empty(dim)
+        nc = np.empty(dim, dtype=np.int64)
+        box = np.zeros(dim)
+        for d in range(dim):
+            if domain.periodic[d]:
+                length = domain.hi[d] - domain.lo[d]
+                n = int(np.floor(length / support * (1 + 1e-12)))
+                if n < 3:
+                    raise ValueError(
+                        f"periodic axis {d}: length {length:g} must be at least 3 kernel "
+                        f"supports ({3 * support:g})"
+                    )
+                lo[d], cell[d], nc[d], box[d] = domain.lo[d], length / n, n, length
+            else:
+                lo[d] = domain.lo[d] - pad
+                length = domain.hi[d] + pad - lo[d]
+                nc[d] = max(1, int(np.ceil(length / support)))
+                cell[d] = support
+        per = np.array([1 if p else 0 for p in domain.periodic], dtype=np.int64)
+        return cls(lo=lo, cell=cell, nc=nc, periodic=per, box=box)
+
+    @property
+    def n_cells(self) -> int:
+        return int(np.prod(self.nc))
+
+    def build(self, x: np.ndarray) -> CellList:
+        n = len(x)
+        if self.cc is None or len(self.cc) != n:
+            self.cc = np.empty((n, len(self.nc)), dtype=np.int64)
+            self.start = np.empty(self.n_cells + 1, dtype=np.int64)
+            self.order = np.empty(n, dtype=np.int64)
+            self.lin = np.empty(n, dtype=np.int64)
+        build_cells(
+            x, self.lo, self.cell, self.nc, self.periodic, self.cc, self.lin, self.start, self.order
+        )
+        return self
+
+
+@njit(cache=True, parallel=True)
+def _cell_coords(x, lo, cell, nc, periodic, cc, lin):
+    n, dim = x.shape
+    for i in prange(n):
+        key = 0
+        stride = 1
+        for d in range(dim):
+            c = int(np.floor((x[i, d] - lo[d]) / cell[d]))
+            if periodic[d]:
+                c = c % nc[d]
+            elif c < 0:
+                c = 0
+            elif c >= nc[d]:
+                c = nc[d] - 1
+            cc[i, d] = c
+            key += c * stride
+            stride *= nc[d]
+        lin[i] = key
+
+
+@njit(cache=True)
+def _counting_sort(lin, start, order):
+    start[:] = 0
+    for i in range(lin.shape[0]):
+        start[lin[i] + 1] += 1
+    for c in range(1, start.shape[0]):
+        start[c] += start[c - 1]
+    fill = start[:-1].copy()
+    for i in range(lin.shape[0]):
+        c = lin[i]
+        order[fill[c]] = i
+        fill[c] += 1
+
+
+@njit(cache=True)
+def build_cells(x, lo, cell, nc, periodic, cc, lin, start, order):
+    """Bin particles into cells and counting-sort them; fills ``cc``, ``start``, ``order``."""
+    _cell_coords(x, lo, cell, nc, periodic, cc, lin)
+    _counting_sort(lin, start, order)

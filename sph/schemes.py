@@ -1,0 +1,211 @@
+"""The two schemes, each a list of registered parts (``@add_scheme``, after Dedalus).
+
+* ``wcsph``  — weakly-compressible SPH: Wendland C2, continuity density with delta-SPH
+  diffusion, Tait EOS, momentum-conserving pressure gradient, Morris laminar viscosity,
+  Adami dummy walls, free-surface CSF surface tension, kick-drift-kick with adaptive dt.
+* ``muller`` — Müller, Charypar & Gross (2003), as in the seed: poly6 summation density,
+  p = k (rho - rho0), mean pressure with the spiky gradient, viscosity-kernel Laplacian,
+  colour-field surface tension, reflecting walls, symplectic Euler with a fixed dt.
+
+A term the physics does not need is not added: no viscosity when nu = 0, no surface
+tension when sigma = 0, no body force when g = 0.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+from sph.eos import EOS
+from sph.integrators import INTEGRATORS
+from sph.kernels import get_kernel
+from sph.registry import Registry
+from sph.scheme import SchemeBuilder, make_config
+from sph.terms import TERMS
+from sph.terms import curvature as curvature_term
+from sph.updates import add_body_force, colour_tension, integrate_density
+from sph.walls import WALLS
+
+SCHEMES = Registry("scheme")
+
+WCSPH_DEFAULTS = dict(kernel="wendland_c2", hdx=1.3, eos="tait", gamma=7.0,
+                      density="continuity", diffusion="molteni", viscosity="laminar",
+                      walls="adami",
+                      surface_tension="csf", integrator="kdk")
+MULLER_DEFAULTS = dict(kernel="poly6", density_kernel="poly6", pressure_kernel="spiky",
+                       viscosity_kernel="viscosity", hdx=2.0, eos="linear", gamma=1.0,
+                       density="summation", viscosity="muller", walls="reflect",
+                       surface_tension="colour", integrator="symplectic_euler",
+                       normal_threshold=1.0)
+
+
+def add_scheme(name: str, defaults: dict):
+    def deco(fn):
+        fn.defaults = defaults
+        return SCHEMES.add(name)(fn)
+
+    return deco
+
+
+def make_scheme(name: str, *, dim: int, dx: float, **options):
+    """Build scheme ``name`` for a ``dim``-dimensional scene with spacing ``dx``."""
+    factory = SCHEMES.get(name)
+    cfg = make_config(name, {**factory.defaults, "dim": dim, "dx": dx}, options)
+    return factory(cfg)
+
+
+def _common_consts(b: SchemeBuilder, b_tait: float, gamma: float, h: float) -> None:
+    cfg = b.cfg
+    g = tuple(cfg.gravity) + (0.0,) * (3 - cfg.dim)
+    b.consts.update(
+        rho0=cfg.rho0, b_tait=b_tait, gamma=gamma, inv_gamma=1.0 / gamma,
+        gx=g[0], gy=g[1], gz=g[2], mu=cfg.nu * cfg.rho0, h=h, eta2=0.01 * h * h,
+        sigma=cfg.sigma, normal_threshold=cfg.normal_threshold / h,
+        free_slip=1.0 if cfg.wall_velocity == "free_slip" else 0.0,
+        pressure_form=1.0 if cfg.pressure_form == "seed" else 0.0,
+    )
+
+
+def _summation(b: SchemeBuilder) -> None:
+    b.add_term("density", TERMS.get("summation_density")(b.cfg))
+    b.include_self("density")
+    b.inits.append(calibrate_mass)
+
+
+def _continuity(b: SchemeBuilder, cfg) -> None:
+    """Continuity density: the density pass sums drho, then rho advances by the step's dt."""
+    b.add_term("density", TERMS.get("continuity")(cfg))
+
+    def advance(sim):
+        integrate_density(sim.state.rho, sim.state.drho, sim.nf, sim.dt)
+
+    b.add_update("density", advance)
+
+
+def calibrate_mass(sim) -> None:
+    """Scale the masses so that a particle with a full kernel support on the initial lattice
+    has the summation density rho0 (the kernel sum over a lattice is not exactly 1/dx^d)."""
+    s = sim.state
+    sim.cells.build(s.x)
+    sim.stage_of("density")(sim)
+    peak = float(s.rho[: sim.nf].max())
+    s.m[:] *= sim.scheme.cfg.rho0 / peak
+    s.rho[:] *= sim.scheme.cfg.rho0 / peak
+
+
+def _colour_pass(b: SchemeBuilder) -> None:
+    b.add_term("interface", TERMS.get("colour_field")(b.cfg))
+    b.include_self("interface")
+
+
+def _gravity(b: SchemeBuilder) -> None:
+    import numpy as np
+
+    g = np.array(b.cfg.gravity, dtype=float)
+    if not np.any(g):
+        return
+
+    def body_force(sim):
+        add_body_force(sim.state.acc, sim.nf, g)
+
+    b.add_update("post", body_force)
+    b.parts.append("force:gravity")
+
+
+def _dt_limits(b: SchemeBuilder, c: float, h: float, viscous: bool) -> None:
+    cfg = b.cfg
+    b.dt_limits.append(("cfl", lambda vmax, amax: cfg.cfl * h / (c + vmax)))
+    if viscous and cfg.nu > 0:
+        b.dt_limits.append(("viscous", lambda vmax, amax: cfg.visc_coef * h * h / cfg.nu))
+    b.dt_limits.append(
+        ("force", lambda vmax, amax: cfg.force_coef * math.sqrt(h / amax) if amax > 0 else math.inf)
+    )
+    if cfg.sigma > 0:
+        cap = cfg.cap_coef * math.sqrt(cfg.rho0 * h**3 / (2 * math.pi * cfg.sigma))
+        b.dt_limits.append(("capillary", lambda vmax, amax: cap))
+
+
+def _viscosity(b: SchemeBuilder) -> bool:
+    cfg = b.cfg
+    if cfg.viscosity == "artificial":
+        b.consts.update(alpha=cfg.alpha, c0=cfg.c0)
+        b.add_term("forces", TERMS.get("artificial_viscosity")(cfg))
+        return False
+    if cfg.viscosity == "none" or cfg.nu <= 0:
+        return False
+    name = "laminar_viscosity" if cfg.viscosity == "laminar" else "muller_viscosity"
+    b.add_term("forces", TERMS.get(name)(cfg))
+    return True
+
+
+@add_scheme("wcsph", WCSPH_DEFAULTS)
+def wcsph(cfg):
+    cfg = replace(cfg, density_kernel=cfg.kernel, pressure_kernel=cfg.kernel,
+                  viscosity_kernel=cfg.kernel)
+    b = SchemeBuilder(cfg)
+    h, c0 = cfg.h, cfg.c0
+    _common_consts(b, cfg.rho0 * c0 * c0 / cfg.gamma, cfg.gamma, h)
+    b.add_kernel_consts(cfg.kernel, h)
+    if cfg.density == "continuity":
+        _continuity(b, cfg)
+        if cfg.diffusion != "none" and cfg.delta > 0:
+            b.consts["delta_coef"] = cfg.delta * h * c0
+            b.consts["hydrostatic"] = 1.0 if cfg.diffusion == "fourtakas" else 0.0
+            b.add_term("density", TERMS.get("density_diffusion")(cfg))
+    else:
+        _summation(b)
+    EOS.get(cfg.eos)(b)
+    WALLS.get(cfg.walls)(b)
+    if cfg.sigma > 0 and cfg.surface_tension != "none":
+        _colour_pass(b)
+        if cfg.surface_tension == "csf":
+            b.add_term("curvature", TERMS.get("curvature")(cfg))
+            b.finisher("curvature", curvature_term.finisher(cfg))
+            b.add_term("forces", TERMS.get("surface_tension_csf")(cfg))
+        else:
+            _colour_update(b, h)
+    b.add_term("forces", TERMS.get("pressure_gradient")(cfg))
+    viscous = _viscosity(b)
+    _gravity(b)
+    b.integrator = INTEGRATORS.get(cfg.integrator)()
+    b.parts.append(f"integrator:{cfg.integrator}")
+    _dt_limits(b, c0, h, viscous)
+    support = get_kernel(cfg.kernel).support * h
+    return b.build(cutoff=support, h_eff=h)
+
+
+def _colour_update(b: SchemeBuilder, h: float) -> None:
+    sigma, thr = b.cfg.sigma, b.cfg.normal_threshold / h
+
+    def tension(sim):
+        s = sim.state
+        colour_tension(s.acc, s.nrm, s.curv, s.rho, sim.nf, sigma, thr)
+
+    b.add_update("post", tension)
+    b.parts.append("force:colour_tension")
+
+
+@add_scheme("muller", MULLER_DEFAULTS)
+def muller(cfg):
+    b = SchemeBuilder(cfg)
+    h = cfg.h  # support radius, as in Müller et al. (2003)
+    k = cfg.stiffness if cfg.stiffness > 0 else cfg.c0**2
+    _common_consts(b, k * cfg.rho0, 1.0, h)
+    for name in {cfg.density_kernel, cfg.pressure_kernel, cfg.viscosity_kernel}:
+        b.add_kernel_consts(name, h)
+    if cfg.density == "summation":
+        _summation(b)
+    else:
+        _continuity(b, replace(cfg, kernel=cfg.pressure_kernel))
+    EOS.get(cfg.eos)(b)
+    WALLS.get(cfg.walls)(b)
+    if cfg.sigma > 0 and cfg.surface_tension != "none":
+        _colour_pass(b)
+        _colour_update(b, h)
+    b.add_term("forces", TERMS.get("mean_pressure")(cfg))
+    viscous = _viscosity(b)
+    _gravity(b)
+    b.integrator = INTEGRATORS.get(cfg.integrator)()
+    b.parts.append(f"integrator:{cfg.integrator}")
+    _dt_limits(b, math.sqrt(k), 0.5 * h, viscous)
+    return b.build(cutoff=h, h_eff=0.5 * h)

@@ -1,0 +1,30 @@
+"""Monaghan artificial viscosity (Monaghan 1992, eq. 4.1, with beta = 0):
+
+a_i = - sum_j m_j Pi_ij grad_i W_ij,  Pi_ij = -alpha c0 mu_ij / rho_ij  for x_ij . v_ij < 0,
+mu_ij = h x_ij . v_ij / (r^2 + eta^2), rho_ij = (rho_i + rho_j) / 2; Pi_ij = 0 otherwise.
+"""
+
+from numba import njit
+
+from sph.loops import Term
+from sph.terms import TERMS
+
+
+@njit(cache=True, inline="always")
+def pair(i, j, r, xv, w, f, lap, s, alpha, c0, h, eta2):
+    if xv >= 0.0:
+        return (0.0,)
+    mu_ij = h * xv / (r * r + eta2)
+    pi_ij = -alpha * c0 * mu_ij / (0.5 * (s.rho[i] + s.rho[j]))
+    return (-s.m[j] * pi_ij * f,)
+
+
+@TERMS.add("artificial_viscosity")
+def build(cfg) -> Term:
+    return Term(
+        name="artificial_viscosity",
+        module=__name__,
+        kernel=cfg.kernel,
+        params=("alpha", "c0", "h", "eta2"),
+        slots=(("x", "acc"),),
+    )

@@ -1,0 +1,13 @@
+"""Wall treatments, registered by name: ``adami`` (dummy particles), ``reflect`` (the seed's
+reflecting solid walls) and ``none``."""
+
+from sph.registry import Registry
+
+WALLS = Registry("wall treatment")
+
+
+def _register_all():
+    from sph.walls import dummy_adami, none, reflecting  # noqa: F401
+
+
+_register_all()

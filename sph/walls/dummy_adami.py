@@ -1,0 +1,61 @@
+"""Dummy-particle walls with the generalized wall boundary condition of Adami, Hu & Adams
+(2012), eqs. (22)-(23):
+
+p_w = (sum_f p_f W_wf + (g - a_w) . sum_f rho_f x_wf W_wf) / sum_f W_wf,
+rho_w = rho0 (1 + p_w / B)^(1/gamma)   (the inverse Tait EOS),
+v~_w = 2 v_w - sum_f v_f W_wf / sum_f W_wf   (no-slip; free-slip uses v~_w = the average).
+
+The walls are fixed (a_w = 0); v_w is the prescribed wall velocity stored in ``s.v``.
+"""
+
+from numba import njit
+
+from sph.loops import Term
+from sph.walls import WALLS
+
+
+@njit(cache=True, inline="always")
+def pair(i, j, r, xv, w, f, lap, s):
+    return (w, s.p[j] * w, s.rho[j] * w, w)
+
+
+@njit(cache=True, inline="always")
+def finish(i, s, p_out, rho_out, vt_out, sumw, sump, sumrx, sumv, gx, gy, gz, rho0, b,
+           inv_gamma, free_slip):
+    dim = s.x.shape[1]
+    if sumw > 0.0:
+        g = (gx, gy, gz)
+        gdot = 0.0
+        for d in range(dim):
+            gdot += g[d] * sumrx[d]
+        p = (sump + gdot) / sumw
+    else:
+        p = 0.0
+    p_out[i] = p
+    base = 1.0 + p / b
+    rho_out[i] = rho0 * base**inv_gamma if base > 1e-3 else rho0 * 1e-3**inv_gamma
+    for d in range(dim):
+        vf = sumv[d] / sumw if sumw > 0.0 else s.v[i, d]
+        vt_out[i, d] = vf if free_slip != 0.0 else 2.0 * s.v[i, d] - vf
+
+
+@WALLS.add("adami")
+def contribute(b):
+    term = Term(
+        name="adami_wall",
+        module=__name__,
+        kernel=b.cfg.kernel,
+        needs=("w",),
+        slots=(("s", "sumw"), ("s", "sump"), ("x", "sumrx"), ("vj", "sumv")),
+    )
+    b.add_term("walls", term)
+    b.finisher(
+        "walls",
+        (
+            __name__,
+            "finish",
+            ("gx", "gy", "gz", "rho0", "b_tait", "inv_gamma", "free_slip"),
+            ("p", "rho", "vt"),
+        ),
+    )
+    b.parts.append(f"walls:adami ({b.cfg.wall_velocity})")

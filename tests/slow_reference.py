@@ -1,0 +1,138 @@
+"""Slow dense NumPy versions of every compiled pair term, written from the papers'
+formulas independently of the Numba code, for the kernel-versus-NumPy tests."""
+
+import math
+
+import numpy as np
+
+
+def wendland_c2(r, h, dim):
+    s = 7 / (4 * math.pi * h**2) if dim == 2 else 21 / (16 * math.pi * h**3)
+    q = r / h
+    u = np.clip(1 - q / 2, 0, None)
+    w = s * u**4 * (2 * q + 1)
+    f = -5 * s * u**3 / h**2
+    return w, f
+
+
+def poly6(r, h, dim):
+    c = 4 / (math.pi * h**8) if dim == 2 else 315 / (64 * math.pi * h**9)
+    d = np.clip(h * h - r * r, 0, None)
+    w = c * d**3
+    f = -6 * c * d**2
+    lap = c * d * ((24 + 6 * dim) * r * r - 6 * dim * h * h)
+    return w, f, lap
+
+
+def spiky_f(r, h, dim):
+    c = 10 / (math.pi * h**5) if dim == 2 else 15 / (math.pi * h**6)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f = np.where((r < h) & (r > 0), -3 * c * np.clip(h - r, 0, None) ** 2 / r, 0.0)
+    return f
+
+
+def viscosity_lap(r, h, dim):
+    lap = 40 / (math.pi * h**5) * (h - r) if dim == 2 else 45 / (math.pi * h**6) * (h - r)
+    return np.where(r < h, lap, 0.0)
+
+
+def pairs(x, cutoff, include_self=False):
+    """Dense pair geometry: xij (n, n, dim), r (n, n) and the mask of pairs in range."""
+    xij = x[:, None, :] - x[None, :, :]
+    r = np.sqrt((xij**2).sum(-1))
+    mask = r < cutoff
+    if not include_self:
+        np.fill_diagonal(mask, False)
+    return xij, r, mask
+
+
+def reference(term, st, c, nf, dim):
+    """The accumulators of ``term`` (by name) for fluid targets, as a dict of arrays."""
+    x, v, vt, m, rho, p = st.x, st.v, st.vt, st.m, st.rho, st.p
+    h = c["h"]
+    xij, r, mask = pairs(x, c["cutoff"], include_self=term in ("summation_density", "colour"))
+    w, f = wendland_c2(r, h, dim)
+    vt_all = np.where((np.arange(len(x)) < nf)[:, None], v, vt)
+    vij = v[:, None, :] - v[None, :, :]
+    vtij = v[:, None, :] - vt_all[None, :, :]
+    xv = (xij * vij).sum(-1)
+    M = mask[:nf]
+    mj, rhoi, rhoj = m[None, :], rho[:nf, None], rho[None, :]
+    pi, pj = p[:nf, None], p[None, :]
+    F, R, XV, X = f[:nf], r[:nf], xv[:nf], xij[:nf]
+
+    def vec(coef):
+        return (np.where(M, coef, 0.0)[..., None] * X).sum(1)
+
+    def vec_v(coef):
+        return (np.where(M, coef, 0.0)[..., None] * vtij[:nf]).sum(1)
+
+    def sca(val):
+        return np.where(M, val, 0.0).sum(1)
+
+    if term == "continuity":
+        return {"drho": sca(mj * F * XV)}
+    if term == "density_diffusion":
+        g = np.array([c["gx"], c["gy"], c["gz"]][:dim])
+        base = 1 - c["rho0"] * (X @ g) / c["b_tait"]
+        rho_h = c["rho0"] * (np.clip(base, 1e-300, None) ** c["inv_gamma"] - 1) * c["hydrostatic"]
+        drho = rhoj - rhoi - rho_h
+        return {"drho": sca(-2 * c["delta_coef"] * drho * F * mj / rhoj)}
+    if term == "pressure_gradient":
+        return {"acc": vec(-mj * (pi / rhoi**2 + pj / rhoj**2) * F)}
+    if term == "laminar_viscosity":
+        coef = 2 * c["mu"] * mj * F * R**2 / (rhoi * rhoj * (R**2 + c["eta2"]))
+        return {"acc": vec_v(coef)}
+    if term == "artificial_viscosity":
+        mu_ij = h * XV / (R**2 + c["eta2"])
+        pi_ij = np.where(XV < 0, -c["alpha"] * c["c0"] * mu_ij / (0.5 * (rhoi + rhoj)), 0.0)
+        return {"acc": vec(-mj * pi_ij * F)}
+    if term == "summation_density":
+        return {"rho": sca(mj * w[:nf])}
+    raise KeyError(term)
+
+
+def reference_muller(term, st, c, nf, dim):
+    x, v, m, rho, p = st.x, st.v, st.m, st.rho, st.p
+    h = c["h"]
+    xij, r, mask = pairs(x, h, include_self=term in ("summation_density", "colour_field"))
+    M = mask[:nf]
+    mj, rhoi, rhoj = m[None, :], rho[:nf, None], rho[None, :]
+    form = c["pressure_form"]
+    rden = rhoi if form else rhoj
+    X = xij[:nf]
+    w6, f6, lap6 = (a[:nf] for a in poly6(r, h, dim))
+    if term == "summation_density":
+        return {"rho": np.where(M, mj * w6, 0).sum(1)}
+    if term == "mean_pressure":
+        coef = -mj * (p[:nf, None] + p[None, :]) / (2 * rden * rhoi) * spiky_f(r, h, dim)[:nf]
+        return {"acc": (np.where(M, coef, 0)[..., None] * X).sum(1)}
+    if term == "muller_viscosity":
+        coef = -c["mu"] * mj / (rden * rhoi) * viscosity_lap(r, h, dim)[:nf]
+        vt_all = np.where((np.arange(len(x)) < nf)[:, None], v, st.vt)
+        vij = v[:nf, None, :] - vt_all[None, :, :]
+        return {"acc": (np.where(M, coef, 0)[..., None] * vij).sum(1)}
+    if term == "colour_field":
+        vj = mj / rhoj
+        return {
+            "nrm": (np.where(M, vj * f6, 0)[..., None] * X).sum(1),
+            "curv": np.where(M, vj * lap6, 0).sum(1),
+        }
+    raise KeyError(term)
+
+
+def reference_adami(st, c, nf, dim):
+    """Wall pressure, density and velocity of Adami et al. (2012), eqs. (22)-(23)."""
+    x, v, rho, p = st.x, st.v, st.rho, st.p
+    xij, r, mask = pairs(x, c["cutoff"])
+    w, _ = wendland_c2(r, c["h"], dim)
+    W = np.where(mask[nf:, :nf], w[nf:, :nf], 0.0)
+    g = np.array([c["gx"], c["gy"], c["gz"]][:dim])
+    sumw = W.sum(1)
+    sump = (W * p[None, :nf]).sum(1)
+    sumrx = ((W * rho[None, :nf])[..., None] * xij[nf:, :nf]).sum(1)
+    pw = np.where(sumw > 0, (sump + sumrx @ g) / np.where(sumw > 0, sumw, 1), 0.0)
+    vf = (W[..., None] * v[None, :nf]).sum(1) / np.where(sumw > 0, sumw, 1)[:, None]
+    vt = np.where((sumw > 0)[:, None], 2 * v[nf:] - vf, v[nf:])
+    rhow = c["rho0"] * (1 + pw / c["b_tait"]) ** c["inv_gamma"]
+    return {"p": pw, "rho": rhow, "vt": vt}

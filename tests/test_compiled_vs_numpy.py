@@ -1,0 +1,94 @@
+"""Each compiled pair term agrees with a slow dense NumPy version to 1e-12 relative."""
+
+import numpy as np
+import pytest
+import slow_reference as ref
+
+from sph.domain import Domain
+from sph.loops import CompiledPass, Pass
+from sph.neighbours import CellList
+from sph.particles import Particles
+from sph.schemes import make_scheme
+from sph.state import make_state
+from sph.terms import TERMS
+
+pytestmark = pytest.mark.unit
+WCSPH_TERMS = ["continuity", "density_diffusion", "pressure_gradient", "laminar_viscosity",
+               "artificial_viscosity", "summation_density"]
+MULLER_TERMS = ["summation_density", "mean_pressure", "muller_viscosity", "colour_field"]
+
+
+def _random_state(rng, dim, n_fluid=150, n_wall=60, dx=0.05):
+    lo, hi = np.zeros(dim), np.ones(dim) * 0.6
+    x = np.vstack([lo + rng.random((n_fluid, dim)) * (hi - lo),
+                   lo + rng.random((n_wall, dim)) * (hi - lo) - 0.1])
+    kind = np.r_[np.zeros(n_fluid, int), np.ones(n_wall, int)]
+    n = len(x)
+    parts = Particles(x=x, v=rng.standard_normal((n, dim)),
+                      mass=1000 * dx**dim * (1 + 0.1 * rng.random(n)),
+                      rho=1000 * (1 + 0.02 * rng.standard_normal(n)),
+                      p=1e3 * rng.standard_normal(n), kind=kind)
+    state = make_state(parts, {"drho", "nrm", "curv"})
+    state.vt[:] = rng.standard_normal(state.vt.shape)
+    domain = Domain(lo=tuple(lo), hi=tuple(hi))
+    return parts, state, domain
+
+
+def _run(term, state, domain, consts, nf, dim, include_self=False, finisher=None,
+         targets="fluid", sources="all"):
+    p = Pass(name=f"test_{term.name}", terms=(term,), include_self=include_self,
+             finisher=finisher, targets=targets, sources=sources)
+    cells = CellList.for_domain(domain, consts["cutoff"], pad=0.3).build(state.x)
+    CompiledPass(p, dim, consts)(state, cells, nf)
+
+
+def _close(got, want):
+    scale = np.abs(want).max()
+    np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * scale)
+
+
+@pytest.mark.parametrize("dim", (2, 3))
+@pytest.mark.parametrize("name", WCSPH_TERMS)
+def test_wcsph_terms(name, dim, rng):
+    parts, state, domain = _random_state(rng, dim)
+    scheme = make_scheme("wcsph", dim=dim, dx=0.05, gravity=(0, -9.81, 0)[:dim], nu=1e-3,
+                         U=2.0, viscosity="artificial", alpha=0.1, diffusion="fourtakas")
+    consts = {**scheme.consts, "alpha": 0.1, "c0": scheme.cfg.c0, "delta_coef": 0.1,
+              "hydrostatic": 1.0, "mu": 1e-3 * 1000.0}
+    term = TERMS.get(name)(scheme.cfg)
+    nf = parts.n_fluid
+    want = ref.reference(name, state, consts, nf, dim)
+    _run(term, state, domain, consts, nf, dim, include_self=name == "summation_density")
+    for field, value in want.items():
+        _close(getattr(state, field)[:nf], value)
+
+
+@pytest.mark.parametrize("form", ("paper", "seed"))
+@pytest.mark.parametrize("dim", (2, 3))
+@pytest.mark.parametrize("name", MULLER_TERMS)
+def test_muller_terms(name, dim, form, rng):
+    parts, state, domain = _random_state(rng, dim)
+    scheme = make_scheme("muller", dim=dim, dx=0.05, nu=1e-3, sigma=0.07, pressure_form=form)
+    nf = parts.n_fluid
+    want = ref.reference_muller(name, state, scheme.consts, nf, dim)
+    _run(TERMS.get(name)(scheme.cfg), state, domain, scheme.consts, nf, dim,
+         include_self=name in ("summation_density", "colour_field"))
+    for field, value in want.items():
+        _close(getattr(state, field)[:nf], value)
+
+
+@pytest.mark.parametrize("dim", (2, 3))
+def test_adami_wall_extrapolation(dim, rng):
+    from sph.scheme import SchemeBuilder
+    from sph.walls.dummy_adami import contribute
+
+    parts, state, domain = _random_state(rng, dim)
+    scheme = make_scheme("wcsph", dim=dim, dx=0.05, gravity=(0, -9.81, 0)[:dim], U=2.0)
+    b = SchemeBuilder(scheme.cfg)
+    contribute(b)
+    nf = parts.n_fluid
+    want = ref.reference_adami(state, scheme.consts, nf, dim)
+    _run(b.terms["walls"][0], state, domain, scheme.consts, nf, dim,
+         finisher=b.finishers["walls"], targets="wall", sources="fluid")
+    for field, value in want.items():
+        _close(getattr(state, field)[nf:], value)

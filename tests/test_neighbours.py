@@ -1,0 +1,74 @@
+"""The generated cell-list loops find exactly the pairs a k-d tree finds."""
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from sph.domain import Domain
+from sph.loops import CompiledPass
+from sph.neighbours import CellList
+from sph.particles import Particles, lattice
+from sph.state import make_state
+from sph.terms.neighbour_stats import neighbour_pass
+
+pytestmark = pytest.mark.unit
+
+
+def _tree_stats(x, radius, domain):
+    box = None
+    if any(domain.periodic):
+        box = np.where(domain.periodic, domain.length, 1e9)
+        x = x - np.array(domain.lo)
+        x = np.where(domain.periodic, np.mod(x, box), x + 1e8)
+    tree = cKDTree(x, boxsize=box)
+    n = len(x)
+    count, s1, s2 = np.zeros(n), np.zeros(n), np.zeros(n)
+    for i, js in enumerate(tree.query_ball_point(x, radius * (1 - 1e-12))):
+        js = np.array([j for j in js if j != i], dtype=float)
+        count[i], s1[i], s2[i] = len(js), js.sum(), (js**2).sum()
+    return count, s1, s2
+
+
+def _loop_stats(x, radius, domain):
+    p = Particles(x=x, v=0.0, mass=1.0, rho=1.0)
+    state = make_state(p, {"drho"})
+    cells = CellList.for_domain(domain, radius, pad=radius).build(state.x)
+    CompiledPass(neighbour_pass(), domain.dim, {"cutoff": radius})(state, cells, p.n)
+    return state.p, state.rho, state.drho
+
+
+SETS = []
+for dim in (2, 3):
+    for periodic in (False, True):
+        for layout in ("random", "lattice"):
+            SETS.append((dim, periodic, layout))
+
+
+@pytest.mark.parametrize("dim,periodic,layout", SETS)
+def test_cell_list_matches_kdtree(dim, periodic, layout, rng):
+    lo, hi = np.zeros(dim), np.array([1.0, 0.8, 0.6][:dim])
+    radius = 0.13
+    if layout == "random":
+        x = lo + rng.random((600 if dim == 2 else 1500, dim)) * (hi - lo)
+    else:
+        x = lattice(lo, hi, 0.05) + 1e-9 * rng.standard_normal((1, dim))
+    per = (periodic,) + (False,) * (dim - 2) + (periodic,) if periodic else ()
+    domain = Domain(lo=tuple(lo), hi=tuple(hi), periodic=per)
+    got = _loop_stats(x, radius, domain)
+    want = _tree_stats(x, radius, domain)
+    for g, w in zip(got, want, strict=True):
+        np.testing.assert_array_equal(g, w)
+    assert want[0].mean() > 5
+
+
+def test_periodic_axis_needs_three_cells():
+    with pytest.raises(ValueError, match="at least 3 kernel supports"):
+        CellList.for_domain(Domain(lo=(0, 0), hi=(1, 0.2), periodic=(False, True)), 0.1, 0.1)
+
+
+def test_particles_outside_the_grid_are_clamped_not_lost(rng):
+    domain = Domain(lo=(0, 0), hi=(1, 1))
+    x = rng.random((300, 2)) * 3 - 1  # many points far outside the padded grid
+    got = _loop_stats(x, 0.1, domain)
+    want = _tree_stats(x, 0.1, domain)
+    np.testing.assert_array_equal(got[0], want[0])
