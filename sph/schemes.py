@@ -16,6 +16,8 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
+import numpy as np
+
 from sph.eos import EOS
 from sph.integrators import INTEGRATORS
 from sph.kernels import get_kernel
@@ -83,14 +85,16 @@ def _continuity(b: SchemeBuilder, cfg) -> None:
 
 
 def calibrate_mass(sim) -> None:
-    """Scale the masses so that a particle with a full kernel support on the initial lattice
-    has the summation density rho0 (the kernel sum over a lattice is not exactly 1/dx^d)."""
+    """Scale the masses so that summation density reproduces the initial densities where
+    the kernel support is full: the kernel sum over a lattice is not exactly 1/dx^d. The
+    factor is set by the particle whose summed density most exceeds its initial value."""
     s = sim.state
+    given = s.rho[: sim.nf].copy()
     sim.cells.build(s.x)
     sim.stage_of("density")(sim)
-    peak = float(s.rho[: sim.nf].max())
-    s.m[:] *= sim.scheme.cfg.rho0 / peak
-    s.rho[:] *= sim.scheme.cfg.rho0 / peak
+    factor = float(np.max(s.rho[: sim.nf] / given))
+    s.m[:] /= factor
+    s.rho[:] /= factor
 
 
 def _colour_pass(b: SchemeBuilder) -> None:

@@ -1,0 +1,115 @@
+"""Still water of depth H in a tank under gravity, held until it settles.
+
+Physics: hydrostatics, p = rho0 g (H - y). Nothing moves in the exact solution, so every
+velocity is spurious and every pressure error is the method's.
+Reference: the analytic hydrostatic pressure (:func:`validation.analytic.hydrostatic_pressure`).
+Start: particles on a lattice with the hydrostatic density of the scheme's EOS, and a
+velocity damping a_damp = -v / tau applied for t < t_damp (documented in ``notes``), then
+free evolution to t_end.
+Modelled: gravity, pressure, walls, laminar viscosity of water; no surface tension.
+Runtime: about 5 s with wcsph at the default dx on 2 cores (1,278 particles, 5,800 steps).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from sph import Domain
+from sph.particles import block
+from validation import metrics as M
+from validation.analytic import hydrostatic_pressure
+from validation.case import Gate, Setup
+from validation.geometry import with_walls
+from validation.params import require_positive, require_resolution
+
+NAME = "hydrostatic_column"
+METRICS = {
+    "pressure_l2": "L2 pressure error / (rho0 g H), fluid below the free-surface band",
+    "pressure_linf": "L-infinity pressure error / (rho0 g H), same particles",
+    "max_speed": "max |v| / sqrt(g H) at t_end",
+    "surface_drift": "(free-surface height at t_end - H) / H",
+}
+
+
+@dataclass(frozen=True)
+class Params:
+    H: float = 1.0
+    width: float = 1.0
+    rho0: float = 1000.0
+    g: float = 9.81
+    nu: float = 1e-6
+    dx: float = 1.0 / 30
+    t_end: float = 2.0
+    t_damp: float = 0.5
+    damp_tau: float = 0.02
+
+    def check(self):
+        require_positive(self, "H", "width", "rho0", "g", "dx", "t_end", "damp_tau")
+        require_resolution("H", self.H, self.dx, 8)
+        require_resolution("width", self.width, self.dx, 8)
+
+
+GATES = [
+    Gate("pressure_l2", 0.01,
+         "issue #3 target for wcsph: 1% of rho0 g H once settled; measured at the default "
+         "dx = H/30 before the limit was fixed (see result notes)"),
+]
+
+
+def _damping(p: Params):
+    def damp(sim):
+        if sim.t < p.t_damp:
+            v = sim.state.v[: sim.nf]
+            v *= math.exp(-sim.dt / p.damp_tau) if sim.dt > 0 else 1.0
+
+    return damp
+
+
+def setup(p: Params, scheme: str) -> Setup:
+    lo, hi = (0.0, 0.0), (p.width, p.H * 1.5)
+    fluid = block((0.0, 0.0), (p.width, p.H), p.dx, p.rho0)
+    U = math.sqrt(p.g * p.H)
+    opts = dict(rho0=p.rho0, nu=p.nu, gravity=(0.0, -p.g), U=U)
+    from sph.schemes import SCHEMES
+
+    d = SCHEMES.get(scheme).defaults
+    c0 = 10.0 * U
+    gamma = d["gamma"]
+    b = p.rho0 * c0 * c0 / gamma if gamma != 1.0 else c0 * c0 * p.rho0
+    pres = hydrostatic_pressure(fluid.x[:, 1], p.rho0, p.g, p.H)
+    fluid.p[:] = pres
+    fluid.rho[:] = p.rho0 * (1 + pres / b) ** (1 / gamma)
+    parts = with_walls(fluid, scheme, lo, hi, p.dx, p.rho0, [(0, -1), (0, 1), (1, -1)])
+    return Setup(
+        particles=parts,
+        domain=Domain(lo=lo, hi=hi),
+        scheme_options=opts,
+        probes=[_damping(p)],
+        notes={"start": f"hydrostatic density; velocity damping tau = {p.damp_tau:g} s "
+                        f"for t < {p.t_damp:g} s"},
+    )
+
+
+def surface_height(x, dx):
+    """Mean over lattice columns of the highest particle, plus half a spacing."""
+    cols = np.floor(x[:, 0] / dx).astype(int)
+    tops = [x[cols == c, 1].max() for c in np.unique(cols)]
+    return float(np.mean(tops) + 0.5 * dx)
+
+
+def metrics(p: Params, sim, setup: Setup) -> dict:
+    s, nf = sim.state, sim.nf
+    x, pres = s.x[:nf], s.p[:nf]
+    band = sim.scheme.cutoff
+    below = x[:, 1] < p.H - band
+    exact = hydrostatic_pressure(x[below, 1], p.rho0, p.g, p.H)
+    scale = p.rho0 * p.g * p.H
+    return {
+        "pressure_l2": M.rel_l2(pres[below], exact, scale),
+        "pressure_linf": M.rel_linf(pres[below], exact, scale),
+        "max_speed": float(np.linalg.norm(s.v[:nf], axis=1).max() / math.sqrt(p.g * p.H)),
+        "surface_drift": (surface_height(x, p.dx) - p.H) / p.H,
+    }

@@ -1,0 +1,90 @@
+"""Command line: ``python -m validation list`` and ``python -m validation run CASE ...``.
+
+Bad input prints one line naming the field and the allowed values and exits with code 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+
+from validation.case import CASE_NAMES, get_case
+from validation.params import InputError, build_params
+
+SOLVERS = ("sph",)
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise InputError(message)
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="python -m validation", description="SPH validation suite")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    sub.add_parser("list", help="list the cases, their parameters and metrics")
+    run = sub.add_parser("run", help="run one case")
+    run.add_argument("case")
+    run.add_argument("--solver", default="sph")
+    run.add_argument("--scheme", default="wcsph")
+    run.add_argument("--dx", type=str)
+    run.add_argument("--t-end", type=str)
+    run.add_argument("--out")
+    run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    run.add_argument("--quiet", action="store_true")
+    return p
+
+
+def _overrides(args) -> dict:
+    out = {}
+    for item in args.set:
+        if "=" not in item:
+            raise InputError(f"--set: expected KEY=VALUE, got {item!r}")
+        key, value = item.split("=", 1)
+        out[key.strip()] = value
+    if args.dx is not None:
+        out["dx"] = args.dx
+    if args.t_end is not None:
+        out["t_end"] = args.t_end
+    return out
+
+
+def cmd_list() -> int:
+    for name in CASE_NAMES:
+        case = get_case(name)
+        print(f"{name}: {case.__doc__.strip().splitlines()[0]}")
+        for f in dataclasses.fields(case.Params):
+            print(f"    {f.name} = {f.default!r}")
+        print("  metrics: " + ", ".join(case.METRICS))
+    return 0
+
+
+def cmd_run(args, argv) -> int:
+    from validation.runner import default_out_dir, run_sph
+
+    case = get_case(args.case)
+    if args.solver not in SOLVERS:
+        raise InputError(f"unknown solver '{args.solver}'; allowed: {', '.join(SOLVERS)}")
+    params = build_params(case.Params, _overrides(args))
+    out = args.out or default_out_dir(case.NAME, args.solver, args.scheme, params.dx)
+    result = run_sph(case, args.scheme, params, out, argv=argv, show_progress=not args.quiet)
+    print(f"{case.NAME} {args.solver}-{args.scheme}: {result['status']} {result['reason']}".rstrip())
+    for name, value in result["metrics"].items():
+        print(f"  {name} = {value:.6g}")
+    for g in result["gates"]:
+        print(f"  gate {g['metric']} <= {g['limit']:g}: {'pass' if g['pass'] else 'FAIL'}")
+    print(f"  wrote {out}/result.json")
+    return 0 if result["status"] == "ok" else 1
+
+
+def main(argv=None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    try:
+        args = _parser().parse_args(argv)
+        if args.command == "list":
+            return cmd_list()
+        return cmd_run(args, ["python", "-m", "validation", *argv])
+    except InputError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2

@@ -1,0 +1,56 @@
+"""Probes: callbacks that sample a running simulation at fixed intervals of simulated time."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class Series:
+    """Records ``fn(sim)`` (a float or a tuple of floats) every ``interval`` of simulated
+    time, including t = 0."""
+
+    def __init__(self, name: str, fn, interval: float):
+        self.name, self.fn, self.interval = name, fn, interval
+        self.t: list[float] = []
+        self.values: list = []
+        self._next = 0.0
+
+    def __call__(self, sim):
+        if sim.t >= self._next - 1e-12:
+            self.t.append(sim.t)
+            self.values.append(self.fn(sim))
+            self._next = (np.floor(sim.t / self.interval + 1e-9) + 1) * self.interval
+
+    def as_arrays(self):
+        return np.array(self.t), np.array(self.values, dtype=float)
+
+
+class AtTimes:
+    """Keeps ``fn(sim)`` at the first step at or after each of ``times``."""
+
+    def __init__(self, name: str, fn, times):
+        self.name, self.fn = name, fn
+        self.times = sorted(times)
+        self.samples: dict[float, object] = {}
+
+    def __call__(self, sim):
+        for t in self.times:
+            if t not in self.samples and sim.t >= t - 1e-12:
+                self.samples[t] = (sim.t, self.fn(sim))
+
+
+def fluid(sim):
+    """Copies of the fluid positions, velocities, densities and pressures."""
+    s, nf = sim.state, sim.nf
+    return {"x": s.x[:nf].copy(), "v": s.v[:nf].copy(), "rho": s.rho[:nf].copy(),
+            "p": s.p[:nf].copy(), "m": s.m[:nf].copy()}
+
+
+def shepard_pressure(sim, point, radius):
+    """Fluid pressure at ``point``: the kernel-free Shepard average over fluid particles
+    within ``radius`` (a sensor's footprint), weighted by 1 - (r / radius)^2."""
+    s, nf = sim.state, sim.nf
+    d = np.linalg.norm(s.x[:nf] - np.asarray(point), axis=1)
+    w = np.clip(1 - (d / radius) ** 2, 0, None)
+    total = w.sum()
+    return float((w * s.p[:nf]).sum() / total) if total > 0 else 0.0

@@ -1,0 +1,99 @@
+"""Runs a case with an SPH scheme and writes ``result.json``, ``log.csv`` and snapshots."""
+
+from __future__ import annotations
+
+import math
+import traceback
+from pathlib import Path
+
+import numpy as np
+
+from sph import SnapshotWriter
+from sph.output import write_log
+from sph.registry import UnknownName
+from sph.schemes import SCHEMES, make_scheme
+from sph.simulation import LOG_COLUMNS, Simulation
+from validation.params import InputError, as_dict
+from validation.progress import Progress
+from validation.provenance import provenance
+from validation.result import write_json
+
+N_SNAPSHOTS = 40
+
+
+def default_out_dir(case_name: str, solver: str, scheme: str, dx: float) -> Path:
+    return Path("runs") / case_name / f"{solver}-{scheme}-{dx:.6g}"
+
+
+def check_writable(out_dir: Path) -> Path:
+    out_dir = Path(out_dir)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        probe = out_dir / ".write_test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        raise InputError(f"--out: cannot write to {out_dir} ({exc.strerror or exc})") from None
+    return out_dir
+
+
+def build_simulation(case, scheme_name: str, params):
+    if scheme_name not in SCHEMES:
+        raise InputError(f"unknown scheme '{scheme_name}'; allowed: {', '.join(SCHEMES.names())}")
+    setup = case.setup(params, scheme_name)
+    try:
+        scheme = make_scheme(scheme_name, dim=setup.domain.dim, dx=params.dx,
+                             **setup.scheme_options)
+    except (UnknownName, ValueError) as exc:
+        raise InputError(str(exc)) from None
+    return Simulation(setup.particles, scheme, setup.domain), setup
+
+
+def gates_for(case, scheme_name: str, metrics: dict) -> list:
+    return [g.check(metrics.get(g.metric, math.nan)) for g in case.GATES
+            if scheme_name in g.schemes]
+
+
+def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progress=True):
+    """Run one case with one SPH scheme; returns the result dictionary (also on disk)."""
+    out_dir = check_writable(out_dir)
+    sim, setup = build_simulation(case, scheme_name, params)
+    writer = SnapshotWriter(out_dir)
+    bar = Progress(params.t_end, f"{case.NAME}/{scheme_name}") if show_progress else None
+    res = sim.run(params.t_end, callbacks=setup.probes, writer=writer,
+                  output_times=np.linspace(0.0, params.t_end, N_SNAPSHOTS + 1), progress=bar)
+    if bar:
+        bar.close()
+    write_log(out_dir / "log.csv", res.log, LOG_COLUMNS)
+    status, reason = res.status, res.reason
+    try:
+        metrics = case.metrics(params, sim, setup)
+    except Exception as exc:  # a metric that cannot be computed is a failed run, not a crash
+        metrics = {}
+        status = "failed" if status == "ok" else status
+        reason = reason or f"metrics: {exc!r}"
+        (out_dir / "metrics_error.txt").write_text(traceback.format_exc())
+    result = {
+        "case": case.NAME,
+        "solver": "sph",
+        "scheme": scheme_name,
+        "params": as_dict(params),
+        "scheme_parts": sim.scheme.describe(),
+        "status": status,
+        "reason": reason,
+        "particles": int(sim.state.x.shape[0]),
+        "fluid_particles": int(sim.nf),
+        "steps": res.steps,
+        "t_end": params.t_end,
+        "t_reached": res.t,
+        "wall_s": res.wall_s,
+        "metrics": metrics,
+        "gates": gates_for(case, scheme_name, metrics),
+        "dt_limiter_counts": res.limiter_counts,
+        "dt_over_limits": res.dt_over_limits,
+        "notes": setup.notes,
+        "snapshots": "snapshots.pvd",
+        "provenance": provenance(argv),
+    }
+    write_json(out_dir / "result.json", result)
+    return result
