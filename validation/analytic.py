@@ -17,7 +17,8 @@ def poiseuille_velocity(y, t: float, force: float, nu: float, width: float, term
     (Morris, Fox & Zhu 1997, eq. 21):
 
     u(y,t) = F/(2 nu) y (L - y)
-             - sum_n 4 F L^2 / (nu pi^3 (2n+1)^3) sin((2n+1) pi y / L) exp(-(2n+1)^2 pi^2 nu t / L^2)
+             - sum_n 4 F L^2 / (nu pi^3 (2n+1)^3) sin((2n+1) pi y / L)
+               exp(-(2n+1)^2 pi^2 nu t / L^2)
     """
     y = np.asarray(y, dtype=float)
     u = force / (2 * nu) * y * (width - y)

@@ -69,7 +69,8 @@ def cmd_run(args, argv) -> int:
     params = build_params(case.Params, _overrides(args))
     out = args.out or default_out_dir(case.NAME, args.solver, args.scheme, params.dx)
     result = run_sph(case, args.scheme, params, out, argv=argv, show_progress=not args.quiet)
-    print(f"{case.NAME} {args.solver}-{args.scheme}: {result['status']} {result['reason']}".rstrip())
+    head = f"{case.NAME} {args.solver}-{args.scheme}: {result['status']} {result['reason']}"
+    print(head.rstrip())
     for name, value in result["metrics"].items():
         print(f"  {name} = {value:.6g}")
     for g in result["gates"]:

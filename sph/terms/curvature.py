@@ -1,10 +1,13 @@
-"""Interface curvature kappa = -div(n / |n|) from the colour gradient n (Morris 2000, eq. 19),
-with a first-order consistent kernel gradient (Bonet & Lok 1999) so that the one-sided
-neighbourhood of a free surface does not bias it.
+"""Interface curvature kappa = -div_s(n / |n|) from the colour gradient n (Morris 2000,
+eq. 19), as a surface divergence with a first-order consistent kernel gradient (Bonet &
+Lok 1999) restricted to the tangent plane.
 
-Only neighbours with a reliable normal, |n_j| > eps / h, take part (Morris 2000, sec. 3):
-div n^ = tr(L T),  L = (-sum_j V_j F x_ij x_ij^T)^-1,  T = sum_j V_j F x_ij (n^_j - n^_i)^T.
-Particles whose own normal is not reliable get kappa = 0.
+Only neighbours with a reliable normal, |n_j| > eps / h, take part (Morris 2000, sec. 3).
+They form a thin band along the surface, so the full correction matrix
+M = sum_j V_j F x_ij x_ij^T is near-singular across it; the normal derivative of a unit
+normal is zero anyway, so only the tangential block is inverted:
+kappa = -tr(Ms^-1 Ts), Ms = -E^T M E, Ts = E^T T E, T = sum_j V_j F x_ij (n^_j - n^_i)^T,
+with E the tangent basis of n^_i. Particles whose own normal is unreliable get kappa = 0.
 """
 
 import numpy as np
@@ -37,40 +40,61 @@ def pair(i, j, r, xv, w, f, lap, s, thr):
     return (c, c * (nj0 - ni0), c * (nj1 - ni1), c * (nj2 - ni2))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _kappa(i, s, out, div, thr):
     ok = _unit(s, i, thr)[3]
     out[i] = -div if ok else 0.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def finish2(i, s, out, m, t0, t1, thr):
-    a, b, c, d = -m[0][0], -m[0][1], -m[1][0], -m[1][1]
-    det = a * d - b * c
-    if abs(det) < 1e-12 * (a * a + d * d + 1e-300):
+    """2D: kappa = -(t . T t) / (t . (-M) t), the derivative of n^ along the tangent t."""
+    n0, n1, _, ok = _unit(s, i, thr)
+    if not ok:
         out[i] = 0.0
         return
-    l00, l01, l10, l11 = d / det, -b / det, -c / det, a / det
-    div = l00 * t0[0] + l01 * t0[1] + l10 * t1[0] + l11 * t1[1]
-    _kappa(i, s, out, div, thr)
+    a0, a1 = -n1, n0
+    den = -(a0 * (m[0][0] * a0 + m[0][1] * a1) + a1 * (m[1][0] * a0 + m[1][1] * a1))
+    if den <= 1e-12:
+        out[i] = 0.0
+        return
+    num = a0 * (a0 * t0[0] + a1 * t0[1]) + a1 * (a0 * t1[0] + a1 * t1[1])
+    out[i] = -num / den
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def finish3(i, s, out, m, t0, t1, t2, thr):
-    a = np.empty((3, 3))
-    for p in range(3):
-        for q in range(3):
-            a[p, q] = -m[p][q]
-    if abs(np.linalg.det(a)) < 1e-12 * (a[0, 0] * a[1, 1] * a[2, 2] + 1e-300):
+    """3D: the surface divergence tr(Ms^-1 Ts) in a tangent basis (e1, e2) of n^."""
+    n0, n1, n2, ok = _unit(s, i, thr)
+    if not ok:
         out[i] = 0.0
         return
-    inv = np.linalg.inv(a)
-    t = (t0, t1, t2)
-    div = 0.0
-    for p in range(3):
-        for q in range(3):
-            div += inv[p, q] * t[p][q]
-    _kappa(i, s, out, div, thr)
+    n = np.array([n0, n1, n2])
+    helper = np.array([1.0, 0.0, 0.0]) if abs(n0) < 0.9 else np.array([0.0, 1.0, 0.0])
+    e1 = np.cross(n, helper)
+    e1 /= np.sqrt(np.sum(e1 * e1))
+    e2 = np.cross(n, e1)
+    basis = (e1, e2)
+    mm = np.empty((3, 3))
+    tt = np.empty((3, 3))
+    cols = (t0, t1, t2)
+    for c in range(3):
+        for a in range(3):
+            mm[c, a] = -m[c][a]
+            tt[c, a] = cols[a][c]
+    ms = np.empty((2, 2))
+    ts = np.empty((2, 2))
+    for p in range(2):
+        for q in range(2):
+            ms[p, q] = basis[p] @ mm @ basis[q]
+            ts[p, q] = basis[p] @ tt @ basis[q]
+    det = ms[0, 0] * ms[1, 1] - ms[0, 1] * ms[1, 0]
+    if abs(det) < 1e-24:
+        out[i] = 0.0
+        return
+    inv = np.array([[ms[1, 1], -ms[0, 1]], [-ms[1, 0], ms[0, 0]]]) / det
+    out[i] = -(inv[0, 0] * ts[0, 0] + inv[0, 1] * ts[1, 0] + inv[1, 0] * ts[0, 1]
+               + inv[1, 1] * ts[1, 1])
 
 
 @TERMS.add("curvature")

@@ -1,0 +1,121 @@
+"""Oscillation of a 2D drop (mode n = 2) under surface tension, in vacuum, no gravity.
+
+Physics: capillary oscillation of a cylinder of liquid of radius R started as an
+area-preserving ellipse of small amplitude eps (semi-axes R (1 + eps), R / (1 + eps)).
+Reference: the 2D Rayleigh/Lamb frequency omega^2 = n (n^2 - 1) sigma / ((rho_in +
+rho_out) R^3) with rho_out = 0, and the viscous decay rate 2 n (n - 1) nu / R^2
+(:mod:`validation.analytic`). The surface-tension coefficient is the physical sigma; no
+model constant is fitted. A second, circular drop at rest measures the spurious currents.
+Units: R = rho = sigma = 1, so omega = sqrt(6) and the period is 2.565.
+Modelled: pressure, laminar viscosity, surface tension; no gravity, no walls.
+Runtime: about 40 s with wcsph at the default dx = R/20 on 2 cores (both drops).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from sph import Domain
+from sph.particles import Particles, lattice
+from validation import metrics as M
+from validation.analytic import drop_decay_rate_2d, drop_frequency_2d, drop_period_2d
+from validation.case import Gate, Setup
+from validation.params import require_positive, require_resolution
+from validation.probes import Series
+
+NAME = "droplet_oscillation"
+METRICS = {
+    "period_error": "|T_fit - T_ref| / T_ref from a damped-cosine fit of the x semi-axis",
+    "decay_error": "|gamma_fit - gamma_ref| / gamma_ref",
+    "area_drift": "(sum m/rho at t_end - at t = 0) / at t = 0",
+    "spurious_speed": "max |v| / sqrt(sigma / (rho R)) of a circular drop at rest at t_end",
+    "fit_residual": "rms residual of the fit / fitted amplitude",
+}
+
+
+@dataclass(frozen=True)
+class Params:
+    R: float = 1.0
+    rho0: float = 1.0
+    sigma: float = 1.0
+    nu: float = 0.01
+    eps: float = 0.05
+    dx: float = 0.05
+    periods: float = 2.0
+    t_end: float = 2.0 * 2 * math.pi / math.sqrt(6.0)
+
+    def check(self):
+        require_positive(self, "R", "rho0", "sigma", "dx", "t_end")
+        require_resolution("R", self.R, self.dx, 8)
+
+
+GATES = [
+    Gate("period_error", 0.05,
+         "issue #3 target for wcsph: period within 5% of the Rayleigh/Lamb value; the fit "
+         "itself resolves the period to better than 0.5% over two periods"),
+]
+
+
+def ellipse(p: Params, eps: float) -> Particles:
+    a, b = p.R * (1 + eps), p.R / (1 + eps)
+    n = math.ceil(p.R * (1 + eps) / p.dx) + 1
+    x = lattice((-n * p.dx, -n * p.dx), (n * p.dx, n * p.dx), p.dx)
+    inside = (x[:, 0] / a) ** 2 + (x[:, 1] / b) ** 2 < 1.0
+    return Particles(x=x[inside], v=0.0, mass=p.rho0 * p.dx**2, rho=p.rho0)
+
+
+def semi_axis(sim):
+    """x semi-axis of the equivalent uniform ellipse, 2 sqrt(<(x - x_mean)^2>)."""
+    x = sim.state.x[: sim.nf, 0]
+    return float(2 * np.sqrt(np.mean((x - x.mean()) ** 2)))
+
+
+def _opts(p: Params):
+    return dict(rho0=p.rho0, nu=p.nu, sigma=p.sigma, U=math.sqrt(p.sigma / (p.rho0 * p.R)),
+                walls="none")
+
+
+def _domain(p: Params) -> Domain:
+    L = 3 * p.R
+    return Domain(lo=(-L, -L), hi=(L, L))
+
+
+def setup(p: Params, scheme: str) -> Setup:
+    period = drop_period_2d(p.sigma, p.R, p.rho0, p.nu)
+    probe = Series("semi_axis", semi_axis, period / 100)
+    return Setup(particles=ellipse(p, p.eps), domain=_domain(p), scheme_options=_opts(p),
+                 probes=[probe], notes={"period_ref": period})
+
+
+def _static_drop(p: Params, scheme: str):
+    from sph import Simulation
+    from sph.schemes import make_scheme
+
+    scheme_obj = make_scheme(scheme, dim=2, dx=p.dx, **_opts(p))
+    sim = Simulation(ellipse(p, 0.0), scheme_obj, _domain(p))
+    res = sim.run(0.5 * p.t_end)
+    speed = np.linalg.norm(sim.state.v[: sim.nf], axis=1).max()
+    return float(speed / math.sqrt(p.sigma / (p.rho0 * p.R))) if res.status == "ok" else math.nan
+
+
+def metrics(p: Params, sim, setup: Setup) -> dict:
+    t, a = setup.probes[0].as_arrays()
+    omega = drop_frequency_2d(p.sigma, p.R, p.rho0)
+    fit = M.fit_damped_cosine(t, a, omega)
+    period_ref = drop_period_2d(p.sigma, p.R, p.rho0, p.nu)
+    gamma_ref = drop_decay_rate_2d(p.nu, p.R)
+    area0 = float(np.sum(setup.particles.mass / setup.particles.rho))
+    area = float(np.sum(sim.state.m[: sim.nf] / sim.state.rho[: sim.nf]))
+    return {
+        "period": fit["period"],
+        "period_ref": period_ref,
+        "period_error": abs(fit["period"] - period_ref) / period_ref,
+        "decay_rate": fit["decay_rate"],
+        "decay_error": abs(fit["decay_rate"] - gamma_ref) / gamma_ref,
+        "area_drift": (area - area0) / area0,
+        "spurious_speed": _static_drop(p, sim.scheme.name),
+        "fit_residual": fit["residual"],
+    }

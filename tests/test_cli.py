@@ -1,0 +1,44 @@
+"""Bad input gets a one-line error naming the field and exit code 2."""
+
+import subprocess
+import sys
+
+import pytest
+
+pytestmark = pytest.mark.unit
+
+
+def _run(*args):
+    return subprocess.run([sys.executable, "-m", "validation", *args], capture_output=True,
+                          text=True, timeout=120)
+
+
+@pytest.mark.parametrize(
+    "args,needle",
+    [
+        (["run", "dam_brake"], "unknown case 'dam_brake' (did you mean 'dam_break'?)"),
+        (["run", "poiseuille", "--set", "nuu=1"], "unknown parameter 'nuu'"),
+        (["run", "poiseuille", "--dx", "-1"], "dx must be > 0"),
+        (["run", "poiseuille", "--dx", "abc"], "dx: expected float"),
+        (["run", "poiseuille", "--t-end", "0"], "t_end must be > 0"),
+        (["run", "poiseuille", "--scheme", "sphh"], "unknown scheme 'sphh'"),
+        (["run", "poiseuille", "--solver", "lbm"], "unknown solver 'lbm'"),
+        (["run", "poiseuille", "--dx", "0.5"], "too coarse"),
+        (["run", "poiseuille", "--out", "/proc/forbidden"], "--out: cannot write"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(args, needle):
+    proc = _run(*args)
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0], proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+def test_list_names_every_case_and_metric():
+    proc = _run("list")
+    assert proc.returncode == 0
+    for name in ("hydrostatic_column", "poiseuille", "droplet_oscillation", "dam_break",
+                 "dam_break_impact", "pressure_l2", "u_l2_steady", "period_error",
+                 "front_mean_error"):
+        assert name in proc.stdout
