@@ -24,6 +24,8 @@ def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog="python -m validation", description="SPH validation suite")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     sub.add_parser("list", help="list the cases, their parameters and metrics")
+    val = sub.add_parser("validate", help="run every case with both schemes, check gates")
+    val.add_argument("--quick", action="store_true", help="coarser CI-size resolutions")
     run = sub.add_parser("run", help="run one case")
     run.add_argument("case")
     run.add_argument("--solver", default="sph")
@@ -85,6 +87,10 @@ def main(argv=None) -> int:
         args = _parser().parse_args(argv)
         if args.command == "list":
             return cmd_list()
+        if args.command == "validate":
+            from validation.suite import validate
+
+            return validate(quick=args.quick)
         return cmd_run(args, ["python", "-m", "validation", *argv])
     except InputError as exc:
         print(f"error: {exc}", file=sys.stderr)
