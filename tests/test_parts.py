@@ -1,0 +1,32 @@
+"""A term the physics does not need is not in any compiled pass (so it costs nothing)."""
+
+import pytest
+
+from sph.loops import generate_source
+from sph.schemes import make_scheme
+
+pytestmark = pytest.mark.unit
+
+
+def _sources(scheme):
+    return "\n".join(generate_source(p, 2) for _, p in scheme.passes)
+
+
+@pytest.mark.parametrize("name", ("wcsph", "muller"))
+def test_switched_off_terms_are_not_compiled(name):
+    full = make_scheme(name, dim=2, dx=0.01, nu=1e-3, sigma=0.07, gravity=(0, -9.81))
+    bare = make_scheme(name, dim=2, dx=0.01, nu=0.0, sigma=0.0, gravity=(0, 0))
+    src_full, src_bare = _sources(full), _sources(bare)
+    visc = "laminar_viscosity" if name == "wcsph" else "muller_viscosity"
+    assert visc in src_full and visc not in src_bare
+    assert "colour_field" in src_full and "colour_field" not in src_bare
+    assert "force:gravity" in full.parts and "force:gravity" not in bare.parts
+    assert len(bare.passes) < len(full.passes)
+    assert bare.fields < full.fields  # unused State fields are never allocated
+
+
+def test_wcsph_lists_its_parts_in_order():
+    s = make_scheme("wcsph", dim=2, dx=0.01, nu=1e-6, gravity=(0, -9.81))
+    assert s.parts == ["term:continuity", "term:density_diffusion", "eos:tait",
+                       "term:adami_wall", "walls:adami (no_slip)", "term:pressure_gradient",
+                       "term:laminar_viscosity", "force:gravity", "integrator:kdk"]
