@@ -89,6 +89,9 @@ def reference(term, st, c, nf, dim):
         return {"acc": vec(-mj * pi_ij * F)}
     if term == "summation_density":
         return {"rho": sca(mj * w[:nf])}
+    if term == "surface_tension_csf":
+        k = st.curv[:nf, None]
+        return {"acc": vec(c["sigma"] * k * mj * (1 / rhoi**2 + 1 / rhoj**2) * F)}
     raise KeyError(term)
 
 

@@ -14,7 +14,7 @@ from sph.terms import TERMS
 
 pytestmark = pytest.mark.unit
 WCSPH_TERMS = ["continuity", "density_diffusion", "pressure_gradient", "laminar_viscosity",
-               "artificial_viscosity", "summation_density"]
+               "artificial_viscosity", "summation_density", "surface_tension_csf"]
 MULLER_TERMS = ["summation_density", "mean_pressure", "muller_viscosity", "colour_field"]
 
 
@@ -30,6 +30,7 @@ def _random_state(rng, dim, n_fluid=150, n_wall=60, dx=0.05):
                       p=1e3 * rng.standard_normal(n), kind=kind)
     state = make_state(parts, {"drho", "nrm", "curv"})
     state.vt[:] = rng.standard_normal(state.vt.shape)
+    state.curv[:] = rng.standard_normal(state.curv.shape) * (rng.random(n) < 0.5)
     domain = Domain(lo=tuple(lo), hi=tuple(hi))
     return parts, state, domain
 
@@ -54,7 +55,7 @@ def test_wcsph_terms(name, dim, rng):
     scheme = make_scheme("wcsph", dim=dim, dx=0.05, gravity=(0, -9.81, 0)[:dim], nu=1e-3,
                          U=2.0, viscosity="artificial", alpha=0.1, diffusion="fourtakas")
     consts = {**scheme.consts, "alpha": 0.1, "c0": scheme.cfg.c0, "delta_coef": 0.1,
-              "hydrostatic": 1.0, "mu": 1e-3 * 1000.0}
+              "hydrostatic": 1.0, "mu": 1e-3 * 1000.0, "sigma": 0.07}
     term = TERMS.get(name)(scheme.cfg)
     nf = parts.n_fluid
     want = ref.reference(name, state, consts, nf, dim)
