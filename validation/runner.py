@@ -54,7 +54,8 @@ def gates_for(case, scheme_name: str, metrics: dict) -> list:
             if scheme_name in g.schemes]
 
 
-def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progress=True):
+def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progress=True,
+            extra: dict | None = None):
     """Run one case with one SPH scheme; returns the result dictionary (also on disk)."""
     out_dir = check_writable(out_dir)
     sim, setup = build_simulation(case, scheme_name, params)
@@ -94,6 +95,7 @@ def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progr
         "notes": setup.notes,
         "snapshots": "snapshots.pvd",
         "provenance": provenance(argv),
+        **(extra or {}),
     }
     write_json(out_dir / "result.json", result)
     return result

@@ -61,9 +61,8 @@ def validate(quick: bool = False, report_dir: Path = Path("reports")) -> int:
             result = _cached(out, key)
             state = "reused"
             if result is None:
-                result = run_sph(case, scheme, params, out, show_progress=True)
-                result["input_key"] = key
-                write_json(out / "result.json", result)
+                result = run_sph(case, scheme, params, out, show_progress=True,
+                                 extra={"input_key": key})
                 state = "ran"
             runs.append(result)
             print(f"{name:22s} {scheme:7s} {result['status']:9s} {state:6s} "

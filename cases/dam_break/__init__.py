@@ -77,15 +77,17 @@ def back_height(sim, dx):
     return float(x[back, 1].max() + 0.5 * dx) if np.any(back) else 0.0
 
 
-def column(p: Params, scheme: str, width: float, height: float, length: float, tank_h: float):
+def column(scheme: str, dx: float, rho0: float, width: float, height: float, length: float,
+           tank_h: float):
+    """A water column against the left wall of an open tank."""
     lo, hi = (0.0, 0.0), (length, tank_h)
-    water = block((0.0, 0.0), (width, height), p.dx, p.rho0)
-    parts = with_walls(water, scheme, lo, hi, p.dx, p.rho0, [(0, -1), (0, 1), (1, -1)])
+    water = block((0.0, 0.0), (width, height), dx, rho0)
+    parts = with_walls(water, scheme, lo, hi, dx, rho0, [(0, -1), (0, 1), (1, -1)])
     return parts, Domain(lo=lo, hi=hi)
 
 
 def setup(p: Params, scheme: str) -> Setup:
-    parts, domain = column(p, scheme, p.a, 2 * p.a, p.tank_length * p.a, 4 * p.a)
+    parts, domain = column(scheme, p.dx, p.rho0, p.a, 2 * p.a, p.tank_length * p.a, 4 * p.a)
     U = math.sqrt(2 * p.g * 2 * p.a)
     dt_probe = 0.02 * math.sqrt(p.a / p.g)
     probes = [Series("front", lambda s: front(s, p.dx), dt_probe),

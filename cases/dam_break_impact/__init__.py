@@ -54,10 +54,7 @@ class Params:
 
 
 def setup(p: Params, scheme: str) -> Setup:
-    from cases.dam_break import Params as DamParams
-
-    dam = DamParams(rho0=p.rho0, g=p.g, dx=p.dx)
-    parts, domain = column(dam, scheme, p.width, p.H, p.tank_length, 2 * p.H)
+    parts, domain = column(scheme, p.dx, p.rho0, p.width, p.H, p.tank_length, 2 * p.H)
     sensor = (p.tank_length - 0.5 * p.dx, max(p.sensor_z, 0.5 * p.dx))
     probe = Series("p1", lambda s: shepard_pressure(s, sensor, 1.5 * p.dx),
                    0.005 * math.sqrt(p.H / p.g))

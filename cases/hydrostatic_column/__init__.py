@@ -19,6 +19,7 @@ import numpy as np
 
 from sph import Domain
 from sph.particles import block
+from sph.schemes import make_scheme
 from validation import metrics as M
 from validation.analytic import hydrostatic_pressure
 from validation.case import Gate, Setup
@@ -73,12 +74,8 @@ def setup(p: Params, scheme: str) -> Setup:
     fluid = block((0.0, 0.0), (p.width, p.H), p.dx, p.rho0)
     U = math.sqrt(p.g * p.H)
     opts = dict(rho0=p.rho0, nu=p.nu, gravity=(0.0, -p.g), U=U)
-    from sph.schemes import SCHEMES
-
-    d = SCHEMES.get(scheme).defaults
-    c0 = 10.0 * U
-    gamma = d["gamma"]
-    b = p.rho0 * c0 * c0 / gamma if gamma != 1.0 else c0 * c0 * p.rho0
+    consts = make_scheme(scheme, dim=2, dx=p.dx, **opts).consts
+    b, gamma = consts["b_tait"], consts["gamma"]
     pres = hydrostatic_pressure(fluid.x[:, 1], p.rho0, p.g, p.H)
     fluid.p[:] = pres
     fluid.rho[:] = p.rho0 * (1 + pres / b) ** (1 / gamma)
