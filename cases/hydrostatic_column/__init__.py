@@ -110,3 +110,4 @@ def metrics(p: Params, sim, setup: Setup) -> dict:
         "max_speed": float(np.linalg.norm(s.v[:nf], axis=1).max() / math.sqrt(p.g * p.H)),
         "surface_drift": (surface_height(x, p.dx) - p.H) / p.H,
     }
+

@@ -100,3 +100,4 @@ def metrics(p: Params, sim, setup: Setup) -> dict:
         out["u_l2_steady"] = math.nan
     out["v_max_cross"] = float(np.abs(sim.state.v[: sim.nf, 1]).max() / umax)
     return out
+

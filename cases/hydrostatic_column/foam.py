@@ -1,0 +1,53 @@
+"""interFoam set-up of the hydrostatic column: water of depth H under air at rest in a
+closed-bottom tank open at the top, and the same metrics as the SPH run, taken from ``p``.
+
+The gauge pressure is zero at the top of the box (``constant/hRef``), so the exact water
+pressure adds the weight of the air column above the surface, rho_air g (1.5 H - H),
+which is 5e-4 of rho0 g H.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from validation import metrics as M
+from validation.analytic import hydrostatic_pressure
+from validation.foam.read import cell_fields
+from validation.foam.spec import AIR, FoamSpec, Phase
+
+BAND_CELLS = 2  # cells below the surface left out, as the SPH band of one support
+
+CELLS = (20, 40)  # meshes of make validate, cells across H
+
+
+def foam_spec(p, cells: int) -> FoamSpec:
+    """``cells`` across the depth H."""
+    h = p.H / cells
+    lo, hi = (0.0, 0.0), (round(p.width / h) * h, 1.5 * p.H)
+    n = (round(p.width / h), round(1.5 * cells))
+    return FoamSpec(
+        case="hydrostatic_column", lo=lo, hi=hi, cells=n,
+        patches=dict(left="wall", right="wall", bottom="wall", top="atmosphere"),
+        water=Phase(rho=p.rho0, nu=p.nu), air=AIR, sigma=0.0, g=(0.0, -p.g),
+        t_end=p.t_end, write_interval=p.t_end / 40, max_dt=p.t_end / 200,
+        init="setFields", templates=(("setFieldsDict.j2", "system/setFieldsDict"),),
+        context=dict(depth=p.H),
+    )
+
+
+def foam_metrics(p, spec: FoamSpec, case_dir) -> dict:
+    f = cell_fields(case_dir)
+    alpha, y = f["alpha.water"], f.xy[:, 1]
+    water = alpha > 0.5
+    below = water & (y < p.H - BAND_CELLS * spec.spacing)
+    exact = hydrostatic_pressure(y[below], p.rho0, p.g, p.H) + AIR.rho * p.g * (spec.hi[1] - p.H)
+    scale = p.rho0 * p.g * p.H
+    depth = float(np.sum(alpha * f.area) / (spec.hi[0] - spec.lo[0]))
+    return {
+        "pressure_l2": M.rel_l2(f["p"][below], exact, scale),
+        "pressure_linf": M.rel_linf(f["p"][below], exact, scale),
+        "max_speed": float(np.linalg.norm(f["U"][water], axis=1).max() / math.sqrt(p.g * p.H)),
+        "surface_drift": (depth - p.H) / p.H,
+    }

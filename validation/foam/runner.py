@@ -1,0 +1,174 @@
+"""Runs a case in OpenFOAM's interFoam and writes the same ``result.json`` as an SPH run,
+with ``cells`` in place of ``particles`` and the case's own metric names.
+
+The case folder is generated from the case's ``foam_spec(params, cells)`` into
+``DIR/case``; ``DIR/case/Allrun`` reruns it by hand. A missing tool, a crash or a
+divergence gives ``status: failed`` with the log's last lines in ``reason``.
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+import traceback
+from pathlib import Path
+
+from validation.foam.generate import case_key, render_case, write_case
+from validation.params import InputError, as_dict
+from validation.provenance import provenance
+from validation.result import write_json
+
+FOAM_DIR = "/usr/share/openfoam"
+TOOLS = ("blockMesh", "interFoam")
+TAIL_LINES = 15
+
+
+def foam_env() -> dict:
+    env = dict(os.environ)
+    env.setdefault("WM_PROJECT_DIR", FOAM_DIR)
+    env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               PYTHON=sys.executable, OMP_NUM_THREADS="1")
+    return env
+
+
+def missing_tools(nprocs: int = 1) -> list:
+    tools = TOOLS + (("decomposePar", "mpirun", "reconstructPar") if nprocs > 1 else ())
+    return [t for t in tools if shutil.which(t) is None]
+
+
+def foam_version() -> str:
+    """The API line interFoam prints, e.g. 'OpenFOAM-v1912'; '' when it is not installed."""
+    if shutil.which("interFoam") is None:
+        return ""
+    out = subprocess.run(["interFoam", "-help"], capture_output=True, text=True,
+                         env=foam_env(), timeout=60).stdout
+    m = re.search(r"Using:\s*OpenFOAM-(\S*)\s*\((\d+)\)", out)
+    return f"v{m.group(2)}" if m else "unknown"
+
+
+def default_foam_dir(case_name: str, cells: int, nprocs: int) -> Path:
+    return Path("runs") / case_name / f"interfoam-{cells}-np{nprocs}"
+
+
+def tail(path: Path, n: int = TAIL_LINES) -> str:
+    try:
+        lines = Path(path).read_text(errors="replace").splitlines()
+    except OSError:
+        return f"(no {Path(path).name})"
+    return "\n".join(lines[-n:])
+
+
+def _log_failure(case_dir: Path, t_end: float) -> str:
+    """Why the interFoam log shows the run did not finish ('' when it did)."""
+    log = case_dir / "log.interFoam"
+    text = log.read_text(errors="replace") if log.exists() else ""
+    if "FOAM FATAL" in text:
+        return "interFoam reported a fatal error"
+    times = re.findall(r"^Time = (\S+)$", text, flags=re.M)
+    if not times:
+        return "interFoam made no time step"
+    if float(times[-1]) < t_end * (1 - 1e-6):
+        return f"interFoam stopped at t = {times[-1]} of {t_end:g}"
+    if re.search(r"\bnan\b", text, flags=re.I):
+        return "non-finite values in the interFoam log (diverged)"
+    return ""
+
+
+def foam_module(case):
+    """``cases.<case>.foam``: the case's interFoam set-up, metrics, meshes and gates."""
+    try:
+        return importlib.import_module(f"cases.{case.NAME}.foam")
+    except ModuleNotFoundError:
+        raise InputError(f"case {case.NAME} has no interFoam set-up") from None
+
+
+def build_case(foam, params, cells: int, nprocs: int, version: str):
+    """The rendered files and their cache key."""
+    try:
+        spec = foam.foam_spec(params, cells)
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
+    spec.foam_api = version
+    files = render_case(spec, nprocs)
+    return spec, files, case_key(files, version)
+
+
+def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv=None,
+                  extra: dict | None = None, timeout: float | None = None) -> dict:
+    """Run one case in interFoam; returns the result dictionary (also on disk)."""
+    foam = foam_module(case)
+    if cells < 4:
+        raise InputError(f"--cells must be an integer >= 4, got {cells}")
+    if nprocs < 1:
+        raise InputError(f"--np must be an integer >= 1, got {nprocs}")
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    version = foam_version()
+    spec, files, key = build_case(foam, params, cells, nprocs, version)
+    case_dir = out_dir / "case"
+    status, reason, metrics, wall = "ok", "", {}, 0.0
+    missing = missing_tools(nprocs)
+    if missing:
+        status = "failed"
+        reason = (f"OpenFOAM tools not found on PATH: {', '.join(missing)} "
+                  "(install with: apt-get install -y openfoam)")
+    else:
+        write_case(files, case_dir)
+        start = time.perf_counter()
+        try:
+            proc = subprocess.run(["sh", "Allrun"], cwd=case_dir, env=foam_env(),
+                                  capture_output=True, text=True, timeout=timeout)
+            failed_rc = proc.returncode
+        except subprocess.TimeoutExpired:
+            failed_rc = "timeout"
+        wall = time.perf_counter() - start
+        why = _log_failure(case_dir, spec.t_end)
+        if failed_rc or why:
+            status = "failed"
+            logs = sorted(case_dir.glob("log.*"), key=lambda p: p.stat().st_mtime)
+            last = logs[-1] if logs else case_dir / "log.interFoam"
+            reason = (f"{why or f'Allrun exited with {failed_rc}'}; last lines of "
+                      f"{last.name}:\n{tail(last)}")
+        else:
+            try:
+                metrics = foam.foam_metrics(params, spec, case_dir)
+            except Exception as exc:  # a metric that cannot be read is a failed run
+                status, reason = "failed", f"metrics: {exc!r}"
+                (out_dir / "metrics_error.txt").write_text(traceback.format_exc())
+    result = {
+        "case": case.NAME,
+        "solver": "interfoam",
+        "scheme": "interfoam",
+        "params": as_dict(params),
+        "cells_across": cells,
+        "status": status,
+        "reason": reason,
+        "cells": spec.n_cells,
+        "nprocs": nprocs,
+        "steps": _steps(case_dir),
+        "t_end": spec.t_end,
+        "wall_s": wall,
+        "metrics": metrics,
+        "gates": [g.check(metrics.get(g.metric, math.nan)) for g in
+                  getattr(foam, "GATES", [])],
+        "openfoam": version,
+        "case_dir": "case",
+        "input_key": key,
+        "provenance": provenance(argv),
+        **(extra or {}),
+    }
+    write_json(out_dir / "result.json", result)
+    return result
+
+
+def _steps(case_dir: Path) -> int:
+    log = case_dir / "log.interFoam"
+    if not log.exists():
+        return 0
+    return len(re.findall(r"^Time = ", log.read_text(errors="replace"), flags=re.M))
