@@ -99,9 +99,9 @@ def setup(p: Params, scheme: str) -> Setup:
                  notes={"U": U, "front_probe": "max x of fluid within 2 dx of the floor"})
 
 
-def metrics(p: Params, sim, setup: Setup) -> dict:
-    t, xf = setup.probes[0].as_arrays()
-    _, hb = setup.probes[1].as_arrays()
+def score(p: Params, t, xf, hb) -> dict:
+    """Front and residual-height metrics from the probe series (any solver)."""
+    t, xf, hb = (np.asarray(v, dtype=float) for v in (t, xf, hb))
     ref, _ = load_table(FRONT_TABLE)
     T = t * math.sqrt(2 * p.g / p.a)
     errors = M.compare_series(T, xf / p.a, ref["T"], ref["Z"], t_min=1.0)
@@ -114,3 +114,9 @@ def metrics(p: Params, sim, setup: Setup) -> dict:
         "height_mean_error": float(herr.mean()) if herr.size else nan,
         "front_points": int(errors.size),
     }
+
+
+def metrics(p: Params, sim, setup: Setup) -> dict:
+    t, xf = setup.probes[0].as_arrays()
+    _, hb = setup.probes[1].as_arrays()
+    return score(p, t, xf, hb)

@@ -65,8 +65,9 @@ def setup(p: Params, scheme: str) -> Setup:
                  notes={"sensor": sensor, "time_scale": "t* = t sqrt(g / H)"})
 
 
-def metrics(p: Params, sim, setup: Setup) -> dict:
-    t, pres = setup.probes[0].as_arrays()
+def score(p: Params, t, pres) -> dict:
+    """P1 peak, peak time and plateau metrics from the pressure series (any solver)."""
+    t, pres = np.asarray(t, dtype=float), np.asarray(pres, dtype=float)
     ts = t * math.sqrt(p.g / p.H)
     ps = pres / (p.rho0 * p.g * p.H)
     ref, _ = load_table(TABLE)
@@ -83,3 +84,8 @@ def metrics(p: Params, sim, setup: Setup) -> dict:
         "p1_plateau": plateau,
         "p1_plateau_error": abs(plateau - plateau_ref) / plateau_ref,
     }
+
+
+def metrics(p: Params, sim, setup: Setup) -> dict:
+    t, pres = setup.probes[0].as_arrays()
+    return score(p, t, pres)

@@ -83,9 +83,14 @@ def _domain(p: Params) -> Domain:
     return Domain(lo=(-L, -L), hi=(L, L))
 
 
+def probe_interval(p: Params) -> float:
+    """A hundredth of the reference period."""
+    return drop_period_2d(p.sigma, p.R, p.rho0, p.nu) / 100
+
+
 def setup(p: Params, scheme: str) -> Setup:
     period = drop_period_2d(p.sigma, p.R, p.rho0, p.nu)
-    probe = Series("semi_axis", semi_axis, period / 100)
+    probe = Series("semi_axis", semi_axis, probe_interval(p))
     return Setup(particles=ellipse(p, p.eps), domain=_domain(p), scheme_options=_opts(p),
                  probes=[probe], notes={"period_ref": period})
 
@@ -101,21 +106,27 @@ def _static_drop(p: Params, scheme: str):
     return float(speed / math.sqrt(p.sigma / (p.rho0 * p.R))) if res.status == "ok" else math.nan
 
 
-def metrics(p: Params, sim, setup: Setup) -> dict:
-    t, a = setup.probes[0].as_arrays()
-    omega = drop_frequency_2d(p.sigma, p.R, p.rho0)
+def score(p: Params, t, a, area_drift: float, rho_out: float = 0.0) -> dict:
+    """Period and decay of the semi-axis series against the Lamb values (any solver)."""
+    omega = drop_frequency_2d(p.sigma, p.R, p.rho0, rho_out)
     fit = M.fit_damped_cosine(t, a, omega)
-    period_ref = drop_period_2d(p.sigma, p.R, p.rho0, p.nu)
+    period_ref = drop_period_2d(p.sigma, p.R, p.rho0, p.nu, rho_out)
     gamma_ref = drop_decay_rate_2d(p.nu, p.R)
-    area0 = float(np.sum(setup.particles.mass / setup.particles.rho))
-    area = float(np.sum(sim.state.m[: sim.nf] / sim.state.rho[: sim.nf]))
     return {
         "period": fit["period"],
         "period_ref": period_ref,
         "period_error": abs(fit["period"] - period_ref) / period_ref,
         "decay_rate": fit["decay_rate"],
         "decay_error": abs(fit["decay_rate"] - gamma_ref) / gamma_ref,
-        "area_drift": (area - area0) / area0,
-        "spurious_speed": _static_drop(p, sim.scheme.name),
+        "area_drift": float(area_drift),
         "fit_residual": fit["residual"],
     }
+
+
+def metrics(p: Params, sim, setup: Setup) -> dict:
+    t, a = setup.probes[0].as_arrays()
+    area0 = float(np.sum(setup.particles.mass / setup.particles.rho))
+    area = float(np.sum(sim.state.m[: sim.nf] / sim.state.rho[: sim.nf]))
+    out = score(p, t, a, (area - area0) / area0)
+    out["spurious_speed"] = _static_drop(p, sim.scheme.name)
+    return out

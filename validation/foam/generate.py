@@ -43,9 +43,9 @@ SYSTEM = ("controlDict", "fvSchemes", "fvSolution", "blockMeshDict", "decomposeP
 CONSTANT = ("transportProperties", "g", "hRef", "turbulenceProperties")
 
 
-def _env(case: str) -> jinja2.Environment:
-    loaders = [jinja2.FileSystemLoader(str(CASES / case / "openfoam")),
-               jinja2.FileSystemLoader(str(COMMON))]
+def _env(spec: FoamSpec) -> jinja2.Environment:
+    folders = [CASES / c / "openfoam" for c in (spec.case, *spec.borrow)] + [COMMON]
+    loaders = [jinja2.FileSystemLoader(str(f)) for f in folders]
     return jinja2.Environment(loader=jinja2.ChoiceLoader(loaders), trim_blocks=True,
                               lstrip_blocks=True, undefined=jinja2.StrictUndefined,
                               keep_trailing_newline=True)
@@ -53,7 +53,7 @@ def _env(case: str) -> jinja2.Environment:
 
 def render_case(spec: FoamSpec, nprocs: int = 1) -> dict:
     """All files of the case as {relative path: text}."""
-    env = _env(spec.case)
+    env = _env(spec)
     ctx = dict(spec=spec, nprocs=nprocs, faces=FACES, **spec.context)
     ctx["functions"] = _maybe(env, "functions.j2", ctx)
     files = {f"system/{n}": env.get_template(f"{n}.j2").render(ctx) for n in SYSTEM}

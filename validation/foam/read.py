@@ -76,3 +76,17 @@ def sampled_lines(case_dir: Path, function: str, set_name: str, field: str) -> l
             data = np.loadtxt(path, ndmin=2)
             out.append((float(folder.name), data[:, 0], data[:, 1]))
     return out
+
+
+def last_crossing(coord, alpha, level: float = 0.5) -> float:
+    """The largest coordinate where ``alpha`` falls through ``level`` (linear between
+    samples): the far edge of the alpha = 0.5 contour along a sampled line."""
+    coord, alpha = np.asarray(coord), np.asarray(alpha)
+    wet = np.nonzero(alpha >= level)[0]
+    if wet.size == 0:
+        return float("nan")
+    k = wet[-1]
+    if k + 1 >= alpha.size:
+        return float(coord[k])
+    a0, a1 = alpha[k], alpha[k + 1]
+    return float(coord[k] + (a0 - level) / (a0 - a1) * (coord[k + 1] - coord[k]))

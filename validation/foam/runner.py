@@ -73,7 +73,8 @@ def _log_failure(case_dir: Path, t_end: float) -> str:
     times = re.findall(r"^Time = (\S+)$", text, flags=re.M)
     if not times:
         return "interFoam made no time step"
-    if float(times[-1]) < t_end * (1 - 1e-6):
+    # interFoam stops once t >= endTime - dt/2, so the last step may fall just short.
+    if not text.rstrip().endswith("End") or float(times[-1]) < 0.99 * t_end:
         return f"interFoam stopped at t = {times[-1]} of {t_end:g}"
     if re.search(r"\bnan\b", text, flags=re.I):
         return "non-finite values in the interFoam log (diverged)"

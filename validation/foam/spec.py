@@ -49,6 +49,7 @@ class FoamSpec:
     alpha0: float = 0.0
     momentum_predictor: bool = False
     templates: tuple = ()
+    borrow: tuple = ()  # other cases whose openfoam/ templates this one may use
     context: dict = field(default_factory=dict)
     foam_api: str = ""
 

@@ -1,0 +1,50 @@
+"""interFoam set-up of the Martin & Moyce dam break: the tank and column of the SPH case
+(6a x 4a, open at the top), water under air. The front is the alpha = 0.5 crossing along
+the floor's first cell row, the residual height the crossing up the back wall's first
+column, both sampled by a ``sets`` function object at the SPH probe interval.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from validation.foam.read import last_crossing, sampled_lines
+from validation.foam.spec import AIR, FoamSpec, Phase
+
+CELLS = (10, 20)  # meshes of make validate, cells across a
+NU_WATER = 1e-6
+
+
+def tank_spec(case: str, p_rho0: float, g: float, length: float, height: float,
+              column: tuple, h: float, t_end: float, probe_dt: float,
+              functions: dict) -> FoamSpec:
+    """An open tank [0, length] x [0, height] with a water column against the left wall."""
+    return FoamSpec(
+        case=case, lo=(0.0, 0.0), hi=(length, height),
+        cells=(round(length / h), round(height / h)),
+        patches=dict(left="wall", right="wall", bottom="wall", top="atmosphere"),
+        water=Phase(rho=p_rho0, nu=NU_WATER), air=AIR, sigma=0.0, g=(0.0, -g),
+        t_end=t_end, write_interval=t_end / 40, max_co=0.5, max_dt=probe_dt,
+        init="setFields", templates=(("setFieldsDict.j2", "system/setFieldsDict"),),
+        context=dict(column=column, probe_dt=probe_dt, **functions),
+    )
+
+
+def foam_spec(p, cells: int) -> FoamSpec:
+    """``cells`` across the column width a."""
+    h = p.a / cells
+    return tank_spec("dam_break", p.rho0, p.g, p.tank_length * p.a, 4 * p.a,
+                     (p.a, 2 * p.a), h, p.t_end, 0.02 * math.sqrt(p.a / p.g), {})
+
+
+def foam_metrics(p, spec: FoamSpec, case_dir) -> dict:
+    from cases.dam_break import score
+
+    floor = sampled_lines(case_dir, "lines", "floor", "alpha.water")
+    back = sampled_lines(case_dir, "lines", "back", "alpha.water")
+    t = np.array([s[0] for s in floor])
+    xf = np.array([last_crossing(x, a) for _, x, a in floor])
+    hb = np.array([last_crossing(y, a) for _, y, a in back])
+    return score(p, t, xf, hb)

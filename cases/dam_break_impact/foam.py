@@ -1,0 +1,31 @@
+"""interFoam set-up of the Lobovsky et al. (2014) dam break: the tank and column of the
+SPH case, water under air, and the gauge pressure ``p`` probed at sensor P1 (in the
+wall cell at the sensor's height) at the SPH probe interval."""
+
+from __future__ import annotations
+
+import math
+
+from cases.dam_break.foam import tank_spec
+from validation.foam.read import series
+from validation.foam.spec import FoamSpec
+
+CELLS = (20, 40)  # meshes of make validate, cells across H
+
+
+def foam_spec(p, cells: int) -> FoamSpec:
+    """``cells`` across the column height H."""
+    h = p.H / cells
+    length = round(p.tank_length / h) * h
+    sensor = (length - 0.5 * h, max(p.sensor_z, 0.5 * h))
+    spec = tank_spec("dam_break_impact", p.rho0, p.g, length, 2 * p.H, (p.width, p.H), h,
+                     p.t_end, 0.005 * math.sqrt(p.H / p.g), dict(sensor=sensor))
+    spec.borrow = ("dam_break",)
+    return spec
+
+
+def foam_metrics(p, spec: FoamSpec, case_dir) -> dict:
+    from cases.dam_break_impact import score
+
+    data = series(case_dir, "sensor", "p")
+    return score(p, data[:, 0], data[:, 1])

@@ -1,0 +1,59 @@
+"""interFoam set-up of the 2D drop oscillation: the SPH case's elliptic drop inside a
+closed box of side 5R filled with a light outer phase, rho_out = rho / 1000 and the same
+kinematic viscosity. The reference is the two-phase form of the Lamb frequency,
+omega^2 = 6 sigma / ((rho + rho_out) R^3), which is 0.05% lower than the vacuum form.
+
+The x semi-axis is that of the equivalent ellipse, 2 sqrt(<(x - x_mean)^2>) weighted by
+alpha over the cells of each written time, as in the SPH run. (The alpha = 0.5 crossing
+along the x axis gives the same period but is noisy with interface wiggles.) The initial alpha
+is written by ``init_alpha.py`` from the cell centres. The time step is held below the
+capillary limit of Brackbill et al. (1992). A circular drop at rest is not run, so the
+interFoam result has no ``spurious_speed``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from validation.foam.read import cell_fields, written_times
+from validation.foam.spec import FoamSpec, Phase, capillary_dt
+
+CELLS = (10, 20)  # meshes of make validate, cells across R
+DENSITY_RATIO = 1000.0
+BOX = 2.5  # half-width of the box, in R
+SUBSAMPLE = 8
+WRITES = 80  # field writes over the run: 40 a period, for the fit
+
+
+def foam_spec(p, cells: int) -> FoamSpec:
+    """``cells`` across the radius R."""
+    h = p.R / cells
+    half = round(BOX * cells) * h
+    outer = Phase(rho=p.rho0 / DENSITY_RATIO, nu=p.nu)
+    return FoamSpec(
+        case="droplet_oscillation", lo=(-half, -half), hi=(half, half),
+        cells=(2 * round(BOX * cells),) * 2,
+        patches=dict(left="wall", right="wall", bottom="wall", top="wall"),
+        water=Phase(rho=p.rho0, nu=p.nu), air=outer, sigma=p.sigma, g=(0.0, 0.0),
+        t_end=p.t_end, write_interval=p.t_end / WRITES, max_co=0.25,
+        max_dt=0.5 * capillary_dt(p.rho0 + outer.rho, p.sigma, h), init="script",
+        templates=(("init_alpha.py.j2", "init_alpha.py"),),
+        context=dict(a=p.R * (1 + p.eps), b=p.R / (1 + p.eps), sub=SUBSAMPLE),
+    )
+
+
+def semi_axis(f) -> float:
+    """2 sqrt(<(x - x_mean)^2>) over the cells, weighted by alpha times cell area."""
+    w, x = f["alpha.water"] * f.area, f.xy[:, 0]
+    mean = np.sum(w * x) / np.sum(w)
+    return float(2 * np.sqrt(np.sum(w * (x - mean) ** 2) / np.sum(w)))
+
+
+def foam_metrics(p, spec: FoamSpec, case_dir) -> dict:
+    from cases.droplet_oscillation import score
+
+    frames = [cell_fields(case_dir, t) for t in written_times(case_dir)]
+    t = np.array([f.t for f in frames])
+    a = np.array([semi_axis(f) for f in frames])
+    area = [float(np.sum(f["alpha.water"] * f.area)) for f in frames]
+    return score(p, t, a, (area[-1] - area[0]) / area[0], rho_out=spec.air.rho)
