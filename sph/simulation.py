@@ -31,6 +31,7 @@ class Health:
     max_compression: float = 0.5
     escape_margin: float = 0.0  # 0 means one kernel support
     every: int = 10
+    max_steps: int = 0  # a step budget; 0 means none (status "over_budget" when hit)
 
 
 @dataclass
@@ -58,6 +59,7 @@ class Simulation:
         self.scheme = scheme
         self.domain = domain
         self.health = health or Health()
+        self.stop_reason = ""  # set (by a signal handler) to end the run as interrupted
         self.nf = particles.n_fluid
         self.state = make_state(particles, scheme.fields)
         pad = float(np.max(np.abs(particles.x - np.clip(particles.x, domain.lo, domain.hi))))
@@ -129,6 +131,12 @@ class Simulation:
                 break
             if self.step_count % self.health.every == 0 and self._escaped():
                 status, reason = "diverged", "fluid particles left the domain"
+                break
+            if self.stop_reason:
+                status, reason = "interrupted", self.stop_reason
+                break
+            if self.health.max_steps and self.step_count >= self.health.max_steps:
+                status, reason = "over_budget", f"step budget {self.health.max_steps} spent"
                 break
             dt, limiter, limits = self.choose_dt(vmax, amax)
             dt = min(dt, t_end - self.t)

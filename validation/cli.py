@@ -12,7 +12,7 @@ import sys
 from validation.case import CASE_NAMES, get_case
 from validation.params import InputError, build_params
 
-SOLVERS = ("sph",)
+SOLVERS = ("sph", "interfoam")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -34,8 +34,18 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--t-end", type=str)
     run.add_argument("--out")
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    run.add_argument("--cells", type=str, help="interfoam: cells across the length scale")
+    run.add_argument("--np", type=str, default="1", help="interfoam: MPI ranks")
     run.add_argument("--quiet", action="store_true")
+    sub.add_parser("openfoam-refs", help="regenerate validation/reference/interfoam")
     return p
+
+
+def _int_arg(name: str, text) -> int:
+    try:
+        return int(text)
+    except (TypeError, ValueError):
+        raise InputError(f"{name}: expected an integer, got {text!r}") from None
 
 
 def _overrides(args) -> dict:
@@ -63,15 +73,19 @@ def cmd_list() -> int:
 
 
 def cmd_run(args, argv) -> int:
-    from validation.runner import default_out_dir, run_sph
-
     case = get_case(args.case)
     if args.solver not in SOLVERS:
         raise InputError(f"unknown solver '{args.solver}'; allowed: {', '.join(SOLVERS)}")
     params = build_params(case.Params, _overrides(args))
-    out = args.out or default_out_dir(case.NAME, args.solver, args.scheme, params.dx)
-    result = run_sph(case, args.scheme, params, out, argv=argv, show_progress=not args.quiet)
-    head = f"{case.NAME} {args.solver}-{args.scheme}: {result['status']} {result['reason']}"
+    if args.solver == "interfoam":
+        result, out = _run_foam(case, params, args, argv)
+    else:
+        from validation.runner import default_out_dir, run_sph
+
+        out = args.out or default_out_dir(case.NAME, args.solver, args.scheme, params.dx)
+        result = run_sph(case, args.scheme, params, out, argv=argv,
+                         show_progress=not args.quiet)
+    head = f"{case.NAME} {args.solver}-{result['scheme']}: {result['status']} {result['reason']}"
     print(head.rstrip())
     for name, value in result["metrics"].items():
         print(f"  {name} = {value:.6g}")
@@ -79,6 +93,18 @@ def cmd_run(args, argv) -> int:
         print(f"  gate {g['metric']} <= {g['limit']:g}: {'pass' if g['pass'] else 'FAIL'}")
     print(f"  wrote {out}/result.json")
     return 0 if result["status"] == "ok" else 1
+
+
+def _run_foam(case, params, args, argv):
+    from validation.foam.runner import default_foam_dir, foam_module, run_interfoam
+
+    foam = foam_module(case)
+    cells = _int_arg("--cells", args.cells) if args.cells else foam.CELLS[0]
+    nprocs = _int_arg("--np", args.np)
+    out = args.out or default_foam_dir(case.NAME, cells, nprocs)
+    if not args.quiet:
+        print(f"{case.NAME}: interFoam, {cells} cells across, {nprocs} rank(s), in {out}/case")
+    return run_interfoam(case, params, cells, out, nprocs=nprocs, argv=argv), out
 
 
 def main(argv=None) -> int:
@@ -91,6 +117,10 @@ def main(argv=None) -> int:
             from validation.suite import validate
 
             return validate(quick=args.quick)
+        if args.command == "openfoam-refs":
+            from validation.foam.refs import regenerate
+
+            return regenerate()
         return cmd_run(args, ["python", "-m", "validation", *argv])
     except InputError as exc:
         print(f"error: {exc}", file=sys.stderr)

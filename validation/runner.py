@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
+import signal
+import threading
 import traceback
 from pathlib import Path
 
@@ -12,7 +15,7 @@ from sph import SnapshotWriter
 from sph.output import write_log
 from sph.registry import UnknownName
 from sph.schemes import SCHEMES, make_scheme
-from sph.simulation import LOG_COLUMNS, Simulation
+from sph.simulation import LOG_COLUMNS, Health, Simulation
 from validation.params import InputError, as_dict
 from validation.progress import Progress
 from validation.provenance import provenance
@@ -37,16 +40,49 @@ def check_writable(out_dir: Path) -> Path:
     return out_dir
 
 
-def build_simulation(case, scheme_name: str, params):
+def build_simulation(case, scheme_name: str, params, scheme_overrides: dict | None = None,
+                     health: Health | None = None):
+    """The simulation of ``case`` with ``scheme_name``; ``scheme_overrides`` replace the
+    case's scheme options (the stability maps vary cfl, c0_factor, stiffness this way)."""
     if scheme_name not in SCHEMES:
         raise InputError(f"unknown scheme '{scheme_name}'; allowed: {', '.join(SCHEMES.names())}")
     setup = case.setup(params, scheme_name)
+    setup.scheme_options.update(scheme_overrides or {})
     try:
         scheme = make_scheme(scheme_name, dim=setup.domain.dim, dx=params.dx,
                              **setup.scheme_options)
     except (UnknownName, ValueError) as exc:
         raise InputError(str(exc)) from None
-    return Simulation(setup.particles, scheme, setup.domain), setup
+    return Simulation(setup.particles, scheme, setup.domain, health=health), setup
+
+
+@contextlib.contextmanager
+def stop_on_signals(sim):
+    """SIGINT and SIGTERM end the run at the next step as ``interrupted`` (its partial
+    results are then written as usual); the previous handlers come back afterwards."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, frame):
+        sim.stop_reason = f"{signal.Signals(signum).name} received"
+
+    old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
+def probe_series(probes) -> dict:
+    """{name: {"t": [...], "y": [...]}} of the time-series probes, for the report."""
+    out = {}
+    for probe in probes:
+        if hasattr(probe, "as_arrays") and getattr(probe, "name", None):
+            t, y = probe.as_arrays()
+            out[probe.name] = {"t": np.asarray(t).tolist(), "y": np.asarray(y).tolist()}
+    return out
 
 
 def gates_for(case, scheme_name: str, metrics: dict) -> list:
@@ -55,14 +91,18 @@ def gates_for(case, scheme_name: str, metrics: dict) -> list:
 
 
 def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progress=True,
-            extra: dict | None = None):
+            extra: dict | None = None, scheme_overrides: dict | None = None,
+            max_steps: int = 0):
     """Run one case with one SPH scheme; returns the result dictionary (also on disk)."""
     out_dir = check_writable(out_dir)
-    sim, setup = build_simulation(case, scheme_name, params)
+    sim, setup = build_simulation(case, scheme_name, params, scheme_overrides,
+                                  Health(max_steps=max_steps))
     writer = SnapshotWriter(out_dir)
     bar = Progress(params.t_end, f"{case.NAME}/{scheme_name}") if show_progress else None
-    res = sim.run(params.t_end, callbacks=setup.probes, writer=writer,
-                  output_times=np.linspace(0.0, params.t_end, N_SNAPSHOTS + 1), progress=bar)
+    with stop_on_signals(sim):
+        res = sim.run(params.t_end, callbacks=setup.probes, writer=writer,
+                      output_times=np.linspace(0.0, params.t_end, N_SNAPSHOTS + 1),
+                      progress=bar)
     if bar:
         bar.close()
     write_log(out_dir / "log.csv", res.log, LOG_COLUMNS)
@@ -80,6 +120,7 @@ def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progr
         "scheme": scheme_name,
         "params": as_dict(params),
         "scheme_parts": sim.scheme.describe(),
+        "scheme_overrides": dict(scheme_overrides or {}),
         "status": status,
         "reason": reason,
         "particles": int(sim.state.x.shape[0]),
@@ -89,6 +130,7 @@ def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progr
         "t_reached": res.t,
         "wall_s": res.wall_s,
         "metrics": metrics,
+        "series": probe_series(setup.probes),
         "gates": gates_for(case, scheme_name, metrics),
         "dt_limiter_counts": res.limiter_counts,
         "dt_over_limits": res.dt_over_limits,

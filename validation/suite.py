@@ -1,23 +1,31 @@
-"""``python -m validation validate``: every case with both SPH schemes at the case
-defaults (``--quick``: the same at a coarser CI size), gates checked, results collected
-in ``reports/results.json``. Runs whose inputs (parameters and code) have not changed are
-reused from ``runs/``. Sweeps, interFoam runs and the HTML report build on this.
+"""``python -m validation validate``: the sweeps, the interFoam runs and the stability
+maps of :mod:`validation.plan`, run in parallel over the cores, gates checked, every
+result collected in ``reports/results.json`` and the HTML report written.
+
+A run whose inputs (parameters, scheme options and code; for interFoam the generated
+case files and the OpenFOAM version) have not changed since its finished
+``result.json`` is reused. When OpenFOAM is not installed, the committed summary in
+``validation/reference/interfoam`` stands in for the interFoam runs, and the report
+says so.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import os
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
-from validation.case import CASE_NAMES, get_case
+from validation.case import get_case
 from validation.params import as_dict, build_params
+from validation.plan import Job, stability_jobs, sweep_jobs
 from validation.result import write_json
-from validation.runner import default_out_dir, run_sph
 
 ROOT = Path(__file__).resolve().parents[1]
-SCHEMES = ("wcsph", "muller")
-QUICK_COARSEN = 1.5  # --quick multiplies every case's dx by this
+FINISHED = ("ok", "diverged", "failed", "over_budget")
 
 
 def code_digest() -> str:
@@ -25,58 +33,135 @@ def code_digest() -> str:
     h = hashlib.sha1()
     for folder in ("sph", "cases", "validation"):
         for path in sorted((ROOT / folder).rglob("*")):
-            if path.suffix in (".py", ".csv"):
+            if path.suffix in (".py", ".csv", ".j2") and "reference/interfoam" not in \
+                    path.as_posix():
                 h.update(path.relative_to(ROOT).as_posix().encode())
                 h.update(path.read_bytes())
     return h.hexdigest()[:16]
 
 
-def input_key(case_name: str, scheme: str, params, digest: str) -> str:
-    blob = json.dumps([case_name, scheme, as_dict(params), digest], sort_keys=True)
+def sph_key(job: Job, params, digest: str) -> str:
+    blob = json.dumps([job.case, job.scheme, as_dict(params), job.scheme_overrides,
+                       job.max_steps, digest], sort_keys=True)
     return hashlib.sha1(blob.encode()).hexdigest()[:16]
 
 
-def _cached(out: Path, key: str):
-    path = out / "result.json"
-    if not path.exists():
-        return None
+def cached(out: Path, key: str):
+    """The finished result in ``out`` when its input key is ``key``, else None."""
+    path = Path(out) / "result.json"
     try:
         result = json.loads(path.read_text())
     except (OSError, json.JSONDecodeError):
         return None
-    finished = result.get("status") in ("ok", "diverged", "failed")
-    return result if finished and result.get("input_key") == key else None
+    return result if result.get("status") in FINISHED and result.get("input_key") == key \
+        else None
 
 
-def validate(quick: bool = False, report_dir: Path = Path("reports")) -> int:
+def execute(job: Job, digest: str, foam_version: str) -> dict:
+    """Run ``job`` unless an up-to-date result exists; returns its result with
+    ``reused`` and ``group`` added."""
+    case = get_case(job.case)
+    params = build_params(case.Params, job.overrides)
+    if job.solver == "interfoam":
+        from validation.foam.runner import build_case, foam_module, run_interfoam
+
+        _, _, key = build_case(foam_module(case), params, job.cells, 1, foam_version)
+        result = cached(job.out, key)
+        reused = result is not None
+        if not reused:
+            result = run_interfoam(case, params, job.cells, job.out)
+    else:
+        from validation.runner import run_sph
+
+        key = sph_key(job, params, digest)
+        result = cached(job.out, key)
+        reused = result is not None
+        if not reused:
+            result = run_sph(case, job.scheme, params, job.out, show_progress=False,
+                             extra={"input_key": key}, scheme_overrides=job.scheme_overrides,
+                             max_steps=job.max_steps)
+    return dict(result, reused=reused, group=job.group, out=str(job.out), gated=job.gated)
+
+
+def _worker_init():
+    import numba
+
+    numba.set_num_threads(1)
+
+
+def run_all(jobs: list, digest: str, foam_version: str, workers: int) -> list:
+    """Every job, in parallel worker processes of one thread each; a progress line."""
+    results = [None] * len(jobs)
+    start = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=workers, initializer=_worker_init) as pool:
+        futures = {pool.submit(execute, j, digest, foam_version): i for i, j in
+                   enumerate(jobs)}
+        for done, fut in enumerate(as_completed(futures), 1):
+            i = futures[fut]
+            try:
+                results[i] = fut.result()
+            except Exception as exc:  # one broken run must not end the suite
+                results[i] = _crashed(jobs[i], exc)
+            r = results[i]
+            cost = "reused" if r.get("reused") else f"{r.get('wall_s') or 0.0:.1f} s"
+            print(f"[{done:3d}/{len(jobs)} {time.perf_counter() - start:6.0f} s] "
+                  f"{jobs[i].label:48s} {r['status']:11s} {cost}", flush=True)
+    return results
+
+
+def _crashed(job: Job, exc: Exception) -> dict:
+    params = {**as_dict(get_case(job.case).Params()), **job.overrides}
+    return {"case": job.case, "solver": job.solver, "scheme": job.scheme, "status": "failed",
+            "params": params, "cells_across": job.cells, "steps": 0,
+            "scheme_overrides": job.scheme_overrides, "max_steps": job.max_steps,
+            "reason": f"{type(exc).__name__}: {exc}", "metrics": {}, "gates": [],
+            "group": job.group, "out": job.out, "wall_s": 0.0, "reused": False,
+            "gated": job.gated}
+
+
+def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: int = 0,
+             stability: bool = True) -> int:
+    from validation.foam.refs import foam_results
+    from validation.foam.runner import foam_version, missing_tools
+
     digest = code_digest()
-    runs, failed = [], []
-    for name in CASE_NAMES:
-        case = get_case(name)
-        defaults = case.Params()
-        params = build_params(case.Params, {"dx": defaults.dx * QUICK_COARSEN} if quick else {})
-        for scheme in SCHEMES:
-            out = default_out_dir(name, "sph", scheme, params.dx)
-            key = input_key(name, scheme, params, digest)
-            result = _cached(out, key)
-            state = "reused"
-            if result is None:
-                result = run_sph(case, scheme, params, out, show_progress=True,
-                                 extra={"input_key": key})
-                state = "ran"
-            runs.append(result)
-            print(f"{name:22s} {scheme:7s} {result['status']:9s} {state:6s} "
-                  f"{result['wall_s']:7.1f} s")
-            failed += [(name, scheme, g) for g in result["gates"] if not g["pass"]]
-    summary = {"code": digest, "quick": quick, "runs": len(runs),
-               "gates": sum(len(r["gates"]) for r in runs), "gates_failed": len(failed)}
-    write_json(Path(report_dir) / "results.json", {"runs": runs, "summary": summary})
-    print(f"wrote {Path(report_dir) / 'results.json'}")
+    have_foam = not missing_tools()
+    jobs = [j for j in sweep_jobs(quick) if have_foam or j.solver != "interfoam"]
+    if stability:
+        jobs += stability_jobs()
+    workers = workers or os.cpu_count() or 1
+    print(f"validate: {len(jobs)} runs on {workers} worker(s)"
+          f"{' (quick)' if quick else ''}", flush=True)
+    results = run_all(jobs, digest, foam_version() if have_foam else "", workers)
+    foam_note = ""
+    if not have_foam:
+        foam_note = ("OpenFOAM is not installed: the interFoam results are the committed "
+                     "summary in validation/reference/interfoam, not runs on this machine")
+        print(f"note: {foam_note}")
+        results += foam_results()
+    return finish(results, digest, quick, report_dir, foam_note)
+
+
+def finish(results: list, digest: str, quick: bool, report_dir: Path, foam_note: str) -> int:
+    from validation.report import write_report
+
+    gated = [r for r in results if r.get("gated")]
+    failed = [(r, g) for r in gated for g in r["gates"] if not g["pass"]]
+    summary = {"code": digest, "quick": quick, "runs": len(results),
+               "gates": sum(len(r["gates"]) for r in gated),
+               "gates_failed": len(failed), "interfoam_source": foam_note or "runs",
+               "command": " ".join(sys.argv)}
+    write_json(Path(report_dir) / "results.json", {"runs": results, "summary": summary})
+    index = write_report(results, summary, Path(report_dir))
+    print(f"wrote {Path(report_dir) / 'results.json'} and {index}")
     if failed:
         print("\nfailed gates:")
-        print(f"  {'case':22s} {'scheme':7s} {'metric':20s} {'value':>10s} {'limit':>8s}")
-        for name, scheme, g in failed:
+        print(f"  {'case':20s} {'solver':9s} {'scheme':9s} {'size':>10s} {'metric':18s} "
+              f"{'value':>9s} {'limit':>7s}")
+        for r, g in failed:
+            size = r.get("cells_across") or r["params"]["dx"]
             value = "nan" if g["value"] is None else f"{g['value']:.4g}"
-            print(f"  {name:22s} {scheme:7s} {g['metric']:20s} {value:>10s} {g['limit']:8.4g}")
+            print(f"  {r['case']:20s} {r['solver']:9s} {r['scheme']:9s} {size:>10.4g} "
+                  f"{g['metric']:18s} {value:>9s} {g['limit']:7.4g}")
         return 1
     return 0

@@ -33,6 +33,8 @@ from validation.references import load_table
 NAME = "dam_break"
 FRONT_TABLE = "martin_moyce_1952_front_n2-2_table"
 HEIGHT_TABLE = "martin_moyce_1952_height_n2-2_table"
+SCALE = "a"  # the length resolutions are counted across
+PRIMARY = "front_mean_error"  # the error the convergence and cost charts use
 METRICS = {
     "front_mean_error": "mean |Z - Z_MM| / Z_MM over Martin & Moyce points with T >= 1",
     "front_max_error": "max of the same",

@@ -8,8 +8,7 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
+from validation.case import Gate
 from validation.foam.read import last_crossing, sampled_lines
 from validation.foam.spec import AIR, FoamSpec, Phase
 
@@ -39,12 +38,23 @@ def foam_spec(p, cells: int) -> FoamSpec:
                      (p.a, 2 * p.a), h, p.t_end, 0.02 * math.sqrt(p.a / p.g), {})
 
 
-def foam_metrics(p, spec: FoamSpec, case_dir) -> dict:
-    from cases.dam_break import score
-
+def foam_series(p, spec: FoamSpec, case_dir) -> dict:
     floor = sampled_lines(case_dir, "lines", "floor", "alpha.water")
     back = sampled_lines(case_dir, "lines", "back", "alpha.water")
-    t = np.array([s[0] for s in floor])
-    xf = np.array([last_crossing(x, a) for _, x, a in floor])
-    hb = np.array([last_crossing(y, a) for _, y, a in back])
-    return score(p, t, xf, hb)
+    t = [s[0] for s in floor]
+    return {"front": {"t": t, "y": [last_crossing(x, a) for _, x, a in floor]},
+            "height": {"t": [s[0] for s in back],
+                       "y": [last_crossing(y, a) for _, y, a in back]}}
+
+
+def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
+    from cases.dam_break import score
+
+    return score(p, series["front"]["t"], series["front"]["y"], series["height"]["y"])
+
+
+GATES = [
+    Gate("front_mean_error", 0.05,
+         "the same 5% target as SPH (issue #3); measured 10.9% at 10 and 11.7% at 20 cells "
+         "across a: the grid solver's front also leads Martin & Moyce"),
+]

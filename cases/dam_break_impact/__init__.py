@@ -28,6 +28,8 @@ from validation.references import load_table
 NAME = "dam_break_impact"
 TABLE = "lobovsky_2014_h300_p1"
 PLATEAU = (3.5, 5.5)  # t* window after the impact peak
+SCALE = "H"  # the length resolutions are counted across
+PRIMARY = "p1_plateau_error"  # the error the convergence and cost charts use
 METRICS = {
     "p1_peak_error": "|p*_peak - p*_peak,exp| / p*_peak,exp at P1",
     "p1_peak_time_error": "|t*_peak - t*_peak,exp| / t*_peak,exp",

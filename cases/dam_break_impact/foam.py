@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 
 from cases.dam_break.foam import tank_spec
-from validation.foam.read import series
+from validation.foam.read import series as read_series
 from validation.foam.spec import FoamSpec
 
 CELLS = (20, 40)  # meshes of make validate, cells across H
@@ -24,8 +24,12 @@ def foam_spec(p, cells: int) -> FoamSpec:
     return spec
 
 
-def foam_metrics(p, spec: FoamSpec, case_dir) -> dict:
+def foam_series(p, spec: FoamSpec, case_dir) -> dict:
+    data = read_series(case_dir, "sensor", "p")
+    return {"p1": {"t": data[:, 0].tolist(), "y": data[:, 1].tolist()}}
+
+
+def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
     from cases.dam_break_impact import score
 
-    data = series(case_dir, "sensor", "p")
-    return score(p, data[:, 0], data[:, 1])
+    return score(p, series["p1"]["t"], series["p1"]["y"])

@@ -27,6 +27,8 @@ from validation.params import require_positive, require_resolution
 from validation.probes import Series
 
 NAME = "droplet_oscillation"
+SCALE = "R"  # the length resolutions are counted across
+PRIMARY = "period_error"  # the error the convergence and cost charts use
 METRICS = {
     "period_error": "|T_fit - T_ref| / T_ref from a damped-cosine fit of the x semi-axis",
     "decay_error": "|gamma_fit - gamma_ref| / gamma_ref",

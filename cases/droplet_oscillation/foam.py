@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from validation.case import Gate
 from validation.foam.read import cell_fields, written_times
 from validation.foam.spec import FoamSpec, Phase, capillary_dt
 
@@ -49,11 +50,23 @@ def semi_axis(f) -> float:
     return float(2 * np.sqrt(np.sum(w * (x - mean) ** 2) / np.sum(w)))
 
 
-def foam_metrics(p, spec: FoamSpec, case_dir) -> dict:
+def foam_series(p, spec: FoamSpec, case_dir) -> dict:
+    frames = [cell_fields(case_dir, t) for t in written_times(case_dir)]
+    t = [f.t for f in frames]
+    return {"semi_axis": {"t": t, "y": [semi_axis(f) for f in frames]},
+            "area": {"t": t, "y": [float(np.sum(f["alpha.water"] * f.area)) for f in frames]}}
+
+
+def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
     from cases.droplet_oscillation import score
 
-    frames = [cell_fields(case_dir, t) for t in written_times(case_dir)]
-    t = np.array([f.t for f in frames])
-    a = np.array([semi_axis(f) for f in frames])
-    area = [float(np.sum(f["alpha.water"] * f.area)) for f in frames]
-    return score(p, t, a, (area[-1] - area[0]) / area[0], rho_out=spec.air.rho)
+    area = series["area"]["y"]
+    return score(p, series["semi_axis"]["t"], series["semi_axis"]["y"],
+                 (area[-1] - area[0]) / area[0], rho_out=spec.air.rho)
+
+
+GATES = [
+    Gate("period_error", 0.05,
+         "the same 5% target as SPH (issue #3), against the two-phase Lamb period; "
+         "measured 17.6% at 10 and 19.8% at 20 cells across R"),
+]

@@ -27,6 +27,8 @@ from validation.geometry import with_walls
 from validation.params import require_positive, require_resolution
 
 NAME = "hydrostatic_column"
+SCALE = "H"  # the length resolutions are counted across
+PRIMARY = "pressure_l2"  # the error the convergence and cost charts use
 METRICS = {
     "pressure_l2": "L2 pressure error / (rho0 g H), fluid below the free-surface band",
     "pressure_linf": "L-infinity pressure error / (rho0 g H), same particles",

@@ -14,6 +14,7 @@ import numpy as np
 
 from validation import metrics as M
 from validation.analytic import hydrostatic_pressure
+from validation.case import Gate
 from validation.foam.read import cell_fields
 from validation.foam.spec import AIR, FoamSpec, Phase
 
@@ -37,7 +38,7 @@ def foam_spec(p, cells: int) -> FoamSpec:
     )
 
 
-def foam_metrics(p, spec: FoamSpec, case_dir) -> dict:
+def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
     f = cell_fields(case_dir)
     alpha, y = f["alpha.water"], f.xy[:, 1]
     water = alpha > 0.5
@@ -51,3 +52,10 @@ def foam_metrics(p, spec: FoamSpec, case_dir) -> dict:
         "max_speed": float(np.linalg.norm(f["U"][water], axis=1).max() / math.sqrt(p.g * p.H)),
         "surface_drift": (depth - p.H) / p.H,
     }
+
+
+GATES = [
+    Gate("pressure_l2", 1e-3,
+         "interFoam's p_rgh form balances gravity and pressure exactly at rest; measured "
+         "4e-6 at 20 cells across H, so 1e-3 leaves room only for solver tolerances"),
+]

@@ -29,6 +29,8 @@ from validation.probes import AtTimes, fluid
 
 NAME = "poiseuille"
 TIMES = (0.0225, 0.1125, 0.225, 1.0)
+SCALE = "L"  # the length resolutions are counted across
+PRIMARY = "u_l2_steady"  # the error the convergence and cost charts use
 METRICS = {f"u_l2_t{t:g}": f"L2 velocity error / u_max at t = {t:g} s" for t in TIMES}
 METRICS["u_l2_steady"] = "L2 error / u_max against the steady parabola at t_end"
 METRICS["v_max_cross"] = "max |v_y| / u_max at t_end (should be 0)"

@@ -16,6 +16,7 @@ import numpy as np
 
 from validation import metrics as M
 from validation.analytic import poiseuille_umax, poiseuille_velocity
+from validation.case import Gate
 from validation.foam.read import cell_fields, written_times
 from validation.foam.spec import AIR, FoamSpec, Phase
 
@@ -37,7 +38,7 @@ def foam_spec(p, cells: int) -> FoamSpec:
     )
 
 
-def foam_metrics(p, spec: FoamSpec, case_dir) -> dict:
+def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
     from cases.poiseuille import TIMES
 
     umax = poiseuille_umax(p.F, p.nu, p.L)
@@ -53,3 +54,10 @@ def foam_metrics(p, spec: FoamSpec, case_dir) -> dict:
     out["u_l2_steady"] = M.rel_l2(f["U"][:, 0], steady, umax)
     out["v_max_cross"] = float(np.abs(f["U"][:, 1]).max() / umax)
     return out
+
+
+GATES = [
+    Gate("u_l2_steady", 0.02,
+         "the SPH gate of issue #3 (2% of u_max); second-order finite volumes measured "
+         "0.7% at 12 and 0.11% at 30 cells across L"),
+]

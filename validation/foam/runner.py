@@ -74,7 +74,8 @@ def _log_failure(case_dir: Path, t_end: float) -> str:
     if not times:
         return "interFoam made no time step"
     # interFoam stops once t >= endTime - dt/2, so the last step may fall just short.
-    if not text.rstrip().endswith("End") or float(times[-1]) < 0.99 * t_end:
+    ended = re.search(r"^End$", text, flags=re.M) is not None
+    if not ended or float(times[-1]) < 0.99 * t_end:
         return f"interFoam stopped at t = {times[-1]} of {t_end:g}"
     if re.search(r"\bnan\b", text, flags=re.I):
         return "non-finite values in the interFoam log (diverged)"
@@ -113,7 +114,7 @@ def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv
     version = foam_version()
     spec, files, key = build_case(foam, params, cells, nprocs, version)
     case_dir = out_dir / "case"
-    status, reason, metrics, wall = "ok", "", {}, 0.0
+    status, reason, metrics, series, wall = "ok", "", {}, {}, 0.0
     missing = missing_tools(nprocs)
     if missing:
         status = "failed"
@@ -138,7 +139,9 @@ def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv
                       f"{last.name}:\n{tail(last)}")
         else:
             try:
-                metrics = foam.foam_metrics(params, spec, case_dir)
+                if hasattr(foam, "foam_series"):
+                    series = foam.foam_series(params, spec, case_dir)
+                metrics = foam.foam_metrics(params, spec, case_dir, series)
             except Exception as exc:  # a metric that cannot be read is a failed run
                 status, reason = "failed", f"metrics: {exc!r}"
                 (out_dir / "metrics_error.txt").write_text(traceback.format_exc())
@@ -156,6 +159,7 @@ def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv
         "t_end": spec.t_end,
         "wall_s": wall,
         "metrics": metrics,
+        "series": series,
         "gates": [g.check(metrics.get(g.metric, math.nan)) for g in
                   getattr(foam, "GATES", [])],
         "openfoam": version,

@@ -1,0 +1,66 @@
+"""The committed summary of the interFoam runs, ``validation/reference/interfoam/``: one
+JSON file per case, with a header (OpenFOAM version, meshes, command, machine, date) and
+each mesh's result (metrics, series, cost). ``make openfoam-refs`` regenerates it; the
+suite reads it when OpenFOAM is not installed.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from validation.case import CASE_NAMES, get_case
+from validation.params import build_params
+from validation.result import write_json
+
+FOLDER = Path(__file__).resolve().parents[1] / "reference" / "interfoam"
+COMMAND = "make openfoam-refs  (python -m validation openfoam-refs)"
+
+
+def regenerate(nprocs: int = 1) -> int:
+    """Run every case at its meshes (``CELLS`` of its ``foam`` module) and write the
+    summary. Returns 0 when every run finished, 1 otherwise (the summary is still written)."""
+    from validation.foam.runner import (
+        default_foam_dir,
+        foam_module,
+        foam_version,
+        missing_tools,
+        run_interfoam,
+    )
+
+    missing = missing_tools(nprocs)
+    if missing:
+        print(f"error: OpenFOAM tools not found: {', '.join(missing)} "
+              "(install with: apt-get install -y openfoam)")
+        return 2
+    version, bad = foam_version(), 0
+    for name in CASE_NAMES:
+        case = get_case(name)
+        foam = foam_module(case)
+        params = build_params(case.Params, {})
+        runs = []
+        for cells in foam.CELLS:
+            r = run_interfoam(case, params, cells, default_foam_dir(name, cells, nprocs),
+                              nprocs=nprocs)
+            print(f"{name:22s} {cells:4d} cells across  {r['status']:7s} {r['wall_s']:7.1f} s")
+            bad += r["status"] != "ok"
+            runs.append({k: v for k, v in r.items() if k != "reason" or v})
+        header = {"case": name, "openfoam": version, "meshes": list(foam.CELLS),
+                  "cells": [r["cells"] for r in runs], "nprocs": nprocs, "command": COMMAND,
+                  "machine": runs[0]["provenance"]["cpu"],
+                  "date": runs[0]["provenance"]["date"]}
+        write_json(FOLDER / f"{name}.json", {"header": header, "runs": runs})
+    return 1 if bad else 0
+
+
+def foam_results() -> list:
+    """The committed interFoam results, marked as such, for the report."""
+    out = []
+    for path in sorted(FOLDER.glob("*.json")):
+        data = json.loads(path.read_text())
+        for r in data["runs"]:
+            out.append(dict(r, reused=True, group="sweep",
+                            gated=r["cells_across"] == max(data["header"]["meshes"]),
+                            source=f"committed summary {path.name} "
+                                   f"({data['header']['openfoam']})"))
+    return out

@@ -1,0 +1,153 @@
+"""The runs of ``make validate``: every case with both SPH schemes at three or more
+resolutions, in interFoam at two or more meshes, and the stability-map grids.
+
+A :class:`Job` is one run, picklable so the suite can hand it to a worker process; its
+``out`` folder is where its ``result.json`` lives and is looked up again on a rerun.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from validation.case import CASE_NAMES, get_case
+
+SCHEMES = ("wcsph", "muller")
+# dx = case default x factor. QUICK is the CI size. The gates count at GATED (the case
+# default in a full run, its 1.5x coarser CI size in a quick one) and at the finest mesh
+# of interFoam; the other resolutions feed the convergence and cost charts.
+SWEEP = (1.5, 1.0, 0.75)
+SWEEP_QUICK = (2.5, 2.0, 1.5)
+GATED, GATED_QUICK = 1.0, 1.5
+FOAM_QUICK = 0.5  # --quick halves each interFoam mesh (cells across)
+
+
+@dataclass(frozen=True)
+class Job:
+    case: str
+    solver: str  # "sph" or "interfoam"
+    scheme: str
+    out: str
+    overrides: dict = field(default_factory=dict)  # case parameters
+    scheme_overrides: dict = field(default_factory=dict)
+    cells: int = 0
+    group: str = "sweep"  # "sweep" or "stability:<map>"
+    max_steps: int = 0
+    gated: bool = False  # its gates count toward the suite's verdict
+
+    @property
+    def label(self) -> str:
+        size = f"{self.cells} cells" if self.solver == "interfoam" else \
+            f"dx={self.overrides.get('dx', 0):.4g}"
+        extra = " ".join(f"{k}={v:g}" for k, v in self.scheme_overrides.items())
+        return f"{self.case} {self.scheme} {size} {extra}".strip()
+
+
+def sweep_jobs(quick: bool) -> list:
+    jobs = []
+    for name in CASE_NAMES:
+        case = get_case(name)
+        dx0 = case.Params().dx
+        for scheme in SCHEMES:
+            for f in SWEEP_QUICK if quick else SWEEP:
+                dx = dx0 * f
+                out = Path("runs") / name / f"sph-{scheme}-{dx:.6g}"
+                gated = f == (GATED_QUICK if quick else GATED)
+                jobs.append(Job(name, "sph", scheme, str(out), overrides={"dx": dx},
+                                gated=gated))
+        jobs += foam_jobs(name, quick)
+    return jobs
+
+
+def foam_jobs(name: str, quick: bool) -> list:
+    from validation.foam.runner import default_foam_dir, foam_module
+
+    meshes = foam_module(get_case(name)).CELLS
+    if quick:
+        meshes = tuple(max(4, round(c * FOAM_QUICK)) for c in meshes)
+    return [Job(name, "interfoam", "interfoam", str(default_foam_dir(name, c, 1)), cells=c,
+                gated=c == max(meshes)) for c in meshes]
+
+
+@dataclass(frozen=True)
+class StabilityMap:
+    """A grid of short runs of one scheme on a coarse case, over two scheme options."""
+
+    name: str
+    case: str
+    scheme: str
+    x: tuple  # (option, values)
+    y: tuple
+    dx_factor: float
+    t_end: float
+    max_steps: int
+    accuracy: tuple  # (metric, limit, why): "accurate" means metric <= limit
+    title: str = ""
+
+    def params(self):
+        from validation.params import build_params
+
+        case = get_case(self.case)
+        return build_params(case.Params, {"dx": case.Params().dx * self.dx_factor,
+                                          "t_end": self.t_end})
+
+    def support(self) -> float:
+        """The scheme's kernel support radius h at the map's dx."""
+        from sph.schemes import make_scheme
+
+        p = self.params()
+        opts = get_case(self.case).setup(p, self.scheme).scheme_options
+        return make_scheme(self.scheme, dim=2, dx=p.dx, **opts).cutoff
+
+    def limit_curve(self):
+        """(x, y, label) of the theoretical limit over the map."""
+        if self.x[0] == "cfl":
+            y = self.y[1]
+            return ([1.0, 1.0], [y[0] / 2, y[-1] * 2], "acoustic CFL: dt = h / c0")
+        h = self.support()
+        dts = np.geomspace(self.x[1][0] / 2, self.x[1][-1] * 2, 50)
+        return (dts, (h / dts) ** 2, "dt = h / sqrt(k)")
+
+    def jobs(self) -> list:
+        case = get_case(self.case)
+        dx = case.Params().dx * self.dx_factor
+        out = []
+        for xv in self.x[1]:
+            for yv in self.y[1]:
+                opts = {self.x[0]: xv, self.y[0]: yv}
+                tag = "-".join(f"{k}{v:.4g}" for k, v in opts.items())
+                folder = Path("runs") / "stability" / self.name / tag
+                out.append(Job(self.case, "sph", self.scheme, str(folder),
+                               overrides={"dx": dx, "t_end": self.t_end},
+                               scheme_overrides=opts, group=f"stability:{self.name}",
+                               max_steps=self.max_steps))
+        return out
+
+
+def _geom(lo, hi, n):
+    return tuple(float(v) for v in
+                 (lo * (hi / lo) ** (i / (n - 1)) for i in range(n)))
+
+
+ACCURACY = ("pressure_l2", 0.03,
+            "3% of rho0 g H: three times the full-size gate, since the map's runs are at "
+            "twice the case's dx and stop 0.1 s after the damping ends")
+
+STABILITY_MAPS = (
+    StabilityMap("wcsph_cfl_c0", "hydrostatic_column", "wcsph",
+                 ("cfl", _geom(0.1, 3.2, 8)), ("c0_factor", _geom(2.5, 40.0, 8)),
+                 dx_factor=2.0, t_end=0.6, max_steps=4000, accuracy=ACCURACY,
+                 title="wcsph, hydrostatic column: CFL coefficient against c0 / U"),
+    StabilityMap("muller_dt_k", "hydrostatic_column", "muller",
+                 ("dt", _geom(2.5e-4, 0.02, 8)), ("stiffness", _geom(1.0, 3000.0, 8)),
+                 dx_factor=2.0, t_end=0.6, max_steps=4000, accuracy=ACCURACY,
+                 title="muller, hydrostatic column: fixed dt against stiffness k"),
+)
+
+
+def stability_jobs() -> list:
+    return [j for m in STABILITY_MAPS for j in m.jobs()]
+
+

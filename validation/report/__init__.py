@@ -1,0 +1,96 @@
+"""The HTML report: ``reports/index.html`` (gate table, accuracy-against-cost charts,
+stability maps, provenance) and one page per case (what is modelled, the reference, the
+comparison plots, metrics and gates, convergence, cost). Rendered from the results only,
+with jinja2; plots are PNG files beside the pages, so the report works offline.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import jinja2
+import numpy as np
+
+from validation.case import CASE_NAMES, get_case
+from validation.plan import STABILITY_MAPS
+from validation.report import analysis as A
+from validation.report import plots as P
+from validation.report.series import comparison_plots
+
+TEMPLATES = Path(__file__).with_name("templates")
+
+
+def _env():
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
+                             autoescape=jinja2.select_autoescape(["html"]))
+    env.filters["num"] = lambda v: "—" if v is None or (isinstance(v, float) and
+                                                          not math.isfinite(v)) else f"{v:.4g}"
+    env.globals.update(method=A.method, across=A.across)
+    return env
+
+
+def case_page(name: str, runs: list, folder: Path) -> dict:
+    case = get_case(name)
+    groups = A.by_method(runs)
+    conv = {m: A.observed_order(rs) for m, rs in groups.items()}
+    finite = [A.error(r) for r in runs if math.isfinite(A.error(r))]
+    targets = sorted({float(f"{t:.2g}") for t in
+                      (np.percentile(finite, [25, 50, 90]) if finite else [])})
+    cheapest = [(t, {m: A.cheapest_to(rs, t) for m, rs in groups.items()}) for t in targets]
+    return {
+        "name": name,
+        "doc": (case.__doc__ or "").strip(),
+        "primary": case.PRIMARY,
+        "metrics_doc": case.METRICS,
+        "gates": case.GATES,
+        "groups": groups,
+        "convergence": conv,
+        "cheapest": cheapest,
+        "conv_png": P.convergence(runs, case.PRIMARY, folder / f"{name}_convergence.png"),
+        "cost_png": P.accuracy_cost(runs, case.PRIMARY, folder / f"{name}_cost.png"),
+        "plots": comparison_plots(name, runs, folder),
+        "method": A.method,
+        "across": A.across,
+    }
+
+
+def stability_pages(results: list, folder: Path) -> list:
+    out = []
+    for smap in STABILITY_MAPS:
+        runs = {(tuple(sorted(r["scheme_overrides"].items()))): r for r in results
+                if r.get("group") == f"stability:{smap.name}"}
+        if not runs:
+            continue
+        grid = np.full((len(smap.x[1]), len(smap.y[1])), 2)
+        counts = dict.fromkeys(A.CLASSES, 0)
+        for i, xv in enumerate(smap.x[1]):
+            for j, yv in enumerate(smap.y[1]):
+                r = runs.get(tuple(sorted({smap.x[0]: xv, smap.y[0]: yv}.items())))
+                cls = A.classify(r, *smap.accuracy[:2]) if r else "unstable"
+                grid[i, j] = A.CLASSES.index(cls)
+                counts[cls] += 1
+        png = P.stability_map(smap, grid, smap.limit_curve(), folder / f"stability_{smap.name}.png")
+        out.append({"map": smap, "png": png, "counts": counts})
+    return out
+
+
+def write_report(results: list, summary: dict, folder: Path) -> Path:
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    env = _env()
+    sweep = [r for r in results if r.get("group") == "sweep"]
+    pages = []
+    for name in CASE_NAMES:
+        runs = [r for r in sweep if r["case"] == name]
+        if runs:
+            page = case_page(name, runs, folder)
+            (folder / f"{name}.html").write_text(env.get_template("case.html.j2").render(
+                page=page, summary=summary))
+            pages.append(page)
+    prov = next((r["provenance"] for r in results if "provenance" in r), {})
+    index = folder / "index.html"
+    index.write_text(env.get_template("index.html.j2").render(
+        pages=pages, runs=sweep, summary=summary, stability=stability_pages(results, folder),
+        provenance=prov))
+    return index

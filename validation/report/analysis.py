@@ -1,0 +1,83 @@
+"""What the report computes from the results: series of runs by method, observed orders
+of convergence, Pareto fronts of error against cost, and the stability classes."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from validation.case import get_case
+
+CLASSES = ("stable, accurate", "stable, inaccurate", "unstable", "too slow")
+
+
+def method(r: dict) -> str:
+    return "interfoam" if r["solver"] == "interfoam" else f"sph-{r['scheme']}"
+
+
+def across(r: dict) -> float:
+    """Resolution: particles or cells across the case's length scale."""
+    if r["solver"] == "interfoam":
+        return float(r["cells_across"])
+    case = get_case(r["case"])
+    return float(r["params"][case.SCALE] / r["params"]["dx"])
+
+
+def error(r: dict) -> float:
+    """The case's primary error of a finished run, NaN when it has none."""
+    value = r.get("metrics", {}).get(get_case(r["case"]).PRIMARY)
+    ok = r.get("status") == "ok" and value is not None
+    return float(value) if ok and math.isfinite(value) else math.nan
+
+
+def by_method(runs: list) -> dict:
+    """{method: [runs sorted by resolution]}."""
+    out: dict = {}
+    for r in runs:
+        out.setdefault(method(r), []).append(r)
+    return {m: sorted(rs, key=across) for m, rs in sorted(out.items())}
+
+
+def observed_order(runs: list) -> dict:
+    """Least-squares slope p of log(error) against log(1 / resolution): error ~ N^-p.
+    ``converges`` is False when p <= 0.3 or fewer than two finite errors exist."""
+    n = np.array([across(r) for r in runs])
+    e = np.array([error(r) for r in runs])
+    keep = np.isfinite(e) & (e > 0)
+    if keep.sum() < 2:
+        return {"order": math.nan, "converges": False, "points": int(keep.sum())}
+    slope = np.polyfit(np.log(n[keep]), np.log(e[keep]), 1)[0]
+    return {"order": float(-slope), "converges": bool(-slope > 0.3), "points": int(keep.sum())}
+
+
+def pareto(points: list) -> list:
+    """Indices of the (cost, error) points not beaten on both (lower is better)."""
+    front = []
+    for i, (c, e) in enumerate(points):
+        if not (math.isfinite(c) and math.isfinite(e)):
+            continue
+        beaten = any(c2 <= c and e2 <= e and (c2 < c or e2 < e)
+                     for j, (c2, e2) in enumerate(points) if j != i
+                     and math.isfinite(c2) and math.isfinite(e2))
+        if not beaten:
+            front.append(i)
+    return front
+
+
+def cheapest_to(runs: list, target: float):
+    """The run with the least wall time among those with error <= target, or None."""
+    good = [r for r in runs if error(r) <= target]
+    return min(good, key=lambda r: r["wall_s"]) if good else None
+
+
+def classify(r: dict, metric: str, limit: float) -> str:
+    """Stability class of a map run (see :data:`CLASSES`)."""
+    status = r.get("status")
+    if status == "over_budget":
+        return "too slow"
+    if status != "ok":
+        return "unstable"
+    value = r.get("metrics", {}).get(metric)
+    ok = value is not None and math.isfinite(value) and value <= limit
+    return "stable, accurate" if ok else "stable, inaccurate"

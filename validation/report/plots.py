@@ -1,0 +1,112 @@
+"""The report's charts, drawn with matplotlib (Agg) and saved as PNG files."""
+
+from __future__ import annotations
+
+import math
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.colors import ListedColormap  # noqa: E402
+
+from validation.report.analysis import CLASSES, across, by_method, error, pareto  # noqa: E402
+
+COLOURS = {"sph-wcsph": "tab:blue", "sph-muller": "tab:orange", "interfoam": "tab:green"}
+CLASS_COLOURS = ("#4caf50", "#ffc107", "#e53935", "#9e9e9e")
+
+
+def _save(fig, path):
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path.name
+
+
+def convergence(runs: list, metric: str, path) -> str:
+    fig, ax = plt.subplots(figsize=(5.2, 3.8))
+    for m, rs in by_method(runs).items():
+        n = [across(r) for r in rs]
+        e = [error(r) for r in rs]
+        ax.loglog(n, e, "o-", color=COLOURS.get(m), label=m)
+    ax.set_xlabel("resolution (particles or cells across the length scale)")
+    ax.set_ylabel(metric)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
+def accuracy_cost(runs: list, metric: str, path) -> str:
+    fig, ax = plt.subplots(figsize=(5.2, 3.8))
+    pts, cols = [], []
+    for m, rs in by_method(runs).items():
+        c = [max(r["wall_s"], 1e-3) for r in rs]
+        e = [error(r) for r in rs]
+        ax.loglog(c, e, "o-", color=COLOURS.get(m), label=m)
+        pts += list(zip(c, e, strict=True))
+        cols += [m] * len(rs)
+    front = sorted((pts[i] for i in pareto(pts)), key=lambda p: p[0])
+    if front:
+        fc, fe = zip(*front, strict=True)
+        ax.step(fc, fe, where="post", color="k", lw=1, ls="--", label="Pareto front")
+        ax.plot(fc, fe, "s", mfc="none", mec="k", ms=10)
+    ax.set_xlabel("wall time [s]")
+    ax.set_ylabel(metric)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
+def series_plot(runs: list, name: str, ref, xlabel: str, ylabel: str, path,
+                tscale: float = 1.0, yscale: float = 1.0) -> str:
+    """The finest finished run of each method against a reference (x, y) or curve."""
+    fig, ax = plt.subplots(figsize=(5.6, 3.8))
+    if ref is not None:
+        ax.plot(ref[0], ref[1], "k.", ms=5, label=ref[2])
+    for m, rs in by_method(runs).items():
+        done = [r for r in rs if name in r.get("series", {}) and r["status"] == "ok"]
+        if done:
+            r = done[-1]
+            s = r["series"][name]
+            t = np.asarray(s["t"], dtype=float) * tscale
+            y = np.asarray([np.nan if v is None else v for v in s["y"]], float) * yscale
+            ax.plot(t, y, "-", color=COLOURS.get(m), label=f"{m} ({across(r):.0f} across)")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
+def stability_map(smap, grid: np.ndarray, limit_curve, path) -> str:
+    """``grid[i, j]`` = class index of run (x_i, y_j); the limit drawn as a line."""
+    xs, ys = np.asarray(smap.x[1]), np.asarray(smap.y[1])
+    fig, ax = plt.subplots(figsize=(5.6, 4.2))
+    ax.pcolormesh(_edges(xs), _edges(ys), grid.T, cmap=ListedColormap(CLASS_COLOURS),
+                  vmin=-0.5, vmax=len(CLASSES) - 0.5, shading="flat")
+    if limit_curve is not None:
+        lx, ly, label = limit_curve
+        ax.plot(lx, ly, "k--", lw=1.5, label=label)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlim(_edges(xs)[0], _edges(xs)[-1])
+    ax.set_ylim(_edges(ys)[0], _edges(ys)[-1])
+    ax.set_xlabel(smap.x[0])
+    ax.set_ylabel(smap.y[0])
+    handles = [plt.Rectangle((0, 0), 1, 1, color=c) for c in CLASS_COLOURS]
+    ax.legend(handles + ax.get_legend_handles_labels()[0],
+              list(CLASSES) + ax.get_legend_handles_labels()[1], fontsize=7,
+              loc="upper right")
+    ax.set_title(smap.title, fontsize=9)
+    return _save(fig, path)
+
+
+def _edges(v):
+    lv = np.log(v)
+    mid = 0.5 * (lv[1:] + lv[:-1])
+    return np.exp(np.concatenate([[2 * lv[0] - mid[0]], mid, [2 * lv[-1] - mid[-1]]]))
+
+
+def finite(v) -> bool:
+    return v is not None and isinstance(v, float | int) and math.isfinite(v)
