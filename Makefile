@@ -1,11 +1,15 @@
 # The suite's entry points. Each target creates .venv and installs the project
 # into it when that is missing, so any of them works first on a fresh machine.
+# OpenFOAM (Debian's v1912) and Chromium (for the report test) come from apt-get
+# when they are missing and apt-get can run; without them the interFoam runs use the
+# committed summary and the browser check is reported as not run.
 PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
+export WM_PROJECT_DIR ?= /usr/share/openfoam
 
-.PHONY: test validate lint clean
+.PHONY: test validate openfoam-refs lint clean tools
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -13,15 +17,24 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet -e ".[test]"
 	touch $(STAMP)
 
-test: $(STAMP)
+tools:
+	@command -v interFoam >/dev/null || ./.ci/install-tools openfoam || \
+		echo "note: OpenFOAM could not be installed; interFoam runs will use the committed summary"
+	@command -v chromium >/dev/null || ./.ci/install-tools chromium || \
+		echo "note: Chromium could not be installed; the report's browser check will not run"
+
+test: $(STAMP) tools
 	$(PY) -m ruff check sph validation cases tests
 	$(PY) -m pytest -q
 
-validate: $(STAMP)
+validate: $(STAMP) tools
 	$(PY) -m validation validate $(if $(QUICK),--quick,)
+
+openfoam-refs: $(STAMP) tools
+	$(PY) -m validation openfoam-refs
 
 lint: $(STAMP)
 	$(PY) -m ruff check sph validation cases tests
 
 clean:
-	rm -rf runs reports/*.html reports/*.json
+	rm -rf runs reports/*.html reports/*.png reports/*.json
