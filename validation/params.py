@@ -77,6 +77,13 @@ def require_positive(params, *names: str) -> None:
             raise InputError(f"{name} must be > 0, got {value!r}")
 
 
+def require_non_negative(params, *names: str) -> None:
+    for name in names:
+        value = getattr(params, name)
+        if not value >= 0:
+            raise InputError(f"{name} must be >= 0, got {value!r}")
+
+
 def require_resolution(name: str, length: float, dx: float, minimum: int = 4) -> None:
     """At least ``minimum`` particles across ``length``."""
     if length / dx < minimum:

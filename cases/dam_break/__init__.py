@@ -26,7 +26,7 @@ from sph.particles import block
 from validation import metrics as M
 from validation.case import Gate, Setup
 from validation.geometry import with_walls
-from validation.params import require_positive, require_resolution
+from validation.params import require_non_negative, require_positive, require_resolution
 from validation.probes import Series
 from validation.references import load_table
 
@@ -55,6 +55,7 @@ class Params:
 
     def check(self):
         require_positive(self, "a", "rho0", "g", "dx", "t_end", "tank_length")
+        require_non_negative(self, "alpha")
         require_resolution("a", self.a, self.dx, 6)
 
 

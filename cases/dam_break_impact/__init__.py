@@ -21,7 +21,7 @@ import numpy as np
 
 from cases.dam_break import column
 from validation.case import Setup
-from validation.params import require_positive, require_resolution
+from validation.params import require_non_negative, require_positive, require_resolution
 from validation.probes import Series, shepard_pressure
 from validation.references import load_table
 
@@ -52,6 +52,7 @@ class Params:
 
     def check(self):
         require_positive(self, "H", "width", "tank_length", "rho0", "g", "dx", "t_end")
+        require_non_negative(self, "alpha", "sensor_z")
         require_resolution("H", self.H, self.dx, 6)
 
 

@@ -23,7 +23,7 @@ from sph.particles import Particles, lattice
 from validation import metrics as M
 from validation.analytic import drop_decay_rate_2d, drop_frequency_2d, drop_period_2d
 from validation.case import Gate, Setup
-from validation.params import require_positive, require_resolution
+from validation.params import require_non_negative, require_positive, require_resolution
 from validation.probes import Series
 
 NAME = "droplet_oscillation"
@@ -51,6 +51,7 @@ class Params:
 
     def check(self):
         require_positive(self, "R", "rho0", "sigma", "dx", "t_end")
+        require_non_negative(self, "nu", "eps")
         require_resolution("R", self.R, self.dx, 8)
 
 

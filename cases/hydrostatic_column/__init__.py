@@ -24,7 +24,7 @@ from validation import metrics as M
 from validation.analytic import hydrostatic_pressure
 from validation.case import Gate, Setup
 from validation.geometry import with_walls
-from validation.params import require_positive, require_resolution
+from validation.params import require_non_negative, require_positive, require_resolution
 
 NAME = "hydrostatic_column"
 SCALE = "H"  # the length resolutions are counted across
@@ -51,6 +51,7 @@ class Params:
 
     def check(self):
         require_positive(self, "H", "width", "rho0", "g", "dx", "t_end", "damp_tau")
+        require_non_negative(self, "nu", "t_damp")
         require_resolution("H", self.H, self.dx, 8)
         require_resolution("width", self.width, self.dx, 8)
 

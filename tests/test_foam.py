@@ -1,0 +1,124 @@
+"""interFoam: case generation from the case parameters (unit), failure handling with a
+fake interFoam on PATH (smoke), and the accuracy gates of real coarse runs (gates)."""
+
+import os
+import shutil
+import stat
+
+import pytest
+
+from validation.case import CASE_NAMES, get_case
+from validation.foam.generate import render_case
+from validation.foam.runner import foam_module, missing_tools, run_interfoam
+from validation.params import build_params
+
+HAVE_FOAM = not missing_tools()
+NO_FOAM = ("OpenFOAM is not installed (apt-get install -y openfoam failed or was not "
+           "allowed): the real interFoam runs were NOT checked")
+
+
+def _spec(name, cells=10, **overrides):
+    case = get_case(name)
+    params = build_params(case.Params, overrides)
+    return params, foam_module(case).foam_spec(params, cells)
+
+
+@pytest.mark.unit
+@pytest.mark.parametrize("name", CASE_NAMES)
+def test_every_case_generates_a_2d_case_folder(name):
+    _, spec = _spec(name)
+    files = render_case(spec)
+    for required in ("system/controlDict", "system/fvSchemes", "system/fvSolution",
+                     "system/blockMeshDict", "constant/transportProperties", "constant/g",
+                     "0/U", "0/p_rgh", "0/alpha.water", "Allrun"):
+        assert required in files
+    assert "frontAndBack" in files["system/blockMeshDict"]
+    assert f"({spec.cells[0]} {spec.cells[1]} 1)" in files["system/blockMeshDict"]
+    assert "bin/tools/RunFunctions" not in files["Allrun"] and "interFoam" in files["Allrun"]
+
+
+@pytest.mark.unit
+def test_generated_numbers_come_from_the_params():
+    _, spec = _spec("hydrostatic_column", H=0.5, width=0.5)
+    files = render_case(spec)
+    assert "0.5 1)" in files["system/setFieldsDict"]  # the water depth
+    assert f"endTime         {spec.t_end};" in files["system/controlDict"]
+    _, spec = _spec("poiseuille", F=2e-4)
+    files = render_case(spec)
+    assert "0.2 0 0" in files["constant/fvOptions"]  # rho F = 1000 * 2e-4
+    assert "cyclic" in files["0/U"] and "neighbourPatch right" in files["system/blockMeshDict"]
+
+
+def _fake_tools(folder, rc_interfoam):
+    folder.mkdir()
+    for tool, rc, text in (("blockMesh", 0, "mesh"), ("setFields", 0, "set"),
+                           ("interFoam", rc_interfoam, "Time = 0.001\n--> FOAM FATAL ERROR: "
+                                                        "fake solver crash")):
+        path = folder / tool
+        path.write_text(f"#!/bin/sh\nprintf '{text}\\n'\nexit {rc}\n")
+        path.chmod(path.stat().st_mode | stat.S_IEXEC)
+
+
+@pytest.mark.smoke
+def test_a_crashing_interfoam_gives_failed_with_the_log_tail(tmp_path, monkeypatch):
+    _fake_tools(tmp_path / "bin", 1)
+    monkeypatch.setenv("PATH", f"{tmp_path / 'bin'}{os.pathsep}{os.environ['PATH']}")
+    case = get_case("hydrostatic_column")
+    result = run_interfoam(case, build_params(case.Params, {}), 10, tmp_path / "out")
+    assert result["status"] == "failed"
+    assert "fake solver crash" in result["reason"]
+    assert (tmp_path / "out" / "result.json").exists()
+    assert (tmp_path / "out" / "case" / "Allrun").exists()
+
+
+@pytest.mark.smoke
+def test_the_suite_goes_on_after_a_failed_interfoam(tmp_path, monkeypatch):
+    from validation.plan import Job
+    from validation.suite import execute
+
+    _fake_tools(tmp_path / "bin", 1)
+    monkeypatch.setenv("PATH", f"{tmp_path / 'bin'}{os.pathsep}{os.environ['PATH']}")
+    bad = execute(Job("hydrostatic_column", "interfoam", "interfoam", str(tmp_path / "f"),
+                      cells=10), "digest", "fake")
+    good = execute(Job("hydrostatic_column", "sph", "wcsph", str(tmp_path / "s"),
+                       overrides={"dx": 0.1, "t_end": 0.01}), "digest", "fake")
+    assert bad["status"] == "failed" and good["status"] == "ok"
+
+
+@pytest.mark.smoke
+def test_missing_interfoam_is_reported_not_crashed(tmp_path, monkeypatch):
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    for tool in ("sh", "python3"):
+        if shutil.which(tool):
+            os.symlink(shutil.which(tool), empty / tool)
+    monkeypatch.setenv("PATH", str(empty))
+    case = get_case("poiseuille")
+    result = run_interfoam(case, build_params(case.Params, {}), 10, tmp_path / "out")
+    assert result["status"] == "failed" and "apt-get install -y openfoam" in result["reason"]
+
+
+KNOWN = {
+    "dam_break": "interFoam's front also leads Martin & Moyce: mean error 10.9% at 10 cells "
+                 "across a (target 5%)",
+    "droplet_oscillation": "interFoam's period is 17.6% long at 10 cells across R, and does "
+                           "not improve at 20 (19.8%)",
+}
+COARSE = {"hydrostatic_column": 20, "poiseuille": 15, "dam_break": 10,
+          "droplet_oscillation": 10}
+
+
+@pytest.mark.gates
+@pytest.mark.parametrize("name", [
+    pytest.param(n, marks=pytest.mark.xfail(reason=KNOWN[n], strict=True)) if n in KNOWN
+    else n for n in COARSE])
+def test_interfoam_gates_at_a_coarse_mesh(name, tmp_path, record_property):
+    if not HAVE_FOAM:
+        pytest.skip(NO_FOAM)
+    case = get_case(name)
+    result = run_interfoam(case, build_params(case.Params, {}), COARSE[name], tmp_path)
+    assert result["status"] == "ok", result["reason"]
+    assert result["gates"]
+    for g in result["gates"]:
+        record_property(g["metric"], g["value"])
+    assert all(g["pass"] for g in result["gates"]), result["gates"]

@@ -1,0 +1,113 @@
+"""Reliability: divergence ends a run cleanly, SIGTERM leaves a consistent partial run
+that a rerun completes, identical inputs give bitwise-identical results, and random
+parameter sets never crash the parameter checks or the particle set-up."""
+
+import json
+import math
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from sph.output import read_pvd
+from validation.case import CASE_NAMES, get_case
+from validation.params import InputError, build_params
+from validation.plan import Job
+from validation.runner import run_sph
+from validation.suite import execute
+
+pytestmark = pytest.mark.smoke
+
+
+@pytest.mark.parametrize("scheme,opts", [("wcsph", {"cfl": 5.0, "force_coef": 5.0,
+                                                    "visc_coef": 5.0}),
+                                         ("muller", {"cfl": 5.0, "force_coef": 5.0})])
+def test_a_run_over_its_stability_limit_ends_diverged_with_its_partial_output(
+        scheme, opts, tmp_path):
+    case = get_case("dam_break")
+    params = build_params(case.Params, {"dx": case.Params().dx * 2})
+    result = run_sph(case, scheme, params, tmp_path, show_progress=False,
+                     scheme_overrides=opts)
+    assert result["status"] == "diverged", result["status"]
+    assert result["reason"]
+    assert 0 < result["t_reached"] < params.t_end and result["steps"] > 0
+    on_disk = json.loads((tmp_path / "result.json").read_text())
+    assert on_disk["status"] == "diverged" and on_disk["steps"] == result["steps"]
+    frames = read_pvd(tmp_path / "snapshots.pvd")
+    assert frames[-1][0] == pytest.approx(result["t_reached"])  # a last snapshot at failure
+    assert (tmp_path / "log.csv").read_text().count("\n") >= result["steps"]
+
+
+def _run_cmd(out):
+    return [sys.executable, "-m", "validation", "run", "dam_break", "--quiet",
+            "--dx", str(0.05715 / 12), "--out", str(out)]
+
+
+def test_sigterm_writes_interrupted_and_a_rerun_completes_it(tmp_path):
+    out = tmp_path / "run"
+    proc = subprocess.Popen(_run_cmd(out), stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    deadline = time.time() + 120
+    while time.time() < deadline and len(list(out.glob("*.vtu"))) < 3:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=120)
+    assert proc.returncode != 0
+    result = json.loads((out / "result.json").read_text())
+    assert result["status"] == "interrupted" and "SIGTERM" in result["reason"]
+    assert result["t_reached"] < result["t_end"]
+    assert not list(out.glob(".*.tmp")), "no half-written files are left behind"
+    frames = read_pvd(out / "snapshots.pvd")
+    assert all((out / f).exists() for _, f in frames)
+    job = Job("dam_break", "sph", "wcsph", str(out), overrides={"dx": 0.05715 / 12})
+    redone = execute(job, "digest", "")
+    assert not redone["reused"] and redone["status"] == "ok"
+    assert execute(job, "digest", "")["reused"]
+
+
+def test_same_inputs_give_bitwise_identical_results(tmp_path):
+    case = get_case("dam_break")
+    params = build_params(case.Params, {"dx": case.Params().dx * 2, "t_end": 0.05})
+    a = run_sph(case, "wcsph", params, tmp_path / "a", show_progress=False)
+    b = run_sph(case, "wcsph", params, tmp_path / "b", show_progress=False)
+    assert a["metrics"] == b["metrics"] and a["steps"] == b["steps"]
+    assert a["series"] == b["series"]
+    fa = (tmp_path / "a" / read_pvd(tmp_path / "a" / "snapshots.pvd")[-1][1]).read_bytes()
+    fb = (tmp_path / "b" / read_pvd(tmp_path / "b" / "snapshots.pvd")[-1][1]).read_bytes()
+    assert fa == fb
+
+
+values = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-5, 5),
+                   st.text(max_size=6), st.booleans())
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(name=st.sampled_from(CASE_NAMES), data=st.data())
+def test_random_parameters_give_a_clean_error_or_a_valid_set_up(name, data):
+    case = get_case(name)
+    fields = [f for f in case.Params.__dataclass_fields__]
+    keys = data.draw(st.lists(st.sampled_from(fields + ["bogus", "dX"]), max_size=3,
+                              unique=True))
+    overrides = {k: data.draw(values) for k in keys}
+    if "dx" in overrides and isinstance(overrides["dx"], float):
+        overrides["dx"] = abs(overrides["dx"]) % 0.2 or 0.01
+    try:
+        params = build_params(case.Params, overrides)
+    except InputError as exc:
+        assert "\n" not in str(exc) and str(exc)
+        return
+    n_across = getattr(params, case.SCALE) / params.dx
+    if not math.isfinite(n_across) or n_across > 60 or \
+            any(not math.isfinite(float(v)) or abs(float(v)) > 1e3
+                for v in overrides.values() if isinstance(v, int | float)):
+        return  # valid but too large to build here
+    try:
+        setup = case.setup(params, "wcsph")
+    except InputError as exc:
+        assert "\n" not in str(exc)
+        return
+    assert np.all(np.isfinite(setup.particles.x))

@@ -1,0 +1,78 @@
+"""The quick validate pipeline end to end: runs, results.json, the HTML report with every
+image and link present, and the pages loaded in headless Chromium (screenshot saved)."""
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from validation.case import CASE_NAMES
+
+ROOT = Path(__file__).resolve().parents[1]
+pytestmark = pytest.mark.smoke
+
+
+@pytest.fixture(scope="module")
+def quick_report(tmp_path_factory):
+    work = tmp_path_factory.mktemp("validate")
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.run([sys.executable, "-m", "validation", "validate", "--quick"],
+                          cwd=work, env=env, capture_output=True, text=True, timeout=900)
+    return work, proc
+
+
+def test_validate_writes_results_and_exits_by_the_gates(quick_report):
+    work, proc = quick_report
+    data = json.loads((work / "reports" / "results.json").read_text())
+    assert set(data) == {"runs", "summary"}
+    summary = data["summary"]
+    assert summary["runs"] == len(data["runs"]) > 100
+    cases = {r["case"] for r in data["runs"]}
+    assert cases == set(CASE_NAMES)
+    assert {r["solver"] for r in data["runs"]} == {"sph", "interfoam"}
+    assert proc.returncode == (1 if summary["gates_failed"] else 0), proc.stderr[-2000:]
+    if summary["gates_failed"]:
+        assert "failed gates:" in proc.stdout
+
+
+def _local_refs(html: str) -> list:
+    return [r for r in re.findall(r'(?:src|href)="([^"#]+)"', html)
+            if not re.match(r"[a-z]+:", r)]
+
+
+def test_every_page_image_and_link_exists(quick_report):
+    work, _ = quick_report
+    reports = work / "reports"
+    pages = [reports / "index.html"] + [reports / f"{c}.html" for c in CASE_NAMES]
+    for page in pages:
+        html = page.read_text()
+        refs = _local_refs(html)
+        assert refs, page
+        missing = [r for r in refs if not (reports / r).exists()]
+        assert not missing, (page.name, missing)
+    index = (reports / "index.html").read_text()
+    assert "Stability maps" in index and "stability_wcsph_cfl_c0.png" in index
+
+
+def test_pages_load_in_headless_chromium(quick_report):
+    browser = shutil.which("chromium") or shutil.which("chromium-browser")
+    if browser is None:
+        pytest.skip("Chromium is not installed (apt-get install -y chromium): the browser "
+                    "check was NOT run")
+    work, _ = quick_report
+    reports = work / "reports"
+    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--allow-file-access-from-files"]
+    for name in ["index", *CASE_NAMES]:
+        url = (reports / f"{name}.html").as_uri()
+        dom = subprocess.run([browser, *flags, "--dump-dom", url], capture_output=True,
+                             text=True, timeout=120).stdout
+        assert "</html>" in dom and "<h1>" in dom, name
+    shot = reports / "screenshot_index.png"
+    subprocess.run([browser, *flags, f"--screenshot={shot}", "--window-size=1200,2400",
+                    (reports / "index.html").as_uri()], capture_output=True, timeout=120)
+    assert shot.exists() and shot.stat().st_size > 10_000
