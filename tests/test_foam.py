@@ -102,7 +102,7 @@ KNOWN = {
     "dam_break": "interFoam's front also leads Martin & Moyce: mean error 10.9% at 10 cells "
                  "across a (target 5%)",
     "droplet_oscillation": "interFoam's period is 17.6% long at 10 cells across R, and does "
-                           "not improve at 20 (19.8%)",
+                           "not improve at 20 (18.2%)",
 }
 COARSE = {"hydrostatic_column": 20, "poiseuille": 15, "dam_break": 10,
           "droplet_oscillation": 10}

@@ -68,5 +68,5 @@ def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
 GATES = [
     Gate("period_error", 0.05,
          "the same 5% target as SPH (issue #3), against the two-phase Lamb period; "
-         "measured 17.6% at 10 and 19.8% at 20 cells across R"),
+         "measured 17.6% at 10 and 18.2% at 20 cells across R"),
 ]
