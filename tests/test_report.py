@@ -76,3 +76,14 @@ def test_pages_load_in_headless_chromium(quick_report):
     subprocess.run([browser, *flags, f"--screenshot={shot}", "--window-size=1200,2400",
                     (reports / "index.html").as_uri()], capture_output=True, timeout=120)
     assert shot.exists() and shot.stat().st_size > 10_000
+
+
+def test_report_command_rewrites_the_pages_from_results_json(quick_report):
+    work, _ = quick_report
+    index = work / "reports" / "index.html"
+    index.unlink()
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.run([sys.executable, "-m", "validation", "report"], cwd=work, env=env,
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert index.exists() and "Stability maps" in index.read_text()

@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import sys
+from pathlib import Path
 
 from validation.case import CASE_NAMES, get_case
 from validation.params import InputError, build_params
@@ -38,6 +39,7 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--np", type=str, default="1", help="interfoam: MPI ranks")
     run.add_argument("--quiet", action="store_true")
     sub.add_parser("openfoam-refs", help="regenerate validation/reference/interfoam")
+    sub.add_parser("report", help="rewrite the HTML report from reports/results.json")
     return p
 
 
@@ -107,6 +109,21 @@ def _run_foam(case, params, args, argv):
     return run_interfoam(case, params, cells, out, nprocs=nprocs, argv=argv), out
 
 
+def cmd_report(folder: Path = Path("reports")) -> int:
+    """The report from an existing results.json, without running anything."""
+    import json
+
+    from validation.report import write_report
+
+    path = folder / "results.json"
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise InputError(f"{path}: cannot read it ({exc}); run make validate first") from None
+    print(f"wrote {write_report(data['runs'], data['summary'], folder)}")
+    return 0
+
+
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
@@ -117,6 +134,8 @@ def main(argv=None) -> int:
             from validation.suite import validate
 
             return validate(quick=args.quick)
+        if args.command == "report":
+            return cmd_report()
         if args.command == "openfoam-refs":
             from validation.foam.refs import regenerate
 
