@@ -111,8 +111,7 @@ class StabilityMap:
         return (dts, (h / dts) ** 2, "dt = h / sqrt(k)")
 
     def jobs(self) -> list:
-        case = get_case(self.case)
-        dx = case.Params().dx * self.dx_factor
+        p = self.params()
         out = []
         for xv in self.x[1]:
             for yv in self.y[1]:
@@ -120,7 +119,7 @@ class StabilityMap:
                 tag = "-".join(f"{k}{v:.4g}" for k, v in opts.items())
                 folder = Path("runs") / "stability" / self.name / tag
                 out.append(Job(self.case, "sph", self.scheme, str(folder),
-                               overrides={"dx": dx, "t_end": self.t_end},
+                               overrides={"dx": p.dx, "t_end": p.t_end},
                                scheme_overrides=opts, group=f"stability:{self.name}",
                                max_steps=self.max_steps))
         return out

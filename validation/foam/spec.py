@@ -84,11 +84,6 @@ class FoamSpec:
         return {"left": "right", "right": "left", "bottom": "top", "top": "bottom"}[side]
 
 
-def uniform_cells(lo, hi, spacing: float) -> tuple:
-    """Cells along each side of [lo, hi] at about ``spacing`` (at least one)."""
-    return tuple(max(1, round((b - a) / spacing)) for a, b in zip(lo, hi, strict=True))
-
-
 def capillary_dt(rho_sum: float, sigma: float, h: float) -> float:
     """Brackbill, Kothe & Zemach (1992) capillary limit dt < sqrt(rho_sum h^3 / (2 pi sigma))."""
     return math.sqrt(rho_sum * h**3 / (2 * math.pi * sigma)) if sigma > 0 else math.inf

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 import matplotlib
 
 matplotlib.use("Agg")
@@ -107,6 +105,3 @@ def _edges(v):
     mid = 0.5 * (lv[1:] + lv[:-1])
     return np.exp(np.concatenate([[2 * lv[0] - mid[0]], mid, [2 * lv[-1] - mid[-1]]]))
 
-
-def finite(v) -> bool:
-    return v is not None and isinstance(v, float | int) and math.isfinite(v)
