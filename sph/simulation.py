@@ -69,6 +69,7 @@ class Simulation:
         self.t = 0.0
         self.dt = 0.0
         self.step_count = 0
+        self.timings: dict[str, float] = {}  # wall seconds by phase, see :meth:`phase_times`
         for init in scheme.inits:
             init(self)
 
@@ -80,14 +81,37 @@ class Simulation:
         """Neighbours, then every stage of the scheme, at the current state. ``dt`` is the
         step being taken, for stages that advance a field (continuity density)."""
         self.dt = dt
+        clock, tm = time.perf_counter, self.timings
+        t0 = clock()
         self.cells.build(self.state.x)
-        for stages in self._stages.values():
+        t1 = clock()
+        tm["neighbours"] = tm.get("neighbours", 0.0) + t1 - t0
+        for phase, stages in self._stages.items():
             for stage in stages:
                 stage(self)
+            t0, t1 = t1, clock()
+            tm[phase] = tm.get(phase, 0.0) + t1 - t0
 
     def constrain(self) -> None:
+        t0 = time.perf_counter()
         for c in self._constraints:
             c(self)
+        self._add_time("constraints", t0)
+
+    def _add_time(self, phase: str, t0: float) -> None:
+        self.timings[phase] = self.timings.get(phase, 0.0) + time.perf_counter() - t0
+
+    def phase_times(self) -> dict[str, float]:
+        """Wall seconds spent so far in each phase: ``neighbours`` (cell-list builds), the
+        scheme's phases (``density``, ``eos``, ``walls``, ``forces``, ...), ``constraints``
+        (reflecting walls), ``integration`` (the integrator's own kicks and drifts),
+        ``checks`` (health reductions), ``probes`` and ``output`` (snapshots)."""
+        tm = dict(self.timings)
+        inside = sum(v for k, v in tm.items() if k not in ("step", "checks", "probes", "output"))
+        step = tm.pop("step", 0.0)
+        if step:
+            tm["integration"] = max(step - inside, 0.0)
+        return tm
 
     def choose_dt(self, vmax: float, amax: float) -> tuple[float, str, dict]:
         limits = {name: fn(vmax, amax) for name, fn in self.scheme.dt_limits}
@@ -112,6 +136,7 @@ class Simulation:
         pending = sorted(t for t in output_times if t <= t_end + 1e-12)
         log, counts, worst = [], {}, {}
         self.evaluate()
+        self.timings = {}
         status, reason = "ok", ""
         if writer is not None and pending and pending[0] <= 0.0:
             writer.write(self)
@@ -119,7 +144,9 @@ class Simulation:
         for cb in callbacks:
             cb(self)
         while self.t < t_end * (1 - 1e-12):
+            t0 = time.perf_counter()
             vmax, amax, ke, dev, comp, finite = fluid_stats(s.v, s.acc, s.m, s.rho, self.nf, rho0)
+            self._add_time("checks", t0)
             if not finite:
                 status, reason = "diverged", "non-finite velocity, acceleration or density"
                 break
@@ -143,16 +170,22 @@ class Simulation:
             for name, lim in limits.items():
                 if lim > 0 and math.isfinite(lim):
                     worst[name] = max(worst.get(name, 0.0), dt / lim)
+            t0 = time.perf_counter()
             self.scheme.integrator.step(self, dt)
+            self._add_time("step", t0)
             self.t += dt
             self.step_count += 1
             counts[limiter] = counts.get(limiter, 0) + 1
             log.append((self.step_count, self.t, dt, limiter, ke, dev))
+            t0 = time.perf_counter()
             for cb in callbacks:
                 cb(self)
+            self._add_time("probes", t0)
+            t0 = time.perf_counter()
             while writer is not None and pending and self.t >= pending[0] - 1e-12:
                 writer.write(self)
                 pending.pop(0)
+            self._add_time("output", t0)
             if progress is not None:
                 progress(self)
         if writer is not None and (status != "ok" or not writer.written_at(self.t)):

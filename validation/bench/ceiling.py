@@ -1,0 +1,178 @@
+"""The speed ceiling of a WCSPH step: hand-written Numba pair loops that visit the same
+neighbours, with the same Wendland C2 kernel, over the same passes as the ``wcsph``
+dam-break step (continuity density, Adami wall pressure, pressure gradient with
+Monaghan artificial viscosity), doing only the arithmetic those passes need.
+
+Nothing else is done: no neighbour build, no EOS, no integration, no checks. The ratio
+of the full step's time to these loops' time says how much the generated loops and the
+plain-Python step around them cost over the least possible (issue #6, part 2).
+
+Kernel: Wendland C2, support 2h, F = W'/r = -5 s (1 - q/2)^3 / h^2 (Wendland 1995).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from numba import njit, prange
+
+
+@njit(cache=True, inline="always")
+def _row_range(start, cc, nc, i, o1):
+    """The sorted slots of the three cells (c0 - 1 .. c0 + 1) of row c1 + o1 around i:
+    with cells numbered c0 + c1 nc0 they are contiguous on a non-periodic axis 0."""
+    c1 = cc[i, 1] + o1
+    if c1 < 0 or c1 >= nc[1]:
+        return 0, 0
+    lo = max(cc[i, 0] - 1, 0)
+    hi = min(cc[i, 0] + 1, nc[0] - 1)
+    return start[lo + c1 * nc[0]], start[hi + c1 * nc[0] + 1]
+
+
+@njit(cache=True, parallel=True, fastmath=True)
+def continuity(x, v, m, start, order, cc, nc, nf, h, norm, drho):
+    """drho_i = sum_j m_j F_ij x_ij . v_ij over every neighbour (Monaghan 1992)."""
+    rc2 = 4.0 * h * h
+    c = -5.0 * norm / (h * h)
+    inv2h = 0.5 / h
+    for i in prange(nf):
+        acc = 0.0
+        for o1 in range(-1, 2):
+            k0, k1 = _row_range(start, cc, nc, i, o1)
+            for k in range(k0, k1):
+                j = order[k]
+                dx0 = x[i, 0] - x[j, 0]
+                dx1 = x[i, 1] - x[j, 1]
+                r2 = dx0 * dx0 + dx1 * dx1
+                if r2 < rc2 and j != i:
+                    u = 1.0 - np.sqrt(r2) * inv2h
+                    xv = dx0 * (v[i, 0] - v[j, 0]) + dx1 * (v[i, 1] - v[j, 1])
+                    acc += m[j] * c * u * u * u * xv
+        drho[i] = acc
+
+
+@njit(cache=True, parallel=True, fastmath=True)
+def wall_sums(x, v, rho, p, start, order, cc, nc, nf, n, h, norm, out):
+    """For each wall particle: sum W, sum p W, sum rho x W (2), sum v W (2) over fluid
+    neighbours (Adami et al. 2012, eqs. 22-23)."""
+    rc2 = 4.0 * h * h
+    for i in prange(nf, n):
+        s0 = s1 = s2 = s3 = s4 = s5 = 0.0
+        for o1 in range(-1, 2):
+            k0, k1 = _row_range(start, cc, nc, i, o1)
+            for k in range(k0, k1):
+                j = order[k]
+                if j >= nf:
+                    continue
+                dx0 = x[i, 0] - x[j, 0]
+                dx1 = x[i, 1] - x[j, 1]
+                r2 = dx0 * dx0 + dx1 * dx1
+                if r2 < rc2:
+                    q = np.sqrt(r2) / h
+                    u = 1.0 - q * 0.5
+                    u2 = u * u
+                    w = norm * u2 * u2 * (2.0 * q + 1.0)
+                    s0 += w
+                    s1 += p[j] * w
+                    s2 += rho[j] * dx0 * w
+                    s3 += rho[j] * dx1 * w
+                    s4 += v[j, 0] * w
+                    s5 += v[j, 1] * w
+        out[i, 0] = s0
+        out[i, 1] = s1
+        out[i, 2] = s2
+        out[i, 3] = s3
+        out[i, 4] = s4
+        out[i, 5] = s5
+
+
+@njit(cache=True, parallel=True, fastmath=True)
+def forces(x, v, m, rho, p, start, order, cc, nc, nf, h, norm, alpha, c0, acc):
+    """a_i = -sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2 + Pi_ij) F_ij x_ij
+    (Monaghan 1992, eqs. 3.3 and 4.1, beta = 0)."""
+    rc2 = 4.0 * h * h
+    c = -5.0 * norm / (h * h)
+    inv2h = 0.5 / h
+    eta2 = 0.01 * h * h
+    for i in prange(nf):
+        a0 = 0.0
+        a1 = 0.0
+        pi = p[i] / (rho[i] * rho[i])
+        for o1 in range(-1, 2):
+            k0, k1 = _row_range(start, cc, nc, i, o1)
+            for k in range(k0, k1):
+                j = order[k]
+                dx0 = x[i, 0] - x[j, 0]
+                dx1 = x[i, 1] - x[j, 1]
+                r2 = dx0 * dx0 + dx1 * dx1
+                if r2 < rc2 and j != i:
+                    u = 1.0 - np.sqrt(r2) * inv2h
+                    f = c * u * u * u
+                    xv = dx0 * (v[i, 0] - v[j, 0]) + dx1 * (v[i, 1] - v[j, 1])
+                    coef = pi + p[j] / (rho[j] * rho[j])
+                    if xv < 0.0:
+                        coef += alpha * c0 * h * xv / ((r2 + eta2) * 0.5 * (rho[i] + rho[j]))
+                    a0 -= m[j] * coef * f * dx0
+                    a1 -= m[j] * coef * f * dx1
+        acc[i, 0] = a0
+        acc[i, 1] = a1
+
+
+@njit(cache=True, parallel=True)
+def count_pairs(x, start, order, cc, nc, lo, hi, rc2, fluid_sources):
+    """Neighbour pairs (i, j), j != i, within the cut-off, for targets lo <= i < hi."""
+    total = 0
+    for i in prange(lo, hi):
+        for o1 in range(-1, 2):
+            k0, k1 = _row_range(start, cc, nc, i, o1)
+            for k in range(k0, k1):
+                j = order[k]
+                if j == i or j >= fluid_sources:
+                    continue
+                dx0 = x[i, 0] - x[j, 0]
+                dx1 = x[i, 1] - x[j, 1]
+                if dx0 * dx0 + dx1 * dx1 < rc2:
+                    total += 1
+    return total
+
+
+def pairs_per_step(sim) -> int:
+    """Pairs the dam-break step's three passes visit: fluid-all twice, wall-fluid once."""
+    s, c, nf = sim.state, sim.cells, sim.nf
+    n = len(s.x)
+    rc2 = sim.scheme.cutoff**2
+    c.build(s.x)
+    fluid = count_pairs(s.x, c.start, c.order, c.cc, c.nc, 0, nf, rc2, n)
+    wall = count_pairs(s.x, c.start, c.order, c.cc, c.nc, nf, n, rc2, nf)
+    return 2 * fluid + wall
+
+
+def time_ceiling(sim, repeats: int = 200) -> float:
+    """Median seconds of one pass of the three ceiling loops on ``sim``'s current state
+    (its cell list built once, as the step builds it once)."""
+    s, c, nf = sim.state, sim.cells, sim.nf
+    if s.x.shape[1] != 2 or np.any(c.periodic):
+        raise ValueError("the ceiling loops are written for a 2D scene without periodic axes")
+    n = len(s.x)
+    h = sim.scheme.h_eff
+    norm = 7.0 / (4.0 * np.pi * h * h)
+    cfg = sim.scheme.cfg
+    drho = np.empty(n)
+    acc = np.empty_like(s.x)
+    sums = np.empty((n, 6))
+    c.build(s.x)
+    args = (c.start, c.order, c.cc, c.nc)
+
+    def once():
+        continuity(s.x, s.v, s.m, *args, nf, h, norm, drho)
+        wall_sums(s.x, s.v, s.rho, s.p, *args, nf, n, h, norm, sums)
+        forces(s.x, s.v, s.m, s.rho, s.p, *args, nf, h, norm, cfg.alpha, cfg.c0, acc)
+
+    once()
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        once()
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times))
