@@ -9,7 +9,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 export WM_PROJECT_DIR ?= /usr/share/openfoam
 
-.PHONY: test validate openfoam-refs lint clean tools
+.PHONY: test validate bench openfoam-refs lint clean tools
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -29,6 +29,10 @@ test: $(STAMP) tools
 
 validate: $(STAMP) tools
 	$(PY) -m validation validate $(if $(QUICK),--quick,)
+
+# PySPH goes into its own .venv-peers (created by the benchmark), never into .venv.
+bench: $(STAMP)
+	$(PY) -m validation bench $(if $(QUICK),--quick,)
 
 openfoam-refs: $(STAMP) tools
 	$(PY) -m validation openfoam-refs

@@ -40,6 +40,9 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--quiet", action="store_true")
     sub.add_parser("openfoam-refs", help="regenerate validation/reference/interfoam")
     sub.add_parser("report", help="rewrite the HTML report from reports/results.json")
+    bench = sub.add_parser("bench", help="speed: PySPH side by side, ceiling, scaling, "
+                           "start-up, specialisation; writes reports/bench.json and .html")
+    bench.add_argument("--quick", action="store_true", help="the small version (minutes)")
     return p
 
 
@@ -124,6 +127,21 @@ def cmd_report(folder: Path = Path("reports")) -> int:
     return 0
 
 
+def cmd_bench(quick: bool, folder: Path = Path("reports")) -> int:
+    """``make bench``; afterwards the report's pages are rewritten (if there is a
+    results.json) so that they link to the benchmark page."""
+    from validation.bench.suite import run_bench
+
+    data = run_bench(quick=quick, out=folder)
+    print(f"wrote {folder / 'bench.json'} and {folder / 'bench.html'}")
+    for name, v in data["verdicts"].items():
+        value = f"{v['value']:.4g}" if isinstance(v["value"], float) else str(v["value"])
+        print(f"  {name:28s} {value:>12}  {'met' if v['met'] else 'NOT met'}")
+    if (folder / "results.json").exists():
+        cmd_report(folder)
+    return 0
+
+
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
@@ -136,6 +154,8 @@ def main(argv=None) -> int:
             return validate(quick=args.quick)
         if args.command == "report":
             return cmd_report()
+        if args.command == "bench":
+            return cmd_bench(args.quick)
         if args.command == "openfoam-refs":
             from validation.foam.refs import regenerate
 

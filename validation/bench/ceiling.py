@@ -176,3 +176,34 @@ def time_ceiling(sim, repeats: int = 200) -> float:
         once()
         times.append(time.perf_counter() - t0)
     return float(np.median(times))
+
+
+def measure(dx: float, threads: int, t_end: float, repeats: int = 3) -> dict:
+    """The scene's full step against the ceiling loops on ``threads`` threads: medians of
+    ``repeats`` runs to ``t_end`` (after a warm-up), with the per-phase seconds of the
+    median run."""
+    import numba
+
+    from validation.bench import scene
+
+    numba.set_num_threads(threads)
+    scene.simulation(dx).run(t_end / 20)
+    runs = []
+    for _ in range(repeats):
+        sim = scene.simulation(dx)
+        res = sim.run(t_end)
+        runs.append((res.wall_s / res.steps, res, sim))
+    runs.sort(key=lambda r: r[0])
+    step_s, res, sim = runs[len(runs) // 2]
+    ceil_s = time_ceiling(sim)
+    pairs = pairs_per_step(sim)
+    n = sim.state.x.shape[0]
+    return {
+        "threads": threads, "particles": n, "steps": res.steps, "pairs_per_step": pairs,
+        "step_s": step_s, "ceiling_s": ceil_s,
+        "pairs_per_s_step": pairs / step_s, "pairs_per_s_ceiling": pairs / ceil_s,
+        "particle_steps_per_s_step": n / step_s, "particle_steps_per_s_ceiling": n / ceil_s,
+        "ratio": step_s / ceil_s,
+        "phases": {k: v for k, v in sorted(sim.phase_times().items(), key=lambda kv: -kv[1])},
+        "phases_total_s": res.wall_s,
+    }

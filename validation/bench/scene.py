@@ -76,9 +76,10 @@ def particles(dx: float, dim: int = 2, depth: float = 0.5) -> tuple[Particles, D
 
 
 def scheme_options(p: SceneParams, **extra) -> dict:
-    return dict(rho0=p.rho0, gravity=(0.0, -p.g), U=p.c0 / 10.0, c0_factor=10.0,
+    opts = dict(rho0=p.rho0, gravity=(0.0, -p.g), U=p.c0 / 10.0, c0_factor=10.0,
                 gamma=p.gamma, hdx=p.hdx, viscosity="artificial", alpha=p.alpha,
-                diffusion="none", cfl=p.cfl, **extra)
+                diffusion="none", cfl=p.cfl)
+    return {**opts, **extra}
 
 
 def simulation(dx: float, dim: int = 2, **extra) -> Simulation:

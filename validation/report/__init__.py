@@ -79,6 +79,7 @@ def write_report(results: list, summary: dict, folder: Path) -> Path:
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     env = _env()
+    env.globals["bench_page"] = (folder / "bench.html").exists()
     sweep = [r for r in results if r.get("group") == "sweep"]
     pages = []
     for name in CASE_NAMES:

@@ -1,0 +1,87 @@
+"""``reports/bench.html``: the benchmark page, rendered from ``bench.json`` only."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from validation.report import _env
+from validation.report.plots import _save, plt
+
+
+def front_plot(rows: list, folder: Path) -> str | None:
+    """Front Z = x / a against T = t sqrt(2 g / a): ours, PySPH, Martin & Moyce."""
+    from cases.dam_break import FRONT_TABLE
+    from validation.bench import scene
+    from validation.references import load_table
+
+    ref, _ = load_table(FRONT_TABLE)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    factor = math.sqrt(2 * scene.G / scene.WIDTH)
+    seen = set()
+    for r in rows:
+        if r["dx"] in seen:
+            continue
+        seen.add(r["dx"])
+        for key, style, label in (("ours_series", "-", "wcsph"), ("pysph_series", "--", "PySPH")):
+            s = r.get(key)
+            if s:
+                ax.plot(np.asarray(s["t"]) * factor, np.asarray(s["front"]) / scene.WIDTH, style,
+                        label=f"{label}, dx = {r['dx']:g}")
+    ax.plot(ref["T"], ref["Z"], "ko", label="Martin & Moyce (1952)")
+    ax.set_xlabel("T = t sqrt(2g/a)")
+    ax.set_ylabel("Z = x / a")
+    ax.legend(fontsize=8)
+    return _save(fig, folder / "bench_front.png")
+
+
+def scaling_plot(scaling: dict, folder: Path) -> str | None:
+    runs = [r for r in scaling["runs"] if "error" not in r]
+    if not runs:
+        return None
+    fig, ax = plt.subplots(figsize=(5, 3.6))
+    for dim, marker in ((2, "o-"), (3, "s")):
+        rs = [r for r in runs if r["dim"] == dim]
+        if rs:
+            ax.loglog([r["particles"] for r in rs], [r["s_per_step"] for r in rs], marker,
+                      label=f"{dim}D")
+    ax.set_xlabel("particles N")
+    ax.set_ylabel("seconds per step")
+    ax.legend()
+    return _save(fig, folder / "bench_scaling.png")
+
+
+def phases_plot(ceiling: dict, folder: Path) -> str:
+    fig, ax = plt.subplots(figsize=(6, 3.2))
+    for k, c in enumerate(ceiling["by_threads"]):
+        names = list(c["phases"])
+        left = 0.0
+        for name in names:
+            v = c["phases"][name] / c["steps"] * 1e3
+            ax.barh(k, v, left=left, label=name if k == 0 else None)
+            left += v
+    ax.set_yticks(range(len(ceiling["by_threads"])),
+                  [f"{c['threads']} thread(s)" for c in ceiling["by_threads"]])
+    ax.set_xlabel("ms per step")
+    ax.legend(fontsize=7, ncol=4)
+    return _save(fig, folder / "bench_phases.png")
+
+
+def write_page(data: dict, folder: Path) -> Path:
+    folder = Path(folder)
+    page = {
+        "front_png": front_plot(data["pysph"], folder) if data["pysph"] else None,
+        "scaling_png": scaling_plot(data["scaling"], folder),
+        "phases_png": phases_plot(data["ceiling"], folder),
+    }
+    env = _env()
+    env.globals["bench_page"] = True
+    path = folder / "bench.html"
+    tmp = path.with_suffix(".html.tmp")
+    tmp.write_text(env.get_template("bench.html.j2").render(
+        d=data, page=page, summary={"interfoam_source": "runs"},
+        has_index=(folder / "index.html").exists()))
+    tmp.replace(path)
+    return path

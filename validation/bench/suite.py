@@ -1,0 +1,144 @@
+"""``make bench``: the six parts of issue #6, run side by side in one call, written to
+``reports/bench.json`` and ``reports/bench.html``.
+
+Every figure is a median over ``repeats`` runs after a warm-up; every ratio comes from
+runs made in this call. ``--quick`` is the small version (one resolution, fewer sizes and
+repetitions) for checking the pipeline, not for quoting.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numba
+
+from validation.bench import ceiling, pysph_side, scaling, scene, specialisation, startup
+from validation.provenance import cpu_model, package_versions
+from validation.result import write_json
+
+
+@dataclass(frozen=True)
+class Size:
+    pysph_dx: tuple
+    threads: tuple
+    repeats: int
+    scaling_steps: int
+    startup_repeats: int
+    ceiling_t_end: float
+
+
+FULL = Size(pysph_dx=(0.03, 0.015), threads=(1, 2), repeats=3, scaling_steps=20,
+            startup_repeats=3, ceiling_t_end=0.25)
+QUICK = Size(pysph_dx=(0.03,), threads=(1, 2), repeats=3, scaling_steps=5,
+             startup_repeats=1, ceiling_t_end=0.05)
+
+TARGETS = {
+    "pysph_speedup": (3.0, "issue #6: the same end time at least 3x faster than PySPH at "
+                           "2 threads, with a front error no worse"),
+    "ceiling_ratio": (2.0, "issue #6: the full step within 2x of the hand-written loops"),
+    "scaling_exponent": (1.05, "issue #6: cost grows no faster than N^1.05"),
+    "warm_s": (3.0, "issue #6: a warm start under 3 s"),
+    "cold_s": (30.0, "issue #6: a cold compile under 30 s"),
+}
+
+
+def interfoam_cost(results_path: Path = Path("reports/results.json")) -> dict:
+    """interFoam's and SPH's dam-break runs from the last ``make validate``, so that the
+    time each takes to reach a front error can be read side by side (issue #6, part 6)."""
+    if results_path.exists():
+        runs = json.loads(results_path.read_text())["runs"]
+        source = str(results_path)
+    else:
+        from validation.foam.refs import foam_results
+
+        runs, source = foam_results(), "validation/reference/interfoam (committed summary)"
+    rows = []
+    for r in runs:
+        if r.get("case") != "dam_break" or r.get("group", "sweep") != "sweep":
+            continue
+        foam = r["solver"] == "interfoam"
+        rows.append({
+            "solver": r["solver"], "scheme": r.get("scheme"),
+            "resolution": (f"{r.get('cells_across')} cells across a ({r.get('cells')} cells)"
+                           if foam else f"dx = a/{r['params']['a'] / r['params']['dx']:.3g}"),
+            "processes_or_threads": r.get("nprocs") if foam else
+            r.get("provenance", {}).get("threads"),
+            "wall_s": r.get("wall_s"), "status": r.get("status"),
+            "front_mean_error": r.get("metrics", {}).get("front_mean_error"),
+        })
+    rows.sort(key=lambda row: (row["solver"], row["scheme"] or "", row["wall_s"] or 0))
+    return {"source": source, "runs": rows}
+
+
+def machine() -> dict:
+    return {"cpu": cpu_model(), "cores": os.cpu_count(),
+            "threads_available": numba.config.NUMBA_NUM_THREADS,
+            "threading_layer": _threading_layer()}
+
+
+def _threading_layer() -> str:
+    try:
+        return numba.threading_layer()
+    except ValueError:
+        return "not yet initialised"
+
+
+def run_bench(quick: bool = False, out: Path = Path("reports"), log=print) -> dict:
+    size = QUICK if quick else FULL
+    rows, note = pysph_side.side_by_side(size.pysph_dx, size.threads, size.repeats, log)
+    ceil = [ceiling.measure(scene.PYSPH_DX, t, size.ceiling_t_end, size.repeats)
+            for t in size.threads]
+    for c in ceil:
+        log(f"bench: ceiling, {c['threads']} thread(s): step/ceiling = {c['ratio']:.2f}")
+    top = max(ceil, key=lambda c: c["threads"])
+    spec = specialisation.run(scene.PYSPH_DX, 200, size.repeats, max(size.threads))
+    log(f"bench: all terms / scene terms per step = {spec['ratio']:.2f}")
+    data = {
+        "quick": quick,
+        "machine": machine(),
+        "versions": {**package_versions(), "pysph": next(
+            (r["pysph_version"] for r in rows if r.get("pysph_version")), None)},
+        "scene": scene.SceneParams().__dict__,
+        "pysph": rows,
+        "pysph_note": note,
+        "ceiling": {k: top[k] for k in ("pairs_per_s_ceiling", "pairs_per_s_step", "ratio",
+                                        "phases", "threads")} | {"by_threads": ceil},
+        "scaling": scaling.run(quick, size.scaling_steps, log),
+        "startup": startup.run(("wcsph", "muller"), size.startup_repeats, log),
+        "specialisation": spec,
+        "interfoam": interfoam_cost(),
+        "targets": {k: {"limit": v, "why": why} for k, (v, why) in TARGETS.items()},
+    }
+    data["verdicts"] = verdicts(data)
+    write_json(out / "bench.json", data)
+    from validation.bench.page import write_page
+
+    write_page(data, out)
+    return data
+
+
+def verdicts(d: dict) -> dict:
+    """Each target, met or not, with the measured figure."""
+    out = {}
+    two = [r for r in d["pysph"] if r["threads"] == max(x["threads"] for x in d["pysph"])]
+    for r in two:
+        ok = r["speedup"] is not None and r["speedup"] >= TARGETS["pysph_speedup"][0]
+        no_worse = (r["pysph_front_err"] is not None
+                    and r["ours_front_err"] <= r["pysph_front_err"])
+        out[f"pysph_speedup dx={r['dx']:g}"] = {"value": r["speedup"], "met": ok and no_worse,
+                                                 "front_no_worse": no_worse}
+    out["ceiling_ratio"] = {"value": d["ceiling"]["ratio"],
+                            "met": d["ceiling"]["ratio"] <= TARGETS["ceiling_ratio"][0]}
+    exp = d["scaling"]["exponent"]
+    out["scaling_exponent"] = {"value": exp,
+                               "met": exp is not None and exp <= TARGETS["scaling_exponent"][0]}
+    big = [r for r in d["scaling"]["runs"] if r["dim"] == 2 and r["particles"] >= 5e5]
+    if big:
+        out["no_oom_1e6"] = {"value": big[0].get("peak_rss_bytes"), "met": "error" not in big[0]}
+    for scheme, s in d["startup"].items():
+        for k in ("warm_s", "cold_s"):
+            out[f"{k} {scheme}"] = {"value": s[k], "met": s[k] <= TARGETS[k][0]}
+    return out
