@@ -1,8 +1,10 @@
 """The one module that owns the neighbour loops.
 
 A :class:`Pass` is a list of :class:`Term` pair functions evaluated over every neighbour
-pair (i, j) within a cut-off. The loop over i, over the 3^dim cells around i and over the
-particles in them is generated here as Python source, specialised to the dimension, the
+pair (i, j) within a cut-off. The loop over i, over the 3^(dim-1) rows of cells around i
+and over the particles in them is generated here as Python source (cells are numbered
+along axis 0 first, so the three cells of a row are one run of sorted slots; a periodic
+axis 0 falls back to cell by cell at its ends), specialised to the dimension, the
 kernels and the terms in use, written to a cache folder and compiled by Numba with
 ``cache=True``. So a term a scheme does not use is never in the loop, and a second process
 loads the compiled pass from disk.
@@ -191,60 +193,26 @@ def generate_source(p: Pass, dim: int) -> str:
             lines += [f"{ind}a_{name}_{a}{b} = 0.0" for a in D for b in D]
     lines += [f"{ind}xi{d} = x[i, {d}]" for d in D]
     lines += [f"{ind}vi{d} = v[i, {d}]" for d in D]
-    for d in reversed(D):
+    for d in reversed(D[1:]):
         lines += _axis_block(d, ind)
         ind += "    "
     strides = [" * ".join(f"nc[{e}]" for e in range(d)) for d in D[1:]]
-    key = " + ".join(["c0"] + [f"c{d + 1} * {st}" for d, st in enumerate(strides)])
+    row = " + ".join(f"c{d + 1} * {st}" for d, st in enumerate(strides)) or "0"
+    body = _pair_body(p, dim, kernels)
     lines += [
-        f"{ind}key = {key}",
-        f"{ind}for k in range(start[key], start[key + 1]):",
-        f"{ind}    j = order[k]",
+        f"{ind}row = {row}",
+        f"{ind}if periodic[0] == 0 or (cc[i, 0] >= 1 and cc[i, 0] <= nc[0] - 2):",
+        f"{ind}    sh0 = 0.0",
+        f"{ind}    k0 = start[row + max(cc[i, 0] - 1, 0)]",
+        f"{ind}    k1 = start[row + min(cc[i, 0] + 1, nc[0] - 1) + 1]",
+        f"{ind}    for k in range(k0, k1):",
+        *[f"{ind}        {line}" for line in body],
+        f"{ind}else:",
     ]
-    ind += "    "
-    if not p.include_self:
-        lines += [f"{ind}if j == i:", f"{ind}    continue"]
-    if p.sources == "fluid":
-        lines += [f"{ind}if j >= nf:", f"{ind}    continue"]
-    lines += [f"{ind}dx{d} = xi{d} - x[j, {d}] - sh{d}" for d in D]
-    lines += [
-        f"{ind}r2 = " + " + ".join(f"dx{d} * dx{d}" for d in D),
-        f"{ind}if r2 >= rc2:",
-        f"{ind}    continue",
-        f"{ind}r = np.sqrt(r2)",
-        f"{ind}xv = " + " + ".join(f"dx{d} * (vi{d} - v[j, {d}])" for d in D),
-    ]
-    if any(kind == "v" for term in p.terms for kind, _ in term.slots):
-        lines += [
-            f"{ind}if j < nf:",
-            *[f"{ind}    vtj{d} = v[j, {d}]" for d in D],
-            f"{ind}else:",
-            *[f"{ind}    vtj{d} = vt[j, {d}]" for d in D],
-        ]
-    computed = set()
-    for term in p.terms:
-        k = kernels.index(term.kernel) if term.needs else None
-        for q in term.needs:
-            if (k, q) not in computed:
-                lines.append(f"{ind}q{k}_{q} = k{k}_{q}(r, kh{k}, kn{k}, {dim})")
-                computed.add((k, q))
-    for t, term in enumerate(p.terms):
-        k = kernels.index(term.kernel) if term.needs else None
-        qs = [f"q{k}_{q}" if q in term.needs else "0.0" for q in ("w", "f", "lap")]
-        extra = "".join(f", P_{name}" for name in term.params)
-        lines.append(f"{ind}out{t} = t{t}(i, j, r, xv, {', '.join(qs)}, s{extra})")
-        for slot, (kind, name) in enumerate(term.slots):
-            val = f"out{t}[{slot}]"
-            if kind == "s":
-                lines.append(f"{ind}a_{name} += {val}")
-            elif kind == "x":
-                lines += [f"{ind}a_{name}_{d} += {val} * dx{d}" for d in D]
-            elif kind == "v":
-                lines += [f"{ind}a_{name}_{d} += {val} * (vi{d} - vtj{d})" for d in D]
-            elif kind == "vj":
-                lines += [f"{ind}a_{name}_{d} += {val} * v[j, {d}]" for d in D]
-            else:
-                lines += [f"{ind}a_{name}_{a}{b} += {val} * dx{a} * dx{b}" for a in D for b in D]
+    lines += _axis_block(0, ind + "    ")
+    lines += [f"{ind}        key = c0 + row",
+              f"{ind}        for k in range(start[key], start[key + 1]):",
+              *[f"{ind}            {line}" for line in body]]
     ind = "        "
     if p.finisher:
         args = []
@@ -269,6 +237,57 @@ def generate_source(p: Pass, dim: int) -> str:
                 lines += [f"{ind}w_{name}[i, {a}, {b}] = a_{name}_{a}{b}" for a in D for b in D]
     return "\n".join(lines) + "\n"
 
+
+
+def _pair_body(p: Pass, dim: int, kernels: list) -> list[str]:
+    """The loop body for one candidate slot ``k``: the distance test, the kernel values the
+    terms need, the pair functions and the accumulation into their slots."""
+    D = range(dim)
+    lines = ["j = order[k]"]
+    if not p.include_self:
+        lines += ["if j == i:", "    continue"]
+    if p.sources == "fluid":
+        lines += ["if j >= nf:", "    continue"]
+    lines += [f"dx{d} = xi{d} - x[j, {d}] - sh{d}" for d in D]
+    lines += [
+        "r2 = " + " + ".join(f"dx{d} * dx{d}" for d in D),
+        "if r2 >= rc2:",
+        "    continue",
+        "r = np.sqrt(r2)",
+        "xv = " + " + ".join(f"dx{d} * (vi{d} - v[j, {d}])" for d in D),
+    ]
+    if any(kind == "v" for term in p.terms for kind, _ in term.slots):
+        lines += [
+            "if j < nf:",
+            *[f"    vtj{d} = v[j, {d}]" for d in D],
+            "else:",
+            *[f"    vtj{d} = vt[j, {d}]" for d in D],
+        ]
+    computed = set()
+    for term in p.terms:
+        k = kernels.index(term.kernel) if term.needs else None
+        for q in term.needs:
+            if (k, q) not in computed:
+                lines.append(f"q{k}_{q} = k{k}_{q}(r, kh{k}, kn{k}, {dim})")
+                computed.add((k, q))
+    for t, term in enumerate(p.terms):
+        k = kernels.index(term.kernel) if term.needs else None
+        qs = [f"q{k}_{q}" if q in term.needs else "0.0" for q in ("w", "f", "lap")]
+        extra = "".join(f", P_{name}" for name in term.params)
+        lines.append(f"out{t} = t{t}(i, j, r, xv, {', '.join(qs)}, s{extra})")
+        for slot, (kind, name) in enumerate(term.slots):
+            val = f"out{t}[{slot}]"
+            if kind == "s":
+                lines.append(f"a_{name} += {val}")
+            elif kind == "x":
+                lines += [f"a_{name}_{d} += {val} * dx{d}" for d in D]
+            elif kind == "v":
+                lines += [f"a_{name}_{d} += {val} * (vi{d} - vtj{d})" for d in D]
+            elif kind == "vj":
+                lines += [f"a_{name}_{d} += {val} * v[j, {d}]" for d in D]
+            else:
+                lines += [f"a_{name}_{a}{b} += {val} * dx{a} * dx{b}" for a in D for b in D]
+    return lines
 
 def cache_dir() -> Path:
     """Where generated passes live: ``$SPH_CACHE_DIR`` or ``~/.cache/sph-suite``."""

@@ -93,3 +93,33 @@ def test_adami_wall_extrapolation(dim, rng):
          finisher=b.finishers["walls"], targets="wall", sources="fluid")
     for field, value in want.items():
         _close(getattr(state, field)[nf:], value)
+
+
+@pytest.mark.parametrize("dim", (2, 3))
+@pytest.mark.parametrize("name", ("continuity", "pressure_gradient", "artificial_viscosity"))
+def test_periodic_pass_equals_explicit_images(name, dim, rng):
+    """A pass on a fully periodic box equals the same pass over the particles plus their
+    3^dim - 1 shifted images placed explicitly (no periodic axis): this checks the wrap of
+    the cell stencil, including the contiguous-row path at the ends of axis 0."""
+    L, n, dx = 0.5, 120, 0.05
+    x = rng.random((n, dim)) * L
+    v = rng.standard_normal((n, dim))
+    rho = 1000 * (1 + 0.02 * rng.standard_normal(n))
+    p = 1e3 * rng.standard_normal(n)
+    m = 1000 * dx**dim * (1 + 0.1 * rng.random(n))
+    scheme = make_scheme("wcsph", dim=dim, dx=dx, U=2.0, viscosity="artificial", alpha=0.1)
+    consts = {**scheme.consts, "alpha": 0.1, "c0": scheme.cfg.c0}
+    term = TERMS.get(name)(scheme.cfg)
+    periodic = Domain(lo=(0.0,) * dim, hi=(L,) * dim, periodic=(True,) * dim)
+    state = make_state(Particles(x=x, v=v, mass=m, rho=rho, p=p), {"drho"})
+    _run(term, state, periodic, consts, n, dim)
+    shifts = np.array(np.meshgrid(*[(-L, 0.0, L)] * dim, indexing="ij")).reshape(dim, -1).T
+    shifts = shifts[np.any(shifts != 0, axis=1)]
+    k = len(shifts)
+    images = Particles(x=np.vstack([x] + [x + s for s in shifts]), v=np.tile(v, (k + 1, 1)),
+                       mass=np.tile(m, k + 1), rho=np.tile(rho, k + 1), p=np.tile(p, k + 1),
+                       kind=np.r_[np.zeros(n, int), np.ones(k * n, int)])
+    flat = make_state(images, {"drho"})
+    _run(term, flat, Domain(lo=(-L,) * dim, hi=(2 * L,) * dim), consts, n, dim)
+    field = "drho" if name == "continuity" else "acc"
+    _close(getattr(state, field)[:n], getattr(flat, field)[:n])

@@ -89,7 +89,8 @@ def wall_sums(x, v, rho, p, start, order, cc, nc, nf, n, h, norm, out):
 
 @njit(cache=True, parallel=True, fastmath=True)
 def forces(x, v, m, rho, p, start, order, cc, nc, nf, h, norm, alpha, c0, acc):
-    """a_i = -sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2 + Pi_ij) F_ij x_ij
+    """a_i = -sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2 + Pi_ij) F_ij x_ij, with
+    Pi_ij = -alpha c0 h (x_ij . v_ij) / ((r^2 + eta^2) rho_ij) where x_ij . v_ij < 0
     (Monaghan 1992, eqs. 3.3 and 4.1, beta = 0)."""
     rc2 = 4.0 * h * h
     c = -5.0 * norm / (h * h)
@@ -112,7 +113,7 @@ def forces(x, v, m, rho, p, start, order, cc, nc, nf, h, norm, alpha, c0, acc):
                     xv = dx0 * (v[i, 0] - v[j, 0]) + dx1 * (v[i, 1] - v[j, 1])
                     coef = pi + p[j] / (rho[j] * rho[j])
                     if xv < 0.0:
-                        coef += alpha * c0 * h * xv / ((r2 + eta2) * 0.5 * (rho[i] + rho[j]))
+                        coef -= alpha * c0 * h * xv / ((r2 + eta2) * 0.5 * (rho[i] + rho[j]))
                     a0 -= m[j] * coef * f * dx0
                     a1 -= m[j] * coef * f * dx1
         acc[i, 0] = a0

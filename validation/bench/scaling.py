@@ -19,9 +19,8 @@ import time
 
 import numpy as np
 
-SIZES_2D = (1e4, 1e5, 1e6)
-SIZE_3D = 1e5
-SIZES_QUICK = (1e4, 1e5)
+SIZES = ((2, 1e4), (2, 1e5), (2, 1e6), (3, 1e5))
+SIZES_QUICK = ((2, 1e4), (2, 1e5), (3, 1e5))
 
 
 def dx_for(n: float, dim: int) -> float:
@@ -76,8 +75,8 @@ def worker(dim: int, n: float, steps: int) -> dict:
             "bytes_per_particle": (peak - base) / np_, "peak_rss_bytes": peak}
 
 
-def run(quick: bool, steps: int, log=print) -> dict:
-    sizes = [(2, n) for n in (SIZES_QUICK if quick else SIZES_2D)] + [(3, SIZE_3D)]
+def run(sizes, steps: int, log=print) -> dict:
+    """Each (dim, particles) of ``sizes`` in its own process, ``steps`` steps each."""
     rows = []
     for dim, n in sizes:
         cmd = [sys.executable, "-m", "validation.bench.scaling", "--dim", str(dim),

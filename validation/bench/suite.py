@@ -25,15 +25,18 @@ class Size:
     pysph_dx: tuple
     threads: tuple
     repeats: int
+    scaling: tuple
     scaling_steps: int
     startup_repeats: int
     ceiling_t_end: float
+    specialisation_steps: int = 200
+    scene_dx: float = scene.PYSPH_DX  # the ceiling's and the specialisation's spacing
 
 
-FULL = Size(pysph_dx=(0.03, 0.015), threads=(1, 2), repeats=3, scaling_steps=20,
-            startup_repeats=3, ceiling_t_end=0.25)
-QUICK = Size(pysph_dx=(0.03,), threads=(1, 2), repeats=3, scaling_steps=5,
-             startup_repeats=1, ceiling_t_end=0.05)
+FULL = Size(pysph_dx=(0.03, 0.015), threads=(1, 2), repeats=3, scaling=scaling.SIZES,
+            scaling_steps=20, startup_repeats=3, ceiling_t_end=0.25)
+QUICK = Size(pysph_dx=(0.03,), threads=(1, 2), repeats=3, scaling=scaling.SIZES_QUICK,
+             scaling_steps=5, startup_repeats=1, ceiling_t_end=0.05)
 
 TARGETS = {
     "pysph_speedup": (3.0, "issue #6: the same end time at least 3x faster than PySPH at "
@@ -86,15 +89,17 @@ def _threading_layer() -> str:
         return "not yet initialised"
 
 
-def run_bench(quick: bool = False, out: Path = Path("reports"), log=print) -> dict:
-    size = QUICK if quick else FULL
+def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
+              size: Size | None = None) -> dict:
+    size = size or (QUICK if quick else FULL)
     rows, note = pysph_side.side_by_side(size.pysph_dx, size.threads, size.repeats, log)
-    ceil = [ceiling.measure(scene.PYSPH_DX, t, size.ceiling_t_end, size.repeats)
+    ceil = [ceiling.measure(size.scene_dx, t, size.ceiling_t_end, size.repeats)
             for t in size.threads]
     for c in ceil:
         log(f"bench: ceiling, {c['threads']} thread(s): step/ceiling = {c['ratio']:.2f}")
     top = max(ceil, key=lambda c: c["threads"])
-    spec = specialisation.run(scene.PYSPH_DX, 200, size.repeats, max(size.threads))
+    spec = specialisation.run(size.scene_dx, size.specialisation_steps, size.repeats,
+                              max(size.threads))
     log(f"bench: all terms / scene terms per step = {spec['ratio']:.2f}")
     data = {
         "quick": quick,
@@ -106,7 +111,7 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print) -> di
         "pysph_note": note,
         "ceiling": {k: top[k] for k in ("pairs_per_s_ceiling", "pairs_per_s_step", "ratio",
                                         "phases", "threads")} | {"by_threads": ceil},
-        "scaling": scaling.run(quick, size.scaling_steps, log),
+        "scaling": scaling.run(size.scaling, size.scaling_steps, log),
         "startup": startup.run(("wcsph", "muller"), size.startup_repeats, log),
         "specialisation": spec,
         "interfoam": interfoam_cost(),

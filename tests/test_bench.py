@@ -1,0 +1,97 @@
+"""The benchmark's own pieces: the ceiling loops compute what the step's passes compute,
+the pair count is right, and ``run_bench`` writes bench.json and its page, going on
+without PySPH when PySPH cannot be installed. No time is asserted anywhere."""
+
+import json
+import subprocess
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from validation.bench import ceiling, pysph_side, scene
+from validation.bench.suite import Size, run_bench
+
+
+def _evaluated(dx=0.06):
+    sim = scene.simulation(dx)
+    sim.health.max_steps = 30
+    sim.run(scene.T_END)
+    sim.evaluate(0.0)  # rates and forces at the current state; dt = 0 keeps rho
+    return sim
+
+
+@pytest.mark.unit
+def test_ceiling_loops_match_the_step_passes():
+    sim = _evaluated()
+    s, c, nf, n = sim.state, sim.cells, sim.nf, len(sim.state.x)
+    h = sim.scheme.h_eff
+    norm = 7.0 / (4.0 * np.pi * h * h)
+    args = (c.start, c.order, c.cc, c.nc)
+    drho, acc, sums = np.empty(n), np.empty_like(s.x), np.empty((n, 6))
+    ceiling.continuity(s.x, s.v, s.m, *args, nf, h, norm, drho)
+    ceiling.forces(s.x, s.v, s.m, s.rho, s.p, *args, nf, h, norm, sim.scheme.cfg.alpha,
+                   sim.scheme.cfg.c0, acc)
+    ceiling.wall_sums(s.x, s.v, s.rho, s.p, *args, nf, n, h, norm, sums)
+    np.testing.assert_allclose(drho[:nf], s.drho[:nf], rtol=1e-9, atol=1e-9 * abs(s.drho).max())
+    g = np.array(sim.scheme.cfg.gravity)
+    np.testing.assert_allclose(acc[:nf] + g, s.acc[:nf], rtol=1e-9, atol=1e-9 * 9.81)
+    seen = sums[nf:, 0] > 0
+    p_wall = (sums[nf:, 1] + g[1] * sums[nf:, 3]) / np.where(seen, sums[nf:, 0], 1.0)
+    np.testing.assert_allclose(p_wall[seen], s.p[nf:][seen], rtol=1e-9,
+                               atol=1e-9 * abs(s.p).max())
+
+
+@pytest.mark.unit
+def test_pair_count_matches_kdtree():
+    sim = _evaluated()
+    x, nf = sim.state.x, sim.nf
+    rc = sim.scheme.cutoff
+    tree = cKDTree(x)
+    pairs = tree.query_pairs(rc * (1 - 1e-12), output_type="ndarray")
+    fluid_all = np.sum(pairs[:, 0] < nf) + np.sum(pairs[:, 1] < nf)
+    wall_fluid = np.sum((pairs[:, 0] < nf) != (pairs[:, 1] < nf))
+    assert ceiling.pairs_per_step(sim) == 2 * fluid_all + wall_fluid
+
+
+def _no_pysph(monkeypatch, tmp_path):
+    real = subprocess.run
+
+    def fake(cmd, *a, **k):
+        if "pip" in cmd:
+            raise subprocess.CalledProcessError(1, cmd)
+        return real(cmd, *a, **k)
+
+    monkeypatch.setattr(pysph_side, "PEERS", tmp_path / "peers")
+    monkeypatch.setattr(pysph_side.subprocess, "run", fake)
+
+
+@pytest.mark.smoke
+def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
+    _no_pysph(monkeypatch, tmp_path)
+    tiny = Size(pysph_dx=(0.1,), threads=(1, 2), repeats=1, scaling=((2, 2e3), (2, 8e3)),
+                scaling_steps=2, startup_repeats=1, ceiling_t_end=0.01,
+                specialisation_steps=5, scene_dx=0.1)
+    data = run_bench(out=tmp_path, size=tiny)
+    assert "could not be installed" in capsys.readouterr().out
+    on_disk = json.loads((tmp_path / "bench.json").read_text())
+    assert on_disk["pysph_note"].startswith("PySPH could not be installed")
+    for key in ("machine", "versions", "pysph", "ceiling", "scaling", "startup",
+                "specialisation"):
+        assert key in on_disk, key
+    row = on_disk["pysph"][0]
+    assert row["pysph_s"] is None and row["speedup"] is None and row["ours_s"] > 0
+    assert np.isfinite(row["ours_front_err"])
+    assert set(on_disk["ceiling"]["phases"]) >= {"neighbours", "density", "forces", "walls"}
+    assert len(on_disk["scaling"]["runs"]) == 2 and on_disk["scaling"]["exponent"] is not None
+    assert all(on_disk["startup"][s]["cold_s"] > 0 for s in ("wcsph", "muller"))
+    spec = on_disk["specialisation"]
+    assert "term:surface_tension_csf" in spec["all_terms_parts"]
+    assert "term:surface_tension_csf" not in spec["scene_terms_parts"]
+    assert not data["verdicts"]["pysph_speedup dx=0.1"]["met"]
+    html = (tmp_path / "bench.html").read_text()
+    for section in ("Side by side with PySPH", "ceiling", "Scaling", "Start-up",
+                    "costs nothing", "interFoam"):
+        assert section in html
+    for img in ("bench_front.png", "bench_scaling.png", "bench_phases.png"):
+        assert (tmp_path / img).stat().st_size > 1000
