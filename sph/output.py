@@ -1,6 +1,7 @@
 """Snapshots as VTU files plus a PVD time series (ParaView), written with meshio.
 
-Point data: ``velocity``, ``density``, ``pressure``, ``mass`` and ``kind`` (0 fluid, 1 wall).
+Point data: ``velocity``, ``density``, ``pressure``, ``mass``, ``kind`` (0 fluid, 1 wall) and
+``id`` (the particle's index in the set-up; the simulation reorders particles by cell).
 2D points are padded with z = 0. Every file is written to a temporary name and renamed,
 so a half-written file never passes for a finished one.
 """
@@ -29,9 +30,10 @@ def _pad3(a: np.ndarray) -> np.ndarray:
     return np.hstack([a, np.zeros((len(a), 3 - a.shape[1]))])
 
 
-def write_vtu(path: Path, x, v, rho, p, m, kind) -> None:
+def write_vtu(path: Path, x, v, rho, p, m, kind, ids=None) -> None:
     path = Path(path)
     n = len(x)
+    extra = {} if ids is None else {"id": np.asarray(ids, dtype=np.int64)}
     mesh = meshio.Mesh(
         points=_pad3(np.asarray(x)),
         cells=[("vertex", np.arange(n, dtype=np.int64).reshape(-1, 1))],
@@ -41,6 +43,7 @@ def write_vtu(path: Path, x, v, rho, p, m, kind) -> None:
             "pressure": np.asarray(p),
             "mass": np.asarray(m),
             "kind": np.asarray(kind, dtype=np.int32),
+            **extra,
         },
     )
     tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.vtu")
@@ -65,7 +68,7 @@ class SnapshotWriter:
             return
         s = sim.state
         name = f"snap_{len(self.entries):04d}.vtu"
-        write_vtu(self.dir / name, s.x, s.v, s.rho, s.p, s.m, s.kind)
+        write_vtu(self.dir / name, s.x, s.v, s.rho, s.p, s.m, s.kind, getattr(sim, "ids", None))
         self.entries.append((sim.t, name))
         self.write_pvd()
 

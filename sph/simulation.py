@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
@@ -26,12 +26,35 @@ LOG_COLUMNS = ("step", "t", "dt", "limiter", "kinetic_energy", "max_density_devi
 class Health:
     """Bounds that end a run with status ``diverged``. Compression is bounded, not the
     density deficit, which summation density shows at every free surface by design.
-    Particles leaving the domain are checked every ``every`` steps."""
+    Non-finite values, compression and kinetic energy are checked every step (they come
+    from one reduction the step makes anyway); particles leaving the domain or passing
+    through a wall are checked every ``every`` steps."""
 
-    max_compression: float = 0.5
+    max_compression: float = 0.5  # bound on (rho - rho0) / rho0
+    max_kinetic_energy: float = 0.0  # bound on sum m v^2 / 2 (J, J/m in 2D); 0 means none
     escape_margin: float = 0.0  # 0 means one kernel support
+    wall_tolerance: float = 0.5  # in dx: how far past a wall face a fluid particle may be
     every: int = 10
     max_steps: int = 0  # a step budget; 0 means none (status "over_budget" when hit)
+
+    @classmethod
+    def from_options(cls, options: dict) -> Health:
+        """Health from ``{name: text}``; unknown names and bad values raise a one-line
+        ValueError naming the field and what is allowed."""
+        names = {f.name: f.type for f in fields(cls)}
+        values = {}
+        for key, text in options.items():
+            if key not in names:
+                raise ValueError(f"unknown health bound '{key}'; allowed: {', '.join(names)}")
+            kind = int if names[key] == "int" else float
+            try:
+                values[key] = kind(text)
+            except ValueError:
+                what = "an integer" if kind is int else "a number"
+                raise ValueError(f"health bound {key} must be {what} >= 0, got {text!r}") from None
+            if not values[key] >= 0:
+                raise ValueError(f"health bound {key} must be >= 0, got {text!r}")
+        return cls(**values)
 
 
 @dataclass
@@ -47,9 +70,20 @@ class RunResult:
 
 
 class Simulation:
-    """A set of particles in a domain, advanced by a scheme."""
+    """A set of particles in a domain, advanced by a scheme.
 
-    def __init__(self, particles: Particles, scheme, domain: Domain, health: Health | None = None):
+    Every ``reorder_every`` steps (and before the first) the particles are permuted into
+    cell order, fluid first and walls after, so that neighbours are near in memory; ``ids``
+    holds each particle's index in the set-up, and snapshots carry it as ``id``. Only sets
+    of ``REORDER_MIN`` particles or more are reordered: on the 2D dam break (2 cores) it
+    made the step 20% faster at 1e6 particles and 4% at 1e5, no different at 1e4, and 8%
+    slower at 3.5e3, where every array already sits in cache.
+    """
+
+    REORDER_MIN = 20_000
+
+    def __init__(self, particles: Particles, scheme, domain: Domain, health: Health | None = None,
+                 reorder_every: int = 25):
         if particles.dim != domain.dim or scheme.cfg.dim != domain.dim:
             raise ValueError(
                 f"dimension mismatch: particles {particles.dim}D, domain {domain.dim}D, "
@@ -60,7 +94,9 @@ class Simulation:
         self.domain = domain
         self.health = health or Health()
         self.stop_reason = ""  # set (by a signal handler) to end the run as interrupted
+        self.reorder_every = int(reorder_every)
         self.nf = particles.n_fluid
+        self.ids = np.arange(particles.n)
         self.state = make_state(particles, scheme.fields)
         pad = float(np.max(np.abs(particles.x - np.clip(particles.x, domain.lo, domain.hi))))
         self.cells = CellList.for_domain(domain, scheme.cutoff, pad + scheme.cutoff)
@@ -70,6 +106,7 @@ class Simulation:
         self.dt = 0.0
         self.step_count = 0
         self.timings: dict[str, float] = {}  # wall seconds by phase, see :meth:`phase_times`
+        self._walls = self._walled_faces()
         for init in scheme.inits:
             init(self)
 
@@ -92,6 +129,17 @@ class Simulation:
             t0, t1 = t1, clock()
             tm[phase] = tm.get(phase, 0.0) + t1 - t0
 
+    def reorder(self) -> None:
+        """Permute every per-particle array into cell order (a stable counting sort, so
+        the same state always gives the same order), fluid before walls."""
+        order = self.cells.build(self.state.x).order
+        perm = np.concatenate([order[order < self.nf], order[order >= self.nf]])
+        n = len(perm)
+        for arr in self.state:
+            if arr.shape[0] == n:
+                arr[:] = arr[perm]
+        self.ids = self.ids[perm]
+
     def constrain(self) -> None:
         t0 = time.perf_counter()
         for c in self._constraints:
@@ -105,9 +153,11 @@ class Simulation:
         """Wall seconds spent so far in each phase: ``neighbours`` (cell-list builds), the
         scheme's phases (``density``, ``eos``, ``walls``, ``forces``, ...), ``constraints``
         (reflecting walls), ``integration`` (the integrator's own kicks and drifts),
-        ``checks`` (health reductions), ``probes`` and ``output`` (snapshots)."""
+        ``checks`` (health reductions), ``reorder`` (cell sorting), ``probes`` and
+        ``output`` (snapshots)."""
         tm = dict(self.timings)
-        inside = sum(v for k, v in tm.items() if k not in ("step", "checks", "probes", "output"))
+        outside = ("step", "checks", "probes", "output", "reorder")
+        inside = sum(v for k, v in tm.items() if k not in outside)
         step = tm.pop("step", 0.0)
         if step:
             tm["integration"] = max(step - inside, 0.0)
@@ -124,6 +174,32 @@ class Simulation:
     def _escaped(self) -> bool:
         margin = self.health.escape_margin or self.scheme.cutoff
         return not bool(np.all(self.domain.contains(self.state.x[: self.nf], margin)))
+
+    def _walled_faces(self) -> list[tuple[int, int, float]]:
+        """(axis, side, face) of every non-periodic face with wall particles behind it."""
+        x, dom = self.state.x[self.nf:], self.domain
+        out = []
+        for d in range(dom.dim):
+            if dom.periodic[d] or len(x) == 0:
+                continue
+            if np.any(x[:, d] < dom.lo[d]):
+                out.append((d, -1, dom.lo[d]))
+            if np.any(x[:, d] > dom.hi[d]):
+                out.append((d, 1, dom.hi[d]))
+        return out
+
+    def _through_wall(self) -> str:
+        """A reason if a fluid particle lies more than ``wall_tolerance`` dx past a face
+        that has wall particles behind it, else ''."""
+        tol = self.health.wall_tolerance * self.scheme.cfg.dx
+        x = self.state.x[: self.nf]
+        for d, side, face in self._walls:
+            beyond = (face - x[:, d]) if side < 0 else (x[:, d] - face)
+            worst = float(beyond.max(initial=-np.inf))
+            if worst > tol:
+                return (f"a fluid particle passed through the wall at x{d} = {face:g} "
+                        f"({worst:.3g} beyond the face, allowed {tol:.3g})")
+        return ""
 
     def run(self, t_end: float, callbacks=(), writer=None, output_times=(), progress=None):
         """Advance to ``t_end``. ``callbacks`` are called as ``cb(sim)`` after every step;
@@ -156,15 +232,29 @@ class Simulation:
                     f"{self.health.max_compression:g}"
                 )
                 break
-            if self.step_count % self.health.every == 0 and self._escaped():
-                status, reason = "diverged", "fluid particles left the domain"
+            if 0 < self.health.max_kinetic_energy < ke:
+                status, reason = "diverged", (
+                    f"kinetic energy {ke:.4g} exceeds {self.health.max_kinetic_energy:g}")
                 break
+            if self.step_count % self.health.every == 0:
+                if self._escaped():
+                    status, reason = "diverged", "fluid particles left the domain"
+                    break
+                reason = self._through_wall()
+                if reason:
+                    status = "diverged"
+                    break
             if self.stop_reason:
                 status, reason = "interrupted", self.stop_reason
                 break
             if self.health.max_steps and self.step_count >= self.health.max_steps:
                 status, reason = "over_budget", f"step budget {self.health.max_steps} spent"
                 break
+            if (self.reorder_every and self.step_count % self.reorder_every == 0
+                    and len(self.ids) >= self.REORDER_MIN):
+                t0 = time.perf_counter()
+                self.reorder()
+                self._add_time("reorder", t0)
             dt, limiter, limits = self.choose_dt(vmax, amax)
             dt = min(dt, t_end - self.t)
             for name, lim in limits.items():

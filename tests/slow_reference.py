@@ -139,3 +139,40 @@ def reference_adami(st, c, nf, dim):
     vt = np.where((sumw > 0)[:, None], 2 * v[nf:] - vf, v[nf:])
     rhow = c["rho0"] * (1 + pw / c["b_tait"]) ** c["inv_gamma"]
     return {"p": pw, "rho": rhow, "vt": vt}
+
+
+def reference_curvature(st, c, nf, dim):
+    """Interface curvature kappa = -div_s n^ (Morris 2000, eq. 19), with the gradient
+    corrected by M = sum_j V_j F x_ij x_ij^T (Bonet & Lok 1999) and restricted to the
+    tangent plane of n^_i: kappa = -tr((E^T (-M) E)^-1 E^T T E),
+    T = sum_j V_j F x_ij (n^_j - n^_i)^T, over neighbours whose |n| > threshold; 0 where
+    the particle's own normal is unreliable or the tangential block is (near) singular."""
+    x, m, rho, nrm = st.x, st.m, st.rho, st.nrm
+    xij, r, mask = pairs(x, c["cutoff"])
+    _, f = wendland_c2(r, c["h"], dim)
+    norm = np.linalg.norm(nrm, axis=1)
+    ok = norm > c["normal_threshold"]
+    unit = np.where(ok[:, None], nrm / np.where(ok, norm, 1.0)[:, None], 0.0)
+    kappa = np.zeros(nf)
+    for i in range(nf):
+        if not ok[i]:
+            continue
+        js = np.nonzero(mask[i] & ok)[0]
+        wgt = (m[js] / rho[js] * f[i, js])[:, None]
+        X = xij[i, js]
+        M = (wgt * X).T @ X
+        T = (wgt * X).T @ (unit[js] - unit[i])
+        n = unit[i]
+        if dim == 2:
+            E = np.array([[-n[1]], [n[0]]])
+        else:
+            helper = np.array([1.0, 0, 0]) if abs(n[0]) < 0.9 else np.array([0, 1.0, 0])
+            e1 = np.cross(n, helper)
+            e1 /= np.linalg.norm(e1)
+            E = np.stack([e1, np.cross(n, e1)], axis=1)
+        Ms, Ts = E.T @ (-M) @ E, E.T @ T @ E
+        if dim == 2 and Ms[0, 0] <= 1e-12 or \
+                dim == 3 and abs(np.linalg.det(Ms)) <= 1e-8 * np.trace(Ms) ** 2:
+            continue
+        kappa[i] = -np.trace(np.linalg.solve(Ms, Ts))
+    return {"curv": kappa}

@@ -25,6 +25,13 @@ def _run(*args):
         (["run", "poiseuille", "--solver", "lbm"], "unknown solver 'lbm'"),
         (["run", "poiseuille", "--dx", "0.5"], "too coarse"),
         (["run", "poiseuille", "--out", "/proc/forbidden"], "--out: cannot write"),
+        (["sweep", "poisuille", "--dx", "1e-4"], "unknown case 'poisuille'"),
+        (["sweep", "poiseuille", "--dx", "-1"], "--dx must be positive numbers"),
+        (["sweep", "poiseuille", "--dx", "0.5"], "too coarse"),
+        (["sweep", "poiseuille"], "give --dx DX"),
+        (["sweep", "poiseuille", "--solver", "interfoam", "--cells", "2"],
+         "--cells must be integers >= 4"),
+        (["sweep", "poiseuille", "--solver", "sphh", "--dx", "1e-4"], "unknown solver"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(args, needle):
@@ -42,3 +49,16 @@ def test_list_names_every_case_and_metric():
                  "dam_break_impact", "pressure_l2", "u_l2_steady", "period_error",
                  "front_mean_error"):
         assert name in proc.stdout
+
+
+@pytest.mark.smoke
+def test_sweep_runs_a_case_at_each_dx_and_fits_the_order(tmp_path):
+    dx0 = 1.0 / 30
+    proc = subprocess.run([sys.executable, "-m", "validation", "sweep", "hydrostatic_column",
+                           "--dx", str(dx0 * 2.5), str(dx0 * 2)], capture_output=True,
+                          text=True, timeout=600, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    table = proc.stdout.split("pressure_l2 by resolution")[1]
+    assert table.count(" ok ") == 2
+    assert "observed order" in table or "does not converge" in table
+    assert len(list((tmp_path / "runs" / "hydrostatic_column").glob("*/result.json"))) == 2

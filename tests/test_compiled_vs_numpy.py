@@ -123,3 +123,29 @@ def test_periodic_pass_equals_explicit_images(name, dim, rng):
     _run(term, flat, Domain(lo=(-L,) * dim, hi=(2 * L,) * dim), consts, n, dim)
     field = "drho" if name == "continuity" else "acc"
     _close(getattr(state, field)[:n], getattr(flat, field)[:n])
+
+
+@pytest.mark.parametrize("dim", (2, 3))
+def test_curvature_pass_and_finisher(dim, rng):
+    """The CSF curvature pass with its tangent-plane finisher against the dense NumPy
+    version, on particles of a disc (sphere) whose normals point outward, with noise and
+    with a share of unreliable (short) normals."""
+    from sph.terms import curvature
+
+    parts, state, domain = _random_state(rng, dim)
+    scheme = make_scheme("wcsph", dim=dim, dx=0.05, U=2.0, sigma=0.07)
+    centre = state.x[: parts.n_fluid].mean(0)
+    out = state.x - centre
+    state.nrm[:] = out / np.linalg.norm(out, axis=1)[:, None] * 30.0
+    state.nrm[:] += rng.standard_normal(state.nrm.shape) * 3.0
+    state.nrm[rng.random(len(state.x)) < 0.2] *= 1e-3
+    consts = scheme.consts
+    nf = parts.n_fluid
+    want = ref.reference_curvature(state, consts, nf, dim)
+    _run(TERMS.get("curvature")(scheme.cfg), state, domain, consts, nf, dim,
+         finisher=curvature.finisher(scheme.cfg))
+    assert np.count_nonzero(want["curv"]) > nf // 2
+    # the 2x2 tangent-block solve amplifies the sums' round-off by its condition number
+    # (up to ~1e4 on random sparse neighbours), hence 1e-8 here instead of 1e-12
+    scale = np.abs(want["curv"]).max()
+    np.testing.assert_allclose(state.curv[:nf], want["curv"], rtol=1e-8, atol=1e-8 * scale)

@@ -72,3 +72,29 @@ def test_particles_outside_the_grid_are_clamped_not_lost(rng):
     got = _loop_stats(x, 0.1, domain)
     want = _tree_stats(x, 0.1, domain)
     np.testing.assert_array_equal(got[0], want[0])
+
+
+def test_reorder_keeps_each_particle_whole_and_changes_no_force():
+    """Cell-order permutation: every per-particle array moves with its particle (``ids``
+    says where each came from), fluid stays first, and the forces evaluated after it are
+    the forces before it, permuted, to round-off."""
+    from cases import dam_break
+    from validation.runner import build_simulation
+
+    p = dam_break.Params(dx=dam_break.Params().dx * 2)
+    sim, _ = build_simulation(dam_break, "wcsph", p)
+    sim.state.v[:] = np.random.default_rng(3).standard_normal(sim.state.v.shape)
+    sim.evaluate()
+    before = {k: getattr(sim.state, k).copy() for k in sim.state._fields}
+    sim.reorder()
+    perm = sim.ids
+    assert sorted(perm) == list(range(len(perm))) and np.any(perm != np.arange(len(perm)))
+    for k, old in before.items():
+        if len(old) == len(perm):
+            np.testing.assert_array_equal(getattr(sim.state, k), old[perm], err_msg=k)
+    assert np.all(sim.state.kind[: sim.nf] == 0) and np.all(sim.state.kind[sim.nf:] == 1)
+    lin = sim.cells.build(sim.state.x).lin
+    assert np.all(np.diff(lin[: sim.nf]) >= 0)
+    sim.evaluate()
+    scale = np.abs(before["acc"]).max()
+    np.testing.assert_allclose(sim.state.acc, before["acc"][perm], rtol=0, atol=1e-10 * scale)

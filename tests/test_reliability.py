@@ -111,3 +111,41 @@ def test_random_parameters_give_a_clean_error_or_a_valid_set_up(name, data):
         assert "\n" not in str(exc)
         return
     assert np.all(np.isfinite(setup.particles.x))
+
+
+def test_a_fluid_particle_pushed_through_a_wall_ends_the_run_diverged(tmp_path):
+    from validation.runner import build_simulation
+
+    case = get_case("dam_break")
+    params = build_params(case.Params, {"dx": case.Params().dx * 2})
+    sim, _ = build_simulation(case, "wcsph", params)
+    assert {(d, side) for d, side, _ in sim._walls} == {(0, -1), (0, 1), (1, -1)}
+    sim.state.x[0, 0] = -1.5 * params.dx  # inside the left wall's particle layers
+    res = sim.run(params.t_end)
+    assert res.status == "diverged" and "passed through the wall at x0 = 0" in res.reason
+    assert res.steps == 0
+
+
+def test_the_kinetic_energy_bound_is_configurable_and_ends_the_run(tmp_path):
+    from sph.simulation import Health
+
+    case = get_case("dam_break")
+    params = build_params(case.Params, {"dx": case.Params().dx * 2})
+    result = run_sph(case, "wcsph", params, tmp_path, show_progress=False,
+                     health=Health(max_kinetic_energy=1e-3))
+    assert result["status"] == "diverged"
+    assert result["reason"].startswith("kinetic energy") and "exceeds 0.001" in result["reason"]
+    assert 0 < result["t_reached"] < params.t_end
+    assert result["health"]["max_kinetic_energy"] == 1e-3
+
+
+@pytest.mark.parametrize("arg,words", [("max_energy=1", "unknown health bound 'max_energy'"),
+                                       ("max_compression=-1", "must be >= 0"),
+                                       ("every=often", "must be an integer >= 0")])
+def test_bad_health_bounds_get_a_one_line_error(arg, words, tmp_path):
+    res = subprocess.run([sys.executable, "-m", "validation", "run", "dam_break",
+                          "--health", arg, "--out", str(tmp_path), "--quiet"],
+                         capture_output=True, text=True)
+    assert res.returncode == 2
+    assert words in res.stderr and len(res.stderr.strip().splitlines()) == 1
+    assert "Traceback" not in res.stderr

@@ -57,6 +57,7 @@ def test_every_page_image_and_link_exists(quick_report):
         assert not missing, (page.name, missing)
     index = (reports / "index.html").read_text()
     assert "Stability maps" in index and "stability_wcsph_cfl_c0.png" in index
+    assert "Thread counts" in index and index.count("bitwise identical") == 2
 
 
 def test_pages_load_in_headless_chromium(quick_report):

@@ -38,8 +38,18 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--cells", type=str, help="interfoam: cells across the length scale")
     run.add_argument("--np", type=str, default="1", help="interfoam: MPI ranks")
     run.add_argument("--quiet", action="store_true")
+    run.add_argument("--health", action="append", default=[], metavar="KEY=VALUE",
+                     help="divergence bounds: max_compression, max_kinetic_energy, "
+                          "escape_margin, wall_tolerance, every, max_steps")
     sub.add_parser("openfoam-refs", help="regenerate validation/reference/interfoam")
     sub.add_parser("report", help="rewrite the HTML report from reports/results.json")
+    sw = sub.add_parser("sweep", help="one case at several resolutions, with the order "
+                        "of convergence")
+    sw.add_argument("case")
+    sw.add_argument("--solver", default="sph")
+    sw.add_argument("--scheme", default="wcsph")
+    sw.add_argument("--dx", nargs="+", default=[], help="sph: particle spacings")
+    sw.add_argument("--cells", nargs="+", default=[], help="interfoam: cells across")
     bench = sub.add_parser("bench", help="speed: PySPH side by side, ceiling, scaling, "
                            "start-up, specialisation; writes reports/bench.json and .html")
     bench.add_argument("--quick", action="store_true", help="the small version (minutes)")
@@ -67,6 +77,21 @@ def _overrides(args) -> dict:
     return out
 
 
+def _health(items):
+    from sph.simulation import Health
+
+    options = {}
+    for item in items:
+        if "=" not in item:
+            raise InputError(f"--health: expected KEY=VALUE, got {item!r}")
+        key, value = item.split("=", 1)
+        options[key.strip()] = value.strip()
+    try:
+        return Health.from_options(options)
+    except ValueError as exc:
+        raise InputError(f"--health: {exc}") from None
+
+
 def cmd_list() -> int:
     for name in CASE_NAMES:
         case = get_case(name)
@@ -89,7 +114,7 @@ def cmd_run(args, argv) -> int:
 
         out = args.out or default_out_dir(case.NAME, args.solver, args.scheme, params.dx)
         result = run_sph(case, args.scheme, params, out, argv=argv,
-                         show_progress=not args.quiet)
+                         show_progress=not args.quiet, health=_health(args.health))
     head = f"{case.NAME} {args.solver}-{result['scheme']}: {result['status']} {result['reason']}"
     print(head.rstrip())
     for name, value in result["metrics"].items():
@@ -154,6 +179,10 @@ def main(argv=None) -> int:
             return validate(quick=args.quick)
         if args.command == "report":
             return cmd_report()
+        if args.command == "sweep":
+            from validation.sweep import run_sweep
+
+            return run_sweep(args.case, args.solver, args.scheme, args.dx, args.cells)
         if args.command == "bench":
             return cmd_bench(args.quick)
         if args.command == "openfoam-refs":

@@ -49,3 +49,17 @@ def fit_damped_cosine(t, y, omega_guess: float) -> dict:
     resid = float(np.sqrt(np.mean((damped_cosine(t, *popt) - y) ** 2)) / (abs(amp) + 1e-300))
     return {"period": float(2 * math.pi / abs(omega)), "decay_rate": float(gamma),
             "omega": float(abs(omega)), "amplitude": float(abs(amp)), "residual": resid}
+
+
+def binned_profile(coord, values, lo: float, hi: float, width: float) -> dict:
+    """Mean of ``values`` in bins of ``width`` along ``coord`` over [lo, hi]: a profile
+    {"coord": bin centres, "value": means} with empty bins left out, for the report."""
+    coord, values = np.asarray(coord, float), np.asarray(values, float)
+    edges = np.arange(lo, hi + 0.5 * width, width)
+    if len(edges) < 2:
+        edges = np.array([lo, hi])
+    count, _ = np.histogram(coord, edges)
+    total, _ = np.histogram(coord, edges, weights=values)
+    keep = count > 0
+    mid = 0.5 * (edges[1:] + edges[:-1])
+    return {"coord": mid[keep].tolist(), "value": (total[keep] / count[keep]).tolist()}

@@ -36,12 +36,15 @@ class Job:
     group: str = "sweep"  # "sweep" or "stability:<map>"
     max_steps: int = 0
     gated: bool = False  # its gates count toward the suite's verdict
+    threads: int = 1  # Numba threads of the run (the suite's workers use one each)
 
     @property
     def label(self) -> str:
         size = f"{self.cells} cells" if self.solver == "interfoam" else \
             f"dx={self.overrides.get('dx', 0):.4g}"
         extra = " ".join(f"{k}={v:g}" for k, v in self.scheme_overrides.items())
+        if self.threads != 1:
+            extra += f" threads={self.threads}"
         return f"{self.case} {self.scheme} {size} {extra}".strip()
 
 
@@ -150,3 +153,16 @@ def stability_jobs() -> list:
     return [j for m in STABILITY_MAPS for j in m.jobs()]
 
 
+
+
+THREAD_CASE, THREAD_COUNTS = "dam_break", (1, 2)
+
+
+def thread_jobs() -> list:
+    """The dam break at twice its default dx with each scheme on 1 and on 2 threads, so
+    the report can say by how much results differ between thread counts."""
+    dx = get_case(THREAD_CASE).Params().dx * 2
+    return [Job(THREAD_CASE, "sph", scheme, str(Path("runs") / THREAD_CASE /
+                                                 f"sph-{scheme}-{dx:.6g}-t{n}"),
+                overrides={"dx": dx}, group="threads", threads=n)
+            for scheme in SCHEMES for n in THREAD_COUNTS]

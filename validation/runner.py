@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import math
 import signal
 import threading
@@ -92,11 +93,13 @@ def gates_for(case, scheme_name: str, metrics: dict) -> list:
 
 def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progress=True,
             extra: dict | None = None, scheme_overrides: dict | None = None,
-            max_steps: int = 0):
-    """Run one case with one SPH scheme; returns the result dictionary (also on disk)."""
+            max_steps: int = 0, health: Health | None = None):
+    """Run one case with one SPH scheme; returns the result dictionary (also on disk).
+    ``health`` holds the divergence bounds (``max_steps`` overrides its step budget)."""
     out_dir = check_writable(out_dir)
-    sim, setup = build_simulation(case, scheme_name, params, scheme_overrides,
-                                  Health(max_steps=max_steps))
+    health = dataclasses.replace(health or Health(), max_steps=max_steps or
+                                 (health.max_steps if health else 0))
+    sim, setup = build_simulation(case, scheme_name, params, scheme_overrides, health)
     writer = SnapshotWriter(out_dir)
     bar = Progress(params.t_end, f"{case.NAME}/{scheme_name}") if show_progress else None
     with stop_on_signals(sim):
@@ -109,8 +112,9 @@ def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progr
     status, reason = res.status, res.reason
     try:
         metrics = case.metrics(params, sim, setup)
+        profiles = case.profiles(params, sim, setup) if hasattr(case, "profiles") else {}
     except Exception as exc:  # a metric that cannot be computed is a failed run, not a crash
-        metrics = {}
+        metrics, profiles = {}, {}
         status = "failed" if status == "ok" else status
         reason = reason or f"metrics: {exc!r}"
         (out_dir / "metrics_error.txt").write_text(traceback.format_exc())
@@ -131,9 +135,12 @@ def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progr
         "wall_s": res.wall_s,
         "metrics": metrics,
         "series": probe_series(setup.probes),
+        "profiles": profiles,
         "gates": gates_for(case, scheme_name, metrics),
         "dt_limiter_counts": res.limiter_counts,
         "dt_over_limits": res.dt_over_limits,
+        "health": dataclasses.asdict(health),
+        "phase_s": sim.phase_times(),
         "notes": setup.notes,
         "snapshots": "snapshots.pvd",
         "provenance": provenance(argv),

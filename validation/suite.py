@@ -21,11 +21,15 @@ from pathlib import Path
 
 from validation.case import get_case
 from validation.params import as_dict, build_params
-from validation.plan import Job, stability_jobs, sweep_jobs
+from validation.plan import Job, stability_jobs, sweep_jobs, thread_jobs
 from validation.result import write_json
 
 ROOT = Path(__file__).resolve().parents[1]
 FINISHED = ("ok", "diverged", "failed", "over_budget")
+
+
+# Code that cannot change a run's result: the report, the benchmark, the interFoam summary.
+NOT_INPUTS = ("validation/report/", "validation/bench/", "validation/reference/interfoam")
 
 
 def code_digest() -> str:
@@ -33,8 +37,8 @@ def code_digest() -> str:
     h = hashlib.sha1()
     for folder in ("sph", "cases", "validation"):
         for path in sorted((ROOT / folder).rglob("*")):
-            if path.suffix in (".py", ".csv", ".j2") and "reference/interfoam" not in \
-                    path.as_posix():
+            rel = path.relative_to(ROOT).as_posix()
+            if path.suffix in (".py", ".csv", ".j2") and not rel.startswith(NOT_INPUTS):
                 h.update(path.relative_to(ROOT).as_posix().encode())
                 h.update(path.read_bytes())
     return h.hexdigest()[:16]
@@ -42,7 +46,8 @@ def code_digest() -> str:
 
 def sph_key(job: Job, params, digest: str) -> str:
     blob = json.dumps([job.case, job.scheme, as_dict(params), job.scheme_overrides,
-                       job.max_steps, digest], sort_keys=True)
+                       job.max_steps, digest] + ([job.threads] if job.threads != 1 else []),
+                      sort_keys=True)
     return hashlib.sha1(blob.encode()).hexdigest()[:16]
 
 
@@ -71,15 +76,19 @@ def execute(job: Job, digest: str, foam_version: str) -> dict:
         if not reused:
             result = run_interfoam(case, params, job.cells, job.out)
     else:
+        import numba
+
         from validation.runner import run_sph
 
         key = sph_key(job, params, digest)
         result = cached(job.out, key)
         reused = result is not None
         if not reused:
+            numba.set_num_threads(min(job.threads, numba.config.NUMBA_NUM_THREADS))
             result = run_sph(case, job.scheme, params, job.out, show_progress=False,
                              extra={"input_key": key}, scheme_overrides=job.scheme_overrides,
                              max_steps=job.max_steps)
+            numba.set_num_threads(1)
     return dict(result, reused=reused, group=job.group, out=str(job.out), gated=job.gated)
 
 
@@ -129,6 +138,7 @@ def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: i
     jobs = [j for j in sweep_jobs(quick) if have_foam or j.solver != "interfoam"]
     if stability:
         jobs += stability_jobs()
+    jobs += thread_jobs()
     workers = workers or os.cpu_count() or 1
     print(f"validate: {len(jobs)} runs on {workers} worker(s)"
           f"{' (quick)' if quick else ''}", flush=True)

@@ -100,6 +100,14 @@ def surface_height(x, dx):
     return float(np.mean(tops) + 0.5 * dx)
 
 
+def profiles(p: Params, sim, setup: Setup) -> dict:
+    """Pressure p / (rho0 g H) against y / H at the end, averaged over each particle row."""
+    s, nf = sim.state, sim.nf
+    prof = M.binned_profile(s.x[:nf, 1] / p.H, s.p[:nf] / (p.rho0 * p.g * p.H), 0.0,
+                            1.0 + p.dx / p.H, p.dx / p.H)
+    return {"pressure": {"t": sim.t, **prof}}
+
+
 def metrics(p: Params, sim, setup: Setup) -> dict:
     s, nf = sim.state, sim.nf
     x, pres = s.x[:nf], s.p[:nf]

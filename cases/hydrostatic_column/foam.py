@@ -54,6 +54,17 @@ def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
     }
 
 
+def foam_profiles(p, spec: FoamSpec, case_dir) -> dict:
+    """Gauge pressure p / (rho0 g H) against y / H in the water at the last time, each cell
+    row averaged (the air column's weight above the surface taken off, as in the metric)."""
+    f = cell_fields(case_dir)
+    water = f["alpha.water"] > 0.5
+    gauge = f["p"][water] - AIR.rho * p.g * (spec.hi[1] - p.H)
+    prof = M.binned_profile(f.xy[water, 1] / p.H, gauge / (p.rho0 * p.g * p.H), 0.0,
+                            spec.hi[1] / p.H, spec.spacing / p.H)
+    return {"pressure": {"t": f.t, **prof}}
+
+
 GATES = [
     Gate("pressure_l2", 1e-3,
          "interFoam's p_rgh form balances gravity and pressure exactly at rest; measured "

@@ -85,6 +85,17 @@ def setup(p: Params, scheme: str) -> Setup:
     )
 
 
+def profiles(p: Params, sim, setup: Setup) -> dict:
+    """u / u_max against y / L at each profile time and at the end, per particle row."""
+    umax = poiseuille_umax(p.F, p.nu, p.L)
+    out = {}
+    for t, (t_hit, data) in sorted(setup.probes[0].samples.items()):
+        prof = M.binned_profile(data["x"][:, 1] / p.L, data["v"][:, 0] / umax, 0.0, 1.0,
+                                p.dx / p.L)
+        out[f"u_t{t:g}"] = {"t": t_hit, **prof}
+    return out
+
+
 def metrics(p: Params, sim, setup: Setup) -> dict:
     umax = poiseuille_umax(p.F, p.nu, p.L)
     profiles = setup.probes[0].samples

@@ -56,6 +56,21 @@ def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
     return out
 
 
+def foam_profiles(p, spec: FoamSpec, case_dir) -> dict:
+    """u / u_max against y / L at the written times nearest the case's profile times."""
+    from cases.poiseuille import TIMES
+
+    umax = poiseuille_umax(p.F, p.nu, p.L)
+    times = written_times(case_dir)
+    out = {}
+    for t in [t for t in TIMES if t <= p.t_end] + [p.t_end]:
+        f = cell_fields(case_dir, min(times, key=lambda s: abs(s - t)))
+        order = np.argsort(f.xy[:, 1])
+        out[f"u_t{t:g}"] = {"t": f.t, "coord": (f.xy[order, 1] / p.L).tolist(),
+                            "value": (f["U"][order, 0] / umax).tolist()}
+    return out
+
+
 GATES = [
     Gate("u_l2_steady", 0.02,
          "the SPH gate of issue #3 (2% of u_max); second-order finite volumes measured "

@@ -7,7 +7,8 @@ They form a thin band along the surface, so the full correction matrix
 M = sum_j V_j F x_ij x_ij^T is near-singular across it; the normal derivative of a unit
 normal is zero anyway, so only the tangential block is inverted:
 kappa = -tr(Ms^-1 Ts), Ms = -E^T M E, Ts = E^T T E, T = sum_j V_j F x_ij (n^_j - n^_i)^T,
-with E the tangent basis of n^_i. Particles whose own normal is unreliable get kappa = 0.
+with E the tangent basis of n^_i. Particles whose own normal is unreliable, or whose
+neighbours do not span the tangent plane (det Ms <= 1e-8 tr(Ms)^2), get kappa = 0.
 """
 
 import numpy as np
@@ -89,7 +90,7 @@ def finish3(i, s, out, m, t0, t1, t2, thr):
             ms[p, q] = basis[p] @ mm @ basis[q]
             ts[p, q] = basis[p] @ tt @ basis[q]
     det = ms[0, 0] * ms[1, 1] - ms[0, 1] * ms[1, 0]
-    if abs(det) < 1e-24:
+    if abs(det) <= 1e-8 * (ms[0, 0] + ms[1, 1]) ** 2:  # too few neighbours in the plane
         out[i] = 0.0
         return
     inv = np.array([[ms[1, 1], -ms[0, 1]], [-ms[1, 0], ms[0, 0]]]) / det

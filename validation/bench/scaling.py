@@ -3,8 +3,10 @@
 
 Each size runs in its own process, so its peak resident memory is its own: the baseline
 is the resident size after the compiled passes are loaded (on a tiny scene), the peak is
-``ru_maxrss`` after the run, and their difference over N is the memory per particle. The
-fitted exponent is the slope of log(time per step) against log N over the 2D sizes.
+``ru_maxrss`` after the run, and their difference over N is the memory per particle (at
+small N a fixed few tens of MB of first-run allocations dominate it, so the slope of peak
+memory against N over the 2D sizes is given too). The fitted exponent is the slope of
+log(time per step) against log N over the 2D sizes.
 """
 
 from __future__ import annotations
@@ -91,11 +93,13 @@ def run(sizes, steps: int, log=print) -> dict:
         log(f"bench: scaling {dim}D N={rows[-1]['particles']}: "
             f"{rows[-1]['s_per_particle_step'] * 1e9:.0f} ns per particle-step")
     two = [r for r in rows if r["dim"] == 2 and "error" not in r]
-    exponent = None
+    exponent = marginal = None
     if len(two) >= 2:
-        exponent = float(np.polyfit(np.log([r["particles"] for r in two]),
-                                    np.log([r["s_per_step"] for r in two]), 1)[0])
-    return {"runs": rows, "exponent": exponent, "steps": steps}
+        n = [r["particles"] for r in two]
+        exponent = float(np.polyfit(np.log(n), np.log([r["s_per_step"] for r in two]), 1)[0])
+        marginal = float(np.polyfit(n, [r["peak_rss_bytes"] for r in two], 1)[0])
+    return {"runs": rows, "exponent": exponent, "marginal_bytes_per_particle": marginal,
+            "steps": steps}
 
 
 def main():

@@ -114,7 +114,7 @@ def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv
     version = foam_version()
     spec, files, key = build_case(foam, params, cells, nprocs, version)
     case_dir = out_dir / "case"
-    status, reason, metrics, series, wall = "ok", "", {}, {}, 0.0
+    status, reason, metrics, series, profiles, wall = "ok", "", {}, {}, {}, 0.0
     missing = missing_tools(nprocs)
     if missing:
         status = "failed"
@@ -142,6 +142,8 @@ def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv
                 if hasattr(foam, "foam_series"):
                     series = foam.foam_series(params, spec, case_dir)
                 metrics = foam.foam_metrics(params, spec, case_dir, series)
+                if hasattr(foam, "foam_profiles"):
+                    profiles = foam.foam_profiles(params, spec, case_dir)
             except Exception as exc:  # a metric that cannot be read is a failed run
                 status, reason = "failed", f"metrics: {exc!r}"
                 (out_dir / "metrics_error.txt").write_text(traceback.format_exc())
@@ -160,6 +162,7 @@ def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv
         "wall_s": wall,
         "metrics": metrics,
         "series": series,
+        "profiles": profiles,
         "gates": [g.check(metrics.get(g.metric, math.nan)) for g in
                   getattr(foam, "GATES", [])],
         "openfoam": version,

@@ -17,6 +17,7 @@ from validation.plan import STABILITY_MAPS
 from validation.report import analysis as A
 from validation.report import plots as P
 from validation.report.series import comparison_plots
+from validation.report.snapshots import snapshot_figure
 
 TEMPLATES = Path(__file__).with_name("templates")
 
@@ -50,6 +51,7 @@ def case_page(name: str, runs: list, folder: Path) -> dict:
         "conv_png": P.convergence(runs, case.PRIMARY, folder / f"{name}_convergence.png"),
         "cost_png": P.accuracy_cost(runs, case.PRIMARY, folder / f"{name}_cost.png"),
         "plots": comparison_plots(name, runs, folder),
+        "snapshots": snapshot_figure(name, runs, folder),
         "method": A.method,
         "across": A.across,
     }
@@ -93,5 +95,6 @@ def write_report(results: list, summary: dict, folder: Path) -> Path:
     index = folder / "index.html"
     index.write_text(env.get_template("index.html.j2").render(
         pages=pages, runs=sweep, summary=summary, stability=stability_pages(results, folder),
+        threads=A.thread_differences(results),
         provenance=prov))
     return index

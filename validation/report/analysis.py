@@ -81,3 +81,37 @@ def classify(r: dict, metric: str, limit: float) -> str:
     value = r.get("metrics", {}).get(metric)
     ok = value is not None and math.isfinite(value) and value <= limit
     return "stable, accurate" if ok else "stable, inaccurate"
+
+
+def thread_differences(results: list) -> list:
+    """For each scheme's ``threads`` runs: how far the results at each thread count are
+    from those at the fewest threads (steps, largest relative metric difference and
+    largest probe-series difference); 0 means bitwise identical."""
+    out = []
+    runs = [r for r in results if r.get("group") == "threads"]
+    for scheme in sorted({r["scheme"] for r in runs}):
+        mine = sorted((r for r in runs if r["scheme"] == scheme),
+                      key=lambda r: r.get("provenance", {}).get("threads", 0))
+        if len(mine) < 2:
+            continue
+        base = mine[0]
+        for other in mine[1:]:
+            metric_diff = max((abs(other["metrics"].get(k, math.nan) - v) / abs(v)
+                               if v else abs(other["metrics"].get(k, math.nan) - v)
+                               for k, v in base["metrics"].items()), default=0.0)
+            series_diff = 0.0
+            for name, s in base.get("series", {}).items():
+                o = other.get("series", {}).get(name, {})
+                if len(o.get("y", [])) != len(s["y"]):
+                    series_diff = math.inf
+                    break
+                series_diff = max([series_diff] + [abs(a - b) for a, b in zip(s["y"], o["y"],
+                                                                               strict=True)])
+            out.append({"scheme": scheme, "case": base["case"],
+                        "threads": (base["provenance"]["threads"],
+                                    other["provenance"]["threads"]),
+                        "steps": (base["steps"], other["steps"]),
+                        "metric_rel_diff": metric_diff, "series_abs_diff": series_diff,
+                        "identical": metric_diff == 0 and series_diff == 0 and
+                        base["steps"] == other["steps"]})
+    return out

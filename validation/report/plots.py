@@ -105,3 +105,37 @@ def _edges(v):
     mid = 0.5 * (lv[1:] + lv[:-1])
     return np.exp(np.concatenate([[2 * lv[0] - mid[0]], mid, [2 * lv[-1] - mid[-1]]]))
 
+
+
+def profile_plot(runs: list, names: list, exact, xlabel: str, ylabel: str, path,
+                 transpose: bool = False) -> str:
+    """The finest finished run of each method: profiles ``names`` (each {"t", "coord",
+    "value"}) as points, with ``exact(name, t, coord)`` as lines. ``transpose`` puts the
+    coordinate on the vertical axis (a depth profile)."""
+    fig, ax = plt.subplots(figsize=(5.6, 4.0))
+    markers = "os^vD<>"
+    drawn_exact = set()
+    for m, rs in by_method(runs).items():
+        done = [r for r in rs if r.get("profiles") and r["status"] == "ok"]
+        if not done:
+            continue
+        r = done[-1]
+        for k, name in enumerate(names):
+            prof = r["profiles"].get(name)
+            if not prof:
+                continue
+            c, v = np.asarray(prof["coord"]), np.asarray(prof["value"])
+            xy = (v, c) if transpose else (c, v)
+            ax.plot(*xy, markers[k % len(markers)], ms=3, mfc="none", color=COLOURS.get(m),
+                    label=f"{m} ({across(r):.0f} across)" if k == 0 else None)
+            if name not in drawn_exact:
+                cc = np.linspace(0, max(1.0, float(c.max())), 200)
+                ex = exact(name, prof["t"], cc)
+                ax.plot(*((ex, cc) if transpose else (cc, ex)), "k-", lw=0.8,
+                        label="exact" if not drawn_exact else None)
+                drawn_exact.add(name)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return _save(fig, path)

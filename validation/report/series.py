@@ -7,7 +7,12 @@ import math
 
 import numpy as np
 
-from validation.analytic import drop_decay_rate_2d, drop_frequency_2d
+from validation.analytic import (
+    drop_decay_rate_2d,
+    drop_frequency_2d,
+    poiseuille_umax,
+    poiseuille_velocity,
+)
 from validation.case import get_case
 from validation.references import load_table, source_of
 from validation.report import plots as P
@@ -50,7 +55,29 @@ def _droplet(runs, folder):
                           1.0, 1 / p.R)]
 
 
-PLOTS = {"dam_break": _dam_break, "dam_break_impact": _impact, "droplet_oscillation": _droplet}
+def _hydrostatic(runs, folder):
+    return [P.profile_plot(runs, ["pressure"], lambda name, t, y: 1.0 - y,
+                           "p / (rho0 g H)", "y / H", folder / "hydrostatic_pressure.png",
+                           transpose=True)]
+
+
+def _poiseuille(runs, folder):
+    p = get_case("poiseuille").Params()
+    umax = poiseuille_umax(p.F, p.nu, p.L)
+    times = [t for t in get_case("poiseuille").TIMES if t < p.t_end] + [p.t_end]
+    names = [f"u_t{t:g}" for t in times]
+
+    def exact(name, t, y):
+        return poiseuille_velocity(y * p.L, t, p.F, p.nu, p.L) / umax
+
+    return [P.profile_plot(runs, names, exact, "y / L", "u / u_max (t = "
+                           + ", ".join(n[3:] for n in names) + " s)",
+                           folder / "poiseuille_profiles.png")]
+
+
+PLOTS = {"hydrostatic_column": _hydrostatic, "poiseuille": _poiseuille,
+         "dam_break": _dam_break, "dam_break_impact": _impact,
+         "droplet_oscillation": _droplet}
 SOURCES = {
     "dam_break": ["martin_moyce_1952_front_n2-2_table", "martin_moyce_1952_height_n2-2_table"],
     "dam_break_impact": ["lobovsky_2014_h300_p1"],

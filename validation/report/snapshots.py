@@ -1,0 +1,80 @@
+"""Snapshots for the case pages: the SPH fluid particles coloured by pressure at three
+times, with interFoam's alpha = 0.5 contour drawn on the same axes at the nearest time
+interFoam wrote. Read from the runs' own output (``snapshots.pvd`` and the interFoam case
+folder), so a report built from the committed interFoam summary shows SPH alone and
+says why."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from validation.report.analysis import across, by_method
+from validation.report.plots import _save, plt
+
+FREE_SURFACE = ("hydrostatic_column", "dam_break", "dam_break_impact", "droplet_oscillation")
+FRACTIONS = (1 / 3, 2 / 3, 1.0)
+
+
+def _sph_snapshot(run: dict, t: float):
+    import meshio
+
+    from sph.output import read_pvd
+
+    frames = read_pvd(Path(run["out"]) / run.get("snapshots", "snapshots.pvd"))
+    t_hit, path = min(frames, key=lambda f: abs(f[0] - t))
+    mesh = meshio.read(path)
+    fluid = mesh.point_data["kind"] == 0
+    return t_hit, mesh.points[fluid, :2], mesh.point_data["pressure"][fluid]
+
+
+def _foam_contour(run: dict, t: float):
+    from validation.foam.read import cell_fields, written_times
+
+    case_dir = Path(run["out"]) / run["case_dir"]
+    t_hit = min(written_times(case_dir), key=lambda s: abs(s - t))
+    f = cell_fields(case_dir, t_hit)
+    return t_hit, f.xy, f["alpha.water"]
+
+
+def _finest(runs: list, method: str, usable):
+    rs = [r for r in by_method(runs).get(method, []) if r.get("status") == "ok" and usable(r)]
+    return rs[-1] if rs else None
+
+
+def _has_snapshots(r):
+    return (Path(r.get("out", "")) / r.get("snapshots", "snapshots.pvd")).exists()
+
+
+def _has_case(r):
+    return bool(r.get("case_dir")) and (Path(r.get("out", "")) / r["case_dir"]).is_dir()
+
+
+def snapshot_figure(name: str, runs: list, folder: Path) -> dict | None:
+    """{"png", "note"} for a free-surface case, or None."""
+    if name not in FREE_SURFACE:
+        return None
+    sph = [(m, _finest(runs, m, _has_snapshots)) for m in ("sph-wcsph", "sph-muller")]
+    sph = [(m, r) for m, r in sph if r is not None]
+    if not sph:
+        return None
+    foam = _finest(runs, "interfoam", _has_case)
+    note = "" if foam else ("no interFoam case folder in these results (the committed "
+                            "summary holds no fields), so the alpha = 0.5 contour is not drawn")
+    t_end = sph[0][1]["t_end"]
+    fig, axes = plt.subplots(len(sph), len(FRACTIONS), figsize=(4 * len(FRACTIONS),
+                                                               3.4 * len(sph)), squeeze=False)
+    for row, (m, r) in enumerate(sph):
+        for col, frac in enumerate(FRACTIONS):
+            ax = axes[row, col]
+            t_hit, x, p = _sph_snapshot(r, frac * t_end)
+            sc = ax.scatter(x[:, 0], x[:, 1], c=p, s=2, cmap="viridis", linewidths=0)
+            title = f"{m} ({across(r):.0f} across), t = {t_hit:.4g} s"
+            if foam:
+                tf, xy, alpha = _foam_contour(foam, t_hit)
+                ax.tricontour(xy[:, 0], xy[:, 1], alpha, levels=[0.5], colors="red",
+                              linewidths=1.0)
+                title += f"\ninterFoam alpha = 0.5 (red), {across(foam):.0f} cells, t = {tf:.4g}"
+            ax.set_title(title, fontsize=7)
+            ax.set_aspect("equal")
+            fig.colorbar(sc, ax=ax, shrink=0.8, label="p (Pa)")
+    return {"png": _save(fig, folder / f"{name}_snapshots.png"), "note": note}

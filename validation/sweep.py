@@ -1,0 +1,81 @@
+"""``python -m validation sweep CASE --solver sph|interfoam [--scheme S] --dx DX ...``:
+one case at several resolutions, the step ``make validate`` makes for every case,
+exposed on its own. Runs go to the same folders as the suite's and are reused the same
+way; the table gives each run's primary error, cost and the fitted order of convergence.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+from validation.case import get_case
+from validation.params import InputError, build_params
+from validation.plan import Job
+from validation.report.analysis import across, error, observed_order
+
+
+def sweep_jobs(case_name: str, solver: str, scheme: str, sizes: list) -> list:
+    """Jobs for ``sizes``: spacings (SPH) or cells across the length scale (interFoam)."""
+    from validation.foam.runner import default_foam_dir
+
+    if solver == "interfoam":
+        return [Job(case_name, "interfoam", "interfoam", str(default_foam_dir(case_name, c, 1)),
+                    cells=int(c)) for c in sizes]
+    return [Job(case_name, "sph", scheme, str(Path("runs") / case_name /
+                                              f"sph-{scheme}-{dx:.6g}"), overrides={"dx": dx})
+            for dx in sizes]
+
+
+def _sizes(solver: str, dx: list, cells: list) -> list:
+    if solver == "interfoam":
+        if not cells:
+            raise InputError("sweep --solver interfoam: give --cells N [N ...] (integers >= 4)")
+        bad = [c for c in cells if not c.isdigit() or int(c) < 4]
+        if bad:
+            raise InputError(f"--cells must be integers >= 4, got {bad[0]!r}")
+        return sorted({int(c) for c in cells})
+    if not dx:
+        raise InputError("sweep --solver sph: give --dx DX [DX ...] (positive numbers)")
+    out = []
+    for text in dx:
+        try:
+            value = float(text)
+        except ValueError:
+            value = math.nan
+        if not value > 0:
+            raise InputError(f"--dx must be positive numbers, got {text!r}")
+        out.append(value)
+    return sorted(set(out), reverse=True)
+
+
+def run_sweep(case_name: str, solver: str, scheme: str, dx: list, cells: list,
+              workers: int = 0) -> int:
+    from validation.foam.runner import foam_version, missing_tools
+    from validation.suite import code_digest, run_all
+
+    case = get_case(case_name)
+    if solver not in ("sph", "interfoam"):
+        raise InputError(f"unknown solver '{solver}'; allowed: sph, interfoam")
+    if solver == "sph" and scheme not in ("wcsph", "muller"):
+        raise InputError(f"unknown scheme '{scheme}'; allowed: wcsph, muller")
+    sizes = _sizes(solver, dx, cells)
+    if solver == "sph":
+        for value in sizes:
+            build_params(case.Params, {"dx": value})  # a bad dx is a one-line error here
+    jobs = sweep_jobs(case.NAME, solver, scheme, sizes)
+    version = foam_version() if solver == "interfoam" and not missing_tools() else ""
+    results = run_all(jobs, code_digest(), version, workers or os.cpu_count() or 1)
+    print(f"\n{case.NAME} {solver}{'-' + scheme if solver == 'sph' else ''}: "
+          f"{case.PRIMARY} by resolution ({case.SCALE} / spacing)")
+    print(f"  {'across':>8} {'status':>10} {case.PRIMARY:>20} {'wall s':>9} {'steps':>7}")
+    for r in results:
+        print(f"  {across(r):8.3g} {r['status']:>10} {error(r):20.5g} "
+              f"{r.get('wall_s') or 0.0:9.2f} {r.get('steps') or 0:7d}")
+    conv = observed_order(results)
+    verdict = (f"observed order {conv['order']:.2f}" if conv["converges"] else
+               f"does not converge (fitted order {conv['order']:.2f} over "
+               f"{conv['points']} finite errors)")
+    print(f"  {verdict}")
+    return 0 if all(r["status"] == "ok" for r in results) else 1
