@@ -68,12 +68,14 @@ def execute(job: Job, digest: str, foam_version: str) -> dict:
     case = get_case(job.case)
     params = build_params(case.Params, job.overrides)
     if job.solver == "interfoam":
-        from validation.foam.runner import build_case, foam_module, run_interfoam
+        from validation.foam.runner import build_case, foam_module, refresh, run_interfoam
 
         _, _, key = build_case(foam_module(case), params, job.cells, 1, foam_version)
         result = cached(job.out, key)
         reused = result is not None
-        if not reused:
+        if reused:
+            result = refresh(case, params, result, Path(job.out))
+        else:
             result = run_interfoam(case, params, job.cells, job.out)
     else:
         import numba
@@ -142,7 +144,11 @@ def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: i
     workers = workers or os.cpu_count() or 1
     print(f"validate: {len(jobs)} runs on {workers} worker(s)"
           f"{' (quick)' if quick else ''}", flush=True)
-    results = run_all(jobs, digest, foam_version() if have_foam else "", workers)
+    version = foam_version() if have_foam else ""
+    multi = [j for j in jobs if j.threads > 1]  # alone, so their threads have the cores
+    results = run_all([j for j in jobs if j.threads == 1], digest, version, workers)
+    if multi:
+        results += run_all(multi, digest, version, 1)
     foam_note = ""
     if not have_foam:
         foam_note = ("OpenFOAM is not installed: the interFoam results are the committed "

@@ -8,7 +8,9 @@ divergence gives ``status: failed`` with the log's last lines in ``reason``.
 
 from __future__ import annotations
 
+import hashlib
 import importlib
+import importlib.util
 import math
 import os
 import re
@@ -139,11 +141,7 @@ def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv
                       f"{last.name}:\n{tail(last)}")
         else:
             try:
-                if hasattr(foam, "foam_series"):
-                    series = foam.foam_series(params, spec, case_dir)
-                metrics = foam.foam_metrics(params, spec, case_dir, series)
-                if hasattr(foam, "foam_profiles"):
-                    profiles = foam.foam_profiles(params, spec, case_dir)
+                metrics, series, profiles = post_process(foam, params, spec, case_dir)
             except Exception as exc:  # a metric that cannot be read is a failed run
                 status, reason = "failed", f"metrics: {exc!r}"
                 (out_dir / "metrics_error.txt").write_text(traceback.format_exc())
@@ -166,12 +164,49 @@ def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv
         "gates": [g.check(metrics.get(g.metric, math.nan)) for g in
                   getattr(foam, "GATES", [])],
         "openfoam": version,
+        "post_key": post_key(case),
         "case_dir": "case",
         "input_key": key,
         "provenance": provenance(argv),
         **(extra or {}),
     }
     write_json(out_dir / "result.json", result)
+    return result
+
+
+def post_key(case) -> str:
+    """Hash of the code that reads a finished case folder (the case's ``foam`` module,
+    the readers, the metrics): when it changes, a reused run is read again, not rerun."""
+    h = hashlib.sha1()
+    for mod in (foam_module(case).__name__, "validation.foam.read", "validation.metrics"):
+        h.update(Path(importlib.util.find_spec(mod).origin).read_bytes())
+    return h.hexdigest()[:16]
+
+
+def post_process(foam, params, spec, case_dir: Path):
+    """(metrics, series, profiles) of a finished case folder."""
+    series = foam.foam_series(params, spec, case_dir) if hasattr(foam, "foam_series") else {}
+    metrics = foam.foam_metrics(params, spec, case_dir, series)
+    profiles = foam.foam_profiles(params, spec, case_dir) if hasattr(foam, "foam_profiles") \
+        else {}
+    return metrics, series, profiles
+
+
+def refresh(case, params, result: dict, out_dir: Path) -> dict:
+    """A reused finished result whose post-processing code changed, read again from its
+    case folder (and rewritten); otherwise the result as it is."""
+    case_dir = Path(out_dir) / result.get("case_dir", "case")
+    if result.get("status") != "ok" or result.get("post_key") == post_key(case) or \
+            not case_dir.is_dir():
+        return result
+    foam = foam_module(case)
+    spec = foam.foam_spec(params, result["cells_across"])
+    metrics, series, profiles = post_process(foam, params, spec, case_dir)
+    result = dict(result, metrics=metrics, series=series, profiles=profiles,
+                  post_key=post_key(case),
+                  gates=[g.check(metrics.get(g.metric, math.nan)) for g in
+                         getattr(foam, "GATES", [])])
+    write_json(Path(out_dir) / "result.json", result)
     return result
 
 

@@ -108,10 +108,11 @@ def _edges(v):
 
 
 def profile_plot(runs: list, names: list, exact, xlabel: str, ylabel: str, path,
-                 transpose: bool = False) -> str:
+                 transpose: bool = False, vlim: tuple | None = None) -> str:
     """The finest finished run of each method: profiles ``names`` (each {"t", "coord",
     "value"}) as points, with ``exact(name, t, coord)`` as lines. ``transpose`` puts the
-    coordinate on the vertical axis (a depth profile)."""
+    coordinate on the vertical axis (a depth profile); ``vlim`` bounds the value axis, and
+    a method whose values leave it says how far in the legend."""
     fig, ax = plt.subplots(figsize=(5.6, 4.0))
     markers = "os^vD<>"
     drawn_exact = set()
@@ -120,6 +121,11 @@ def profile_plot(runs: list, names: list, exact, xlabel: str, ylabel: str, path,
         if not done:
             continue
         r = done[-1]
+        peak = max(max(abs(np.asarray(r["profiles"][n]["value"])), default=0.0)
+                   for n in names if n in r["profiles"])
+        label = f"{m} ({across(r):.0f} across)"
+        if vlim and peak > vlim[1]:
+            label += f", up to {peak:.3g}: off scale"
         for k, name in enumerate(names):
             prof = r["profiles"].get(name)
             if not prof:
@@ -127,13 +133,15 @@ def profile_plot(runs: list, names: list, exact, xlabel: str, ylabel: str, path,
             c, v = np.asarray(prof["coord"]), np.asarray(prof["value"])
             xy = (v, c) if transpose else (c, v)
             ax.plot(*xy, markers[k % len(markers)], ms=3, mfc="none", color=COLOURS.get(m),
-                    label=f"{m} ({across(r):.0f} across)" if k == 0 else None)
+                    label=label if k == 0 else None)
             if name not in drawn_exact:
                 cc = np.linspace(0, max(1.0, float(c.max())), 200)
                 ex = exact(name, prof["t"], cc)
                 ax.plot(*((ex, cc) if transpose else (cc, ex)), "k-", lw=0.8,
                         label="exact" if not drawn_exact else None)
                 drawn_exact.add(name)
+    if vlim:
+        (ax.set_xlim if transpose else ax.set_ylim)(*vlim)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)

@@ -72,7 +72,7 @@ def _poiseuille(runs, folder):
 
     return [P.profile_plot(runs, names, exact, "y / L", "u / u_max (t = "
                            + ", ".join(n[3:] for n in names) + " s)",
-                           folder / "poiseuille_profiles.png")]
+                           folder / "poiseuille_profiles.png", vlim=(-0.05, 1.3))]
 
 
 PLOTS = {"hydrostatic_column": _hydrostatic, "poiseuille": _poiseuille,

@@ -37,8 +37,11 @@ def _foam_contour(run: dict, t: float):
 
 
 def _finest(runs: list, method: str, usable):
-    rs = [r for r in by_method(runs).get(method, []) if r.get("status") == "ok" and usable(r)]
-    return rs[-1] if rs else None
+    """The finest finished run of ``method``; one that diverged stands in when none
+    finished (its snapshots stop at the failure, and the title says so)."""
+    rs = [r for r in by_method(runs).get(method, []) if usable(r)]
+    ok = [r for r in rs if r.get("status") == "ok"]
+    return (ok or rs or [None])[-1]
 
 
 def _has_snapshots(r):
@@ -69,6 +72,8 @@ def snapshot_figure(name: str, runs: list, folder: Path) -> dict | None:
             t_hit, x, p = _sph_snapshot(r, frac * t_end)
             sc = ax.scatter(x[:, 0], x[:, 1], c=p, s=2, cmap="viridis", linewidths=0)
             title = f"{m} ({across(r):.0f} across), t = {t_hit:.4g} s"
+            if r["status"] != "ok":
+                title += f" [{r['status']} at t = {r.get('t_reached', t_hit):.3g}]"
             if foam:
                 tf, xy, alpha = _foam_contour(foam, t_hit)
                 ax.tricontour(xy[:, 0], xy[:, 1], alpha, levels=[0.5], colors="red",
