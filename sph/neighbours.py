@@ -30,6 +30,9 @@ class CellList:
     start: np.ndarray = None  # (n_cells + 1,) first sorted slot of each cell
     order: np.ndarray = None  # (n,) particle indices sorted by cell
     lin: np.ndarray = None  # (n,) linear cell index of each particle (scratch)
+    nbr: np.ndarray = None  # (n, width) int32 neighbour record of the last build
+    cnt: np.ndarray = None  # (n,) int32 neighbours found per particle (may exceed width)
+    listed_for: float = 0.0  # the cut-off the record holds; 0 when there is none
 
     @classmethod
     def for_domain(cls, domain: Domain, support: float, pad: float) -> CellList:
@@ -77,7 +80,16 @@ class CellList:
         build_cells(
             x, self.lo, self.cell, self.nc, self.periodic, self.cc, self.lin, self.start, self.order
         )
+        self.listed_for = 0.0
         return self
+
+    def ensure_list(self, width: int = 0) -> None:
+        """Room for ``width`` neighbours per particle in the record (kept if larger)."""
+        n = len(self.order)
+        if self.nbr is None or len(self.nbr) != n or self.nbr.shape[1] < width:
+            old = 0 if self.nbr is None else self.nbr.shape[1]
+            self.nbr = np.zeros((n, max(width, old)), dtype=np.int32)
+            self.cnt = np.zeros(n, dtype=np.int32)
 
 
 @njit(cache=True, parallel=True)

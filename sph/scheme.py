@@ -60,7 +60,8 @@ class SchemeConfig:
     visc_coef: float = 0.125
     force_coef: float = 0.25
     cap_coef: float = 0.25
-    fastmath: bool = False
+    fastmath: bool = True  # LLVM fast-math without nnan/ninf in the pair loops
+    neighbour_record: bool = True  # one cell scan per evaluation for the fluid passes
 
     @property
     def h(self) -> float:
@@ -174,6 +175,7 @@ class SchemeBuilder:
                     finisher=self.finishers.get(phase),
                     include_self=phase in self.self_terms,
                     fastmath=self.cfg.fastmath,
+                    record=self.cfg.neighbour_record,
                 )
                 passes.append((phase, p))
         self.consts["cutoff"] = cutoff

@@ -36,6 +36,15 @@ def test_ceiling_loops_match_the_step_passes():
     np.testing.assert_allclose(drho[:nf], s.drho[:nf], rtol=1e-9, atol=1e-9 * abs(s.drho).max())
     g = np.array(sim.scheme.cfg.gravity)
     np.testing.assert_allclose(acc[:nf] + g, s.acc[:nf], rtol=1e-9, atol=1e-9 * 9.81)
+    width = int(ceiling.count_max(s.x, *args, nf, sim.scheme.cutoff**2))
+    nbr, cnt = np.zeros((n, width), dtype=np.int32), np.zeros(n, dtype=np.int32)
+    drho2, acc2 = np.empty(n), np.empty_like(s.x)
+    ceiling.continuity_record(s.x, s.v, s.m, *args, nf, h, norm, drho2, nbr, cnt)
+    ceiling.forces_listed(s.x, s.v, s.m, s.rho, s.p, nbr, cnt, nf, h, norm,
+                          sim.scheme.cfg.alpha, sim.scheme.cfg.c0, acc2)
+    np.testing.assert_allclose(drho2[:nf], drho[:nf], rtol=1e-9,
+                               atol=1e-9 * abs(drho[:nf]).max())
+    np.testing.assert_allclose(acc2[:nf], acc[:nf], rtol=1e-9, atol=1e-9 * 9.81)
     seen = sums[nf:, 0] > 0
     p_wall = (sums[nf:, 1] + g[1] * sums[nf:, 3]) / np.where(seen, sums[nf:, 0], 1.0)
     np.testing.assert_allclose(p_wall[seen], s.p[nf:][seen], rtol=1e-9,
@@ -77,7 +86,7 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     on_disk = json.loads((tmp_path / "bench.json").read_text())
     assert on_disk["pysph_note"].startswith("PySPH could not be installed")
     for key in ("machine", "versions", "pysph", "ceiling", "scaling", "startup",
-                "specialisation"):
+                "specialisation", "loop_options"):
         assert key in on_disk, key
     row = on_disk["pysph"][0]
     assert row["pysph_s"] is None and row["speedup"] is None and row["ours_s"] > 0

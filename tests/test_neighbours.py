@@ -98,3 +98,29 @@ def test_reorder_keeps_each_particle_whole_and_changes_no_force():
     sim.evaluate()
     scale = np.abs(before["acc"]).max()
     np.testing.assert_allclose(sim.state.acc, before["acc"][perm], rtol=0, atol=1e-10 * scale)
+
+
+@pytest.mark.parametrize("case_name,scheme", [("dam_break", "wcsph"), ("dam_break", "muller"),
+                                              ("poiseuille", "wcsph"),
+                                              ("droplet_oscillation", "wcsph"),
+                                              ("droplet_oscillation", "muller")])
+def test_recorded_neighbours_and_fast_math_match_plain_scans(case_name, scheme):
+    """One evaluation with the defaults (the fluid passes read the neighbours the first
+    one recorded, fast-math loops) against every pass scanning the cells in IEEE
+    arithmetic: the same fields to round-off. Covers walls, a periodic axis, passes that
+    include the particle itself and the curvature finisher."""
+    from validation.case import get_case
+    from validation.runner import build_simulation
+
+    case = get_case(case_name)
+    p = case.Params(dx=case.Params().dx * 2)
+    out = []
+    for opts in ({"neighbour_record": False, "fastmath": False}, {}):
+        sim, _ = build_simulation(case, scheme, p, scheme_overrides=opts)
+        sim.state.v[: sim.nf] = np.random.default_rng(7).standard_normal((sim.nf, 2)) * 0.1
+        sim.evaluate(1e-5)
+        out.append({k: getattr(sim.state, k).copy() for k in sim.state._fields})
+    for k, plain in out[0].items():
+        if plain.size and plain.dtype.kind == "f":
+            scale = max(np.abs(plain).max(), 1e-300)
+            np.testing.assert_allclose(out[1][k], plain, rtol=0, atol=1e-9 * scale, err_msg=k)

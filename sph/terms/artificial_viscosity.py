@@ -12,9 +12,7 @@ from sph.terms import TERMS
 
 @njit(cache=True, inline="always")
 def pair(i, j, r, xv, w, f, lap, s, alpha, c0, h, eta2):
-    if xv >= 0.0:
-        return (0.0,)
-    mu_ij = h * xv / (r * r + eta2)
+    mu_ij = h * min(xv, 0.0) / (r * r + eta2)  # branch-free: 0 for separating pairs
     pi_ij = -alpha * c0 * mu_ij / (0.5 * (s.rho[i] + s.rho[j]))
     return (-s.m[j] * pi_ij * f,)
 

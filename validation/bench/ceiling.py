@@ -1,7 +1,10 @@
 """The speed ceiling of a WCSPH step: hand-written Numba pair loops that visit the same
 neighbours, with the same Wendland C2 kernel, over the same passes as the ``wcsph``
 dam-break step (continuity density, Adami wall pressure, pressure gradient with
-Monaghan artificial viscosity), doing only the arithmetic those passes need.
+Monaghan artificial viscosity), doing only the arithmetic those passes need. As in the
+step, the density loop records the fluid's neighbours and the force loop reads them; a
+second ceiling scans the cells in every loop (the step's passes before they shared a
+record), for reference.
 
 Nothing else is done: no neighbour build, no EOS, no integration, no checks. The ratio
 of the full step's time to these loops' time says how much the generated loops and the
@@ -120,6 +123,59 @@ def forces(x, v, m, rho, p, start, order, cc, nc, nf, h, norm, alpha, c0, acc):
         acc[i, 1] = a1
 
 
+@njit(cache=True, parallel=True, fastmath=True)
+def continuity_record(x, v, m, start, order, cc, nc, nf, h, norm, drho, nbr, cnt):
+    """``continuity`` that also stores each particle's neighbours, as the step's first
+    fluid pass does (the list is wide enough: sized by a first count)."""
+    rc2 = 4.0 * h * h
+    c = -5.0 * norm / (h * h)
+    inv2h = 0.5 / h
+    for i in prange(nf):
+        acc = 0.0
+        m_i = 0
+        for o1 in range(-1, 2):
+            k0, k1 = _row_range(start, cc, nc, i, o1)
+            for k in range(k0, k1):
+                j = order[k]
+                dx0 = x[i, 0] - x[j, 0]
+                dx1 = x[i, 1] - x[j, 1]
+                r2 = dx0 * dx0 + dx1 * dx1
+                if r2 < rc2 and j != i:
+                    nbr[i, m_i] = j
+                    m_i += 1
+                    u = 1.0 - np.sqrt(r2) * inv2h
+                    xv = dx0 * (v[i, 0] - v[j, 0]) + dx1 * (v[i, 1] - v[j, 1])
+                    acc += m[j] * c * u * u * u * xv
+        drho[i] = acc
+        cnt[i] = m_i
+
+
+@njit(cache=True, parallel=True, fastmath=True)
+def forces_listed(x, v, m, rho, p, nbr, cnt, nf, h, norm, alpha, c0, acc):
+    """``forces`` over the stored neighbours."""
+    c = -5.0 * norm / (h * h)
+    inv2h = 0.5 / h
+    eta2 = 0.01 * h * h
+    for i in prange(nf):
+        a0 = 0.0
+        a1 = 0.0
+        pi = p[i] / (rho[i] * rho[i])
+        for k in range(cnt[i]):
+            j = nbr[i, k]
+            dx0 = x[i, 0] - x[j, 0]
+            dx1 = x[i, 1] - x[j, 1]
+            r2 = dx0 * dx0 + dx1 * dx1
+            u = 1.0 - np.sqrt(r2) * inv2h
+            f = c * u * u * u
+            xv = dx0 * (v[i, 0] - v[j, 0]) + dx1 * (v[i, 1] - v[j, 1])
+            coef = pi + p[j] / (rho[j] * rho[j])
+            coef -= alpha * c0 * h * min(xv, 0.0) / ((r2 + eta2) * 0.5 * (rho[i] + rho[j]))
+            a0 -= m[j] * coef * f * dx0
+            a1 -= m[j] * coef * f * dx1
+        acc[i, 0] = a0
+        acc[i, 1] = a1
+
+
 @njit(cache=True, parallel=True)
 def count_pairs(x, start, order, cc, nc, lo, hi, rc2, fluid_sources):
     """Neighbour pairs (i, j), j != i, within the cut-off, for targets lo <= i < hi."""
@@ -149,9 +205,10 @@ def pairs_per_step(sim) -> int:
     return 2 * fluid + wall
 
 
-def time_ceiling(sim, repeats: int = 200) -> float:
+def time_ceiling(sim, repeats: int = 200, recorded: bool = False) -> float:
     """Median seconds of one pass of the three ceiling loops on ``sim``'s current state
-    (its cell list built once, as the step builds it once)."""
+    (its cell list built once, as the step builds it once). ``recorded``: the density loop
+    stores the neighbours and the force loop reads them, as the step's passes do."""
     s, c, nf = sim.state, sim.cells, sim.nf
     if s.x.shape[1] != 2 or np.any(c.periodic):
         raise ValueError("the ceiling loops are written for a 2D scene without periodic axes")
@@ -164,11 +221,21 @@ def time_ceiling(sim, repeats: int = 200) -> float:
     sums = np.empty((n, 6))
     c.build(s.x)
     args = (c.start, c.order, c.cc, c.nc)
+    cnt = np.zeros(n, dtype=np.int32)
+    width = int(count_max(s.x, *args, nf, 4 * h * h))
+    nbr = np.zeros((n, width), dtype=np.int32)
 
     def once():
-        continuity(s.x, s.v, s.m, *args, nf, h, norm, drho)
+        if recorded:
+            continuity_record(s.x, s.v, s.m, *args, nf, h, norm, drho, nbr, cnt)
+        else:
+            continuity(s.x, s.v, s.m, *args, nf, h, norm, drho)
         wall_sums(s.x, s.v, s.rho, s.p, *args, nf, n, h, norm, sums)
-        forces(s.x, s.v, s.m, s.rho, s.p, *args, nf, h, norm, cfg.alpha, cfg.c0, acc)
+        if recorded:
+            forces_listed(s.x, s.v, s.m, s.rho, s.p, nbr, cnt, nf, h, norm, cfg.alpha, cfg.c0,
+                          acc)
+        else:
+            forces(s.x, s.v, s.m, s.rho, s.p, *args, nf, h, norm, cfg.alpha, cfg.c0, acc)
 
     once()
     times = []
@@ -177,6 +244,24 @@ def time_ceiling(sim, repeats: int = 200) -> float:
         once()
         times.append(time.perf_counter() - t0)
     return float(np.median(times))
+
+
+@njit(cache=True)
+def count_max(x, start, order, cc, nc, nf, rc2):
+    """The most neighbours any fluid particle has."""
+    most = 0
+    for i in range(nf):
+        cnt = 0
+        for o1 in range(-1, 2):
+            k0, k1 = _row_range(start, cc, nc, i, o1)
+            for k in range(k0, k1):
+                j = order[k]
+                dx0 = x[i, 0] - x[j, 0]
+                dx1 = x[i, 1] - x[j, 1]
+                if j != i and dx0 * dx0 + dx1 * dx1 < rc2:
+                    cnt += 1
+        most = max(most, cnt)
+    return most
 
 
 def measure(dx: float, threads: int, t_end: float, repeats: int = 3) -> dict:
@@ -196,15 +281,16 @@ def measure(dx: float, threads: int, t_end: float, repeats: int = 3) -> dict:
         runs.append((res.wall_s / res.steps, res, sim))
     runs.sort(key=lambda r: r[0])
     step_s, res, sim = runs[len(runs) // 2]
-    ceil_s = time_ceiling(sim)
+    ceil_s = time_ceiling(sim, recorded=True)
+    scan_s = time_ceiling(sim, recorded=False)
     pairs = pairs_per_step(sim)
     n = sim.state.x.shape[0]
     return {
         "threads": threads, "particles": n, "steps": res.steps, "pairs_per_step": pairs,
-        "step_s": step_s, "ceiling_s": ceil_s,
+        "step_s": step_s, "ceiling_s": ceil_s, "ceiling_scan_s": scan_s,
         "pairs_per_s_step": pairs / step_s, "pairs_per_s_ceiling": pairs / ceil_s,
         "particle_steps_per_s_step": n / step_s, "particle_steps_per_s_ceiling": n / ceil_s,
-        "ratio": step_s / ceil_s,
+        "ratio": step_s / ceil_s, "ratio_to_scan_ceiling": step_s / scan_s,
         "phases": {k: v for k, v in sorted(sim.phase_times().items(), key=lambda kv: -kv[1])},
         "phases_total_s": res.wall_s,
     }

@@ -40,3 +40,30 @@ def run(dx: float, steps: int, repeats: int, threads: int) -> dict:
         out[f"{key}_parts"] = parts
     out["ratio"] = out["all_terms_s_per_step"] / out["scene_terms_s_per_step"]
     return out
+
+
+PLAIN_LOOPS = dict(neighbour_record=False, fastmath=False)
+
+
+def loop_options(dx: float, repeats: int, threads: int) -> dict:
+    """The scene run to its end with the default loops (one neighbour record per
+    evaluation, fast-math) and with plain ones (every pass scans the cells, IEEE
+    arithmetic): median seconds per step and the front error of each, to show what the
+    speed costs in accuracy."""
+    numba.set_num_threads(threads)
+    out = {"dx": dx, "threads": threads}
+    for key, opts in (("plain", PLAIN_LOOPS), ("default", {})):
+        scene.simulation(dx, **opts).run(scene.T_END / 50)
+        times, err = [], None
+        for _ in range(repeats):
+            sim = scene.simulation(dx, **opts)
+            probes = scene.probes(dx)
+            res = sim.run(scene.T_END, callbacks=probes)
+            times.append(res.wall_s / res.steps)
+            t, front = probes[0].as_arrays()
+            _, height = probes[1].as_arrays()
+            err = scene.score(t, front, height)["front_mean_error"]
+        out[key] = {"s_per_step": median(times), "runs_s_per_step": times,
+                    "front_err": err, "options": opts}
+    out["speedup"] = out["plain"]["s_per_step"] / out["default"]["s_per_step"]
+    return out

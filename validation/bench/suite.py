@@ -101,6 +101,8 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
     spec = specialisation.run(size.scene_dx, size.specialisation_steps, size.repeats,
                               max(size.threads))
     log(f"bench: all terms / scene terms per step = {spec['ratio']:.2f}")
+    loops = specialisation.loop_options(size.scene_dx, size.repeats, max(size.threads))
+    log(f"bench: plain loops / default loops per step = {loops['speedup']:.2f}")
     data = {
         "quick": quick,
         "machine": machine(),
@@ -114,6 +116,7 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
         "scaling": scaling.run(size.scaling, size.scaling_steps, log),
         "startup": startup.run(("wcsph", "muller"), size.startup_repeats, log),
         "specialisation": spec,
+        "loop_options": loops,
         "interfoam": interfoam_cost(),
         "targets": {k: {"limit": v, "why": why} for k, (v, why) in TARGETS.items()},
     }

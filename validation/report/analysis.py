@@ -83,6 +83,16 @@ def classify(r: dict, metric: str, limit: float) -> str:
     return "stable, accurate" if ok else "stable, inaccurate"
 
 
+def _rel_diff(a, b) -> float:
+    """|b - a| / |a| (|b - a| where a = 0); 0 when both are the same non-number (a metric
+    a diverged run could not compute), inf when only one is."""
+    a = math.nan if a is None else float(a)
+    b = math.nan if b is None else float(b)
+    if not (math.isfinite(a) and math.isfinite(b)):
+        return 0.0 if (math.isnan(a) and math.isnan(b)) or a == b else math.inf
+    return abs(b - a) / abs(a) if a else abs(b - a)
+
+
 def thread_differences(results: list) -> list:
     """For each scheme's ``threads`` runs: how far the results at each thread count are
     from those at the fewest threads (steps, largest relative metric difference and
@@ -96,8 +106,7 @@ def thread_differences(results: list) -> list:
             continue
         base = mine[0]
         for other in mine[1:]:
-            metric_diff = max((abs(other["metrics"].get(k, math.nan) - v) / abs(v)
-                               if v else abs(other["metrics"].get(k, math.nan) - v)
+            metric_diff = max((_rel_diff(v, other["metrics"].get(k))
                                for k, v in base["metrics"].items()), default=0.0)
             series_diff = 0.0
             for name, s in base.get("series", {}).items():
