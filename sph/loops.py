@@ -58,6 +58,12 @@ FAST_FLAGS = {"reassoc", "nsz", "arcp", "contract", "afn"}
 MODES = ("scan", "record", "read")
 
 
+def _fast_literal(on: bool) -> str:
+    """The flags as source text, sorted: a set's own order changes from one process to
+    the next (string hashing is salted), and the source is the compiled pass's cache key."""
+    return "{" + ", ".join(repr(f) for f in sorted(FAST_FLAGS)) + "}" if on else "False"
+
+
 @dataclass(frozen=True)
 class Term:
     """A registered pair function and how the loop feeds and collects it."""
@@ -179,7 +185,7 @@ def generate_source(p: Pass, dim: int, mode: str = "scan") -> str:
     lines += [
         "",
         "",
-        f"@njit(cache=True, parallel=True, fastmath={FAST_FLAGS if p.fastmath else False})",
+        f"@njit(cache=True, parallel=True, fastmath={_fast_literal(p.fastmath)})",
         "def run(s, start, order, cc, nc, periodic, box, nf, prm, nbr, cnt):",
         "    x = s.x",
         "    v = s.v",

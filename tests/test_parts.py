@@ -30,3 +30,21 @@ def test_wcsph_lists_its_parts_in_order():
     assert s.parts == ["term:continuity", "term:density_diffusion", "eos:tait",
                        "term:adami_wall", "walls:adami (no_slip)", "term:pressure_gradient",
                        "term:laminar_viscosity", "force:gravity", "integrator:kdk"]
+
+
+def test_generated_source_is_the_same_in_every_process():
+    """The source is the cache key of a compiled pass: it must not depend on the
+    process's string-hash salt (a set's order does), or every start recompiles."""
+    import os
+    import subprocess
+    import sys
+
+    code = ("import hashlib; from sph.loops import generate_source; "
+            "from sph.schemes import make_scheme; "
+            "s = make_scheme('wcsph', dim=2, dx=0.01, sigma=0.07); "
+            "print(hashlib.sha1(''.join(generate_source(p, 2, m) for _, p in s.passes "
+            "for m in ('scan', 'record', 'read')).encode()).hexdigest())")
+    out = {subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env={**os.environ, "PYTHONHASHSEED": str(seed)},
+                          check=True).stdout for seed in (1, 2, 3)}
+    assert len(out) == 1

@@ -55,8 +55,9 @@ def _rss_bytes() -> int:
         return int(f.read().split()[1]) * resource.getpagesize()
 
 
-def worker(dim: int, n: float, steps: int) -> dict:
-    """Run in a fresh process: time ``steps`` steps of the scene at about ``n`` particles."""
+def worker(dim: int, n: float, steps: int, repeats: int = 3) -> dict:
+    """Run in a fresh process: the median over ``repeats`` windows of ``steps`` steps of
+    the scene at about ``n`` particles."""
     from validation.bench import scene
 
     small = scene.simulation(0.1, dim)
@@ -65,15 +66,19 @@ def worker(dim: int, n: float, steps: int) -> dict:
     sim = scene.simulation(dx_for(n, dim), dim)
     sim.health.max_steps = 2
     sim.run(1.0)  # the first steps, outside the timing (first touch of new memory)
-    sim.health.max_steps = 2 + steps
-    t0 = time.perf_counter()
-    res = sim.run(1.0)
-    wall = time.perf_counter() - t0
+    per_step = []
+    for _ in range(repeats):
+        done = sim.step_count
+        sim.health.max_steps = done + steps
+        t0 = time.perf_counter()
+        sim.run(1.0)
+        per_step.append((time.perf_counter() - t0) / (sim.step_count - done))
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
     np_ = sim.state.x.shape[0]
-    return {"dim": dim, "particles": np_, "steps": res.steps - 2, "wall_s": wall,
-            "s_per_step": wall / (res.steps - 2),
-            "s_per_particle_step": wall / (res.steps - 2) / np_,
+    s_step = float(np.median(per_step))
+    return {"dim": dim, "particles": np_, "steps": steps, "repeats": repeats,
+            "runs_s_per_step": per_step, "s_per_step": s_step,
+            "s_per_particle_step": s_step / np_,
             "bytes_per_particle": (peak - base) / np_, "peak_rss_bytes": peak}
 
 
