@@ -49,6 +49,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from sph.kernels import get_kernel
+from sph.neighbours import SPLIT
 
 SLOT_KINDS = ("s", "x", "v", "vj", "xx")
 # LLVM's fast-math flags without "nnan" and "ninf": sums may be reassociated, divisions
@@ -138,9 +139,9 @@ def _sources_digest(p: Pass) -> str:
     return h.hexdigest()[:16]
 
 
-def _axis_block(d: int, indent: str) -> list[str]:
+def _axis_block(d: int, indent: str, stop: str = str(SPLIT + 1)) -> list[str]:
     return [
-        f"{indent}for o{d} in range(-1, 2):",
+        f"{indent}for o{d} in range({-SPLIT}, {stop}):",
         f"{indent}    c{d} = cc[i, {d}] + o{d}",
         f"{indent}    sh{d} = 0.0",
         f"{indent}    if c{d} < 0:",
@@ -161,7 +162,8 @@ def generate_source(p: Pass, dim: int, mode: str = "scan") -> str:
     prm, nbr, cnt)``. ``mode``: "scan" visits the cells around each target; "record" does
     the same and stores each target's neighbours (j != i, within the cut-off, any source)
     in ``nbr[i, :cnt[i]]`` (up to its width; ``cnt`` says how many there were); "read"
-    visits the stored neighbours only."""
+    visits the stored neighbours only. A wall-target pass run after a record (``use_near``)
+    visits only the walls some fluid particle recorded (``near``)."""
     if mode not in MODES:
         raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
     params = p.param_names()
@@ -186,7 +188,7 @@ def generate_source(p: Pass, dim: int, mode: str = "scan") -> str:
         "",
         "",
         f"@njit(cache=True, parallel=True, fastmath={_fast_literal(p.fastmath)})",
-        "def run(s, start, order, cc, nc, periodic, box, nf, prm, nbr, cnt):",
+        "def run(s, start, order, cc, nc, periodic, box, nf, prm, nbr, cnt, near, use_near):",
         "    x = s.x",
         "    v = s.v",
         "    vt = s.vt",
@@ -224,18 +226,24 @@ def generate_source(p: Pass, dim: int, mode: str = "scan") -> str:
         return "\n".join(lines) + "\n"
     if mode == "record":
         lines += [f"{ind}cap = nbr.shape[1]", f"{ind}m_i = 0"]
+    stop = str(SPLIT + 1)
+    if p.targets == "wall":
+        # a wall particle no fluid particle recorded as a neighbour has no fluid within
+        # the cut-off: its loop is empty (range(-1, -1)) and its sums stay 0
+        lines.append(f"{ind}stop = {SPLIT + 1} if use_near == 0 or near[i] != 0 else {-SPLIT}")
+        stop = "stop"
     for d in reversed(D[1:]):
-        lines += _axis_block(d, ind)
+        lines += _axis_block(d, ind, stop if d == dim - 1 else str(SPLIT + 1))
         ind += "    "
     strides = [" * ".join(f"nc[{e}]" for e in range(d)) for d in D[1:]]
     row = " + ".join(f"c{d + 1} * {st}" for d, st in enumerate(strides)) or "0"
     body = _pair_body(p, dim, kernels, mode)
     lines += [
         f"{ind}row = {row}",
-        f"{ind}if periodic[0] == 0 or (cc[i, 0] >= 1 and cc[i, 0] <= nc[0] - 2):",
+        f"{ind}if periodic[0] == 0 or (cc[i, 0] >= {SPLIT} and cc[i, 0] <= nc[0] - {SPLIT + 1}):",
         f"{ind}    sh0 = 0.0",
-        f"{ind}    k0 = start[row + max(cc[i, 0] - 1, 0)]",
-        f"{ind}    k1 = start[row + min(cc[i, 0] + 1, nc[0] - 1) + 1]",
+        f"{ind}    k0 = start[row + max(cc[i, 0] - {SPLIT}, 0)]",
+        f"{ind}    k1 = start[row + min(cc[i, 0] + {SPLIT}, nc[0] - 1) + 1]",
         f"{ind}    for k in range(k0, k1):",
         *[f"{ind}        {line}" for line in body],
         f"{ind}else:",
@@ -312,7 +320,8 @@ def _pair_body(p: Pass, dim: int, kernels: list, mode: str = "scan") -> list[str
             "    continue",
         ]
         if mode == "record":
-            store = ["if m_i < cap:", "    nbr[i, m_i] = j", "m_i += 1"]
+            store = ["if m_i < cap:", "    nbr[i, m_i] = j", "m_i += 1",
+                     "if j >= nf:", "    near[j] = 1"]
             lines += (["if j != i:"] + [f"    {x}" for x in store]) if p.include_self else store
             lines += fluid_only
     lines += [
@@ -417,10 +426,11 @@ class CompiledPass:
 
     def __call__(self, state, cells, n_fluid: int):
         if not self.listed:
-            return self._call("scan", state, cells, n_fluid)
+            return self._call("scan", state, cells, n_fluid, cells.listed_for == self.cutoff)
         if cells.listed_for == self.cutoff:
             return self._call("read", state, cells, n_fluid)
         cells.ensure_list()
+        cells.near[:] = 0
         self._call("record", state, cells, n_fluid)
         need = int(cells.cnt[:n_fluid].max(initial=0))
         if need > cells.nbr.shape[1]:
@@ -428,6 +438,9 @@ class CompiledPass:
             self._call("record", state, cells, n_fluid)
         cells.listed_for = self.cutoff
 
-    def _call(self, mode, state, cells, n_fluid):
+    def _call(self, mode, state, cells, n_fluid, use_near=False):
+        if cells.nbr is None:
+            cells.ensure_list()
         self._run(mode)(state, cells.start, cells.order, cells.cc, cells.nc, cells.periodic,
-                        cells.box, n_fluid, self.prm, cells.nbr, cells.cnt)
+                        cells.box, n_fluid, self.prm, cells.nbr, cells.cnt, cells.near,
+                        1 if use_near else 0)

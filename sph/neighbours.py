@@ -1,4 +1,4 @@
-"""Cell linked list: particles counting-sorted by cell, cell size >= the kernel support.
+"""Cell linked list: particles counting-sorted by cell, cells of edge support / SPLIT.
 
 Building is O(N): cell coordinates in parallel, then a counting sort (histogram, prefix
 sum, scatter). A query visits the 3^dim cells around a particle; on a periodic axis the
@@ -16,6 +16,10 @@ from numba import njit, prange
 
 from sph.domain import Domain
 
+# Cells per kernel support along each axis. With 2, the (2 SPLIT + 1)^dim stencil covers
+# (5/2)^2 = 6.25 supports^2 in 2D instead of 9 with 1: 30% fewer candidate pairs.
+SPLIT = 2
+
 
 @dataclass
 class CellList:
@@ -32,14 +36,16 @@ class CellList:
     lin: np.ndarray = None  # (n,) linear cell index of each particle (scratch)
     nbr: np.ndarray = None  # (n, width) int32 neighbour record of the last build
     cnt: np.ndarray = None  # (n,) int32 neighbours found per particle (may exceed width)
+    near: np.ndarray = None  # (n,) uint8: 1 where a fluid particle recorded it
     listed_for: float = 0.0  # the cut-off the record holds; 0 when there is none
 
     @classmethod
     def for_domain(cls, domain: Domain, support: float, pad: float) -> CellList:
-        """A grid over the domain, widened by ``pad`` on non-periodic axes (walls, splashes).
+        """A grid of cells of edge support / SPLIT over the domain, widened by ``pad`` on
+        non-periodic axes (walls, splashes).
 
-        On a periodic axis the cells tile the period exactly, which needs at least three
-        cells so that the 3-cell stencil never meets the same cell twice.
+        On a periodic axis the cells tile the period exactly; the period must be at least
+        three supports, so that the (2 SPLIT + 1)-cell stencil never meets a cell twice.
         """
         if support <= 0:
             raise ValueError(f"support must be positive, got {support}")
@@ -48,21 +54,22 @@ class CellList:
         cell = np.empty(dim)
         nc = np.empty(dim, dtype=np.int64)
         box = np.zeros(dim)
+        edge = support / SPLIT
         for d in range(dim):
             if domain.periodic[d]:
                 length = domain.hi[d] - domain.lo[d]
-                n = int(np.floor(length / support * (1 + 1e-12)))
-                if n < 3:
+                if length < 3 * support * (1 - 1e-12):
                     raise ValueError(
                         f"periodic axis {d}: length {length:g} must be at least 3 kernel "
                         f"supports ({3 * support:g})"
                     )
+                n = int(np.floor(length / edge * (1 + 1e-12)))
                 lo[d], cell[d], nc[d], box[d] = domain.lo[d], length / n, n, length
             else:
                 lo[d] = domain.lo[d] - pad
                 length = domain.hi[d] + pad - lo[d]
-                nc[d] = max(1, int(np.ceil(length / support)))
-                cell[d] = support
+                nc[d] = max(1, int(np.ceil(length / edge)))
+                cell[d] = edge
         per = np.array([1 if p else 0 for p in domain.periodic], dtype=np.int64)
         return cls(lo=lo, cell=cell, nc=nc, periodic=per, box=box)
 
@@ -90,6 +97,7 @@ class CellList:
             old = 0 if self.nbr is None else self.nbr.shape[1]
             self.nbr = np.zeros((n, max(width, old)), dtype=np.int32)
             self.cnt = np.zeros(n, dtype=np.int32)
+            self.near = np.zeros(n, dtype=np.uint8)
 
 
 @njit(cache=True, parallel=True)

@@ -20,16 +20,18 @@ import time
 import numpy as np
 from numba import njit, prange
 
+from sph.neighbours import SPLIT
+
 
 @njit(cache=True, inline="always")
 def _row_range(start, cc, nc, i, o1):
-    """The sorted slots of the three cells (c0 - 1 .. c0 + 1) of row c1 + o1 around i:
+    """The sorted slots of the cells c0 - SPLIT .. c0 + SPLIT of row c1 + o1 around i:
     with cells numbered c0 + c1 nc0 they are contiguous on a non-periodic axis 0."""
     c1 = cc[i, 1] + o1
     if c1 < 0 or c1 >= nc[1]:
         return 0, 0
-    lo = max(cc[i, 0] - 1, 0)
-    hi = min(cc[i, 0] + 1, nc[0] - 1)
+    lo = max(cc[i, 0] - SPLIT, 0)
+    hi = min(cc[i, 0] + SPLIT, nc[0] - 1)
     return start[lo + c1 * nc[0]], start[hi + c1 * nc[0] + 1]
 
 
@@ -41,7 +43,7 @@ def continuity(x, v, m, start, order, cc, nc, nf, h, norm, drho):
     inv2h = 0.5 / h
     for i in prange(nf):
         acc = 0.0
-        for o1 in range(-1, 2):
+        for o1 in range(-SPLIT, SPLIT + 1):
             k0, k1 = _row_range(start, cc, nc, i, o1)
             for k in range(k0, k1):
                 j = order[k]
@@ -62,7 +64,7 @@ def wall_sums(x, v, rho, p, start, order, cc, nc, nf, n, h, norm, out):
     rc2 = 4.0 * h * h
     for i in prange(nf, n):
         s0 = s1 = s2 = s3 = s4 = s5 = 0.0
-        for o1 in range(-1, 2):
+        for o1 in range(-SPLIT, SPLIT + 1):
             k0, k1 = _row_range(start, cc, nc, i, o1)
             for k in range(k0, k1):
                 j = order[k]
@@ -103,7 +105,7 @@ def forces(x, v, m, rho, p, start, order, cc, nc, nf, h, norm, alpha, c0, acc):
         a0 = 0.0
         a1 = 0.0
         pi = p[i] / (rho[i] * rho[i])
-        for o1 in range(-1, 2):
+        for o1 in range(-SPLIT, SPLIT + 1):
             k0, k1 = _row_range(start, cc, nc, i, o1)
             for k in range(k0, k1):
                 j = order[k]
@@ -133,7 +135,7 @@ def continuity_record(x, v, m, start, order, cc, nc, nf, h, norm, drho, nbr, cnt
     for i in prange(nf):
         acc = 0.0
         m_i = 0
-        for o1 in range(-1, 2):
+        for o1 in range(-SPLIT, SPLIT + 1):
             k0, k1 = _row_range(start, cc, nc, i, o1)
             for k in range(k0, k1):
                 j = order[k]
@@ -181,7 +183,7 @@ def count_pairs(x, start, order, cc, nc, lo, hi, rc2, fluid_sources):
     """Neighbour pairs (i, j), j != i, within the cut-off, for targets lo <= i < hi."""
     total = 0
     for i in prange(lo, hi):
-        for o1 in range(-1, 2):
+        for o1 in range(-SPLIT, SPLIT + 1):
             k0, k1 = _row_range(start, cc, nc, i, o1)
             for k in range(k0, k1):
                 j = order[k]
@@ -252,7 +254,7 @@ def count_max(x, start, order, cc, nc, nf, rc2):
     most = 0
     for i in range(nf):
         cnt = 0
-        for o1 in range(-1, 2):
+        for o1 in range(-SPLIT, SPLIT + 1):
             k0, k1 = _row_range(start, cc, nc, i, o1)
             for k in range(k0, k1):
                 j = order[k]
