@@ -31,7 +31,8 @@ class CellList:
     periodic: np.ndarray  # (n_dim,) int64, 1 on periodic axes
     box: np.ndarray  # period per axis (0 where not periodic)
     cc: np.ndarray = None  # (n, dim) int64 cell coordinates of each particle
-    start: np.ndarray = None  # (n_cells + 1,) first sorted slot of each cell
+    start: np.ndarray = None  # (n_cells + 1,) first sorted slot of each cell (a view of buf)
+    buf: np.ndarray = None  # (n_cells + 2,) int32 counting-sort storage (N < 2^31)
     order: np.ndarray = None  # (n,) particle indices sorted by cell
     lin: np.ndarray = None  # (n,) linear cell index of each particle (scratch)
     nbr: np.ndarray = None  # (n, width) int32 neighbour record of the last build
@@ -81,11 +82,12 @@ class CellList:
         n = len(x)
         if self.cc is None or len(self.cc) != n:
             self.cc = np.empty((n, len(self.nc)), dtype=np.int64)
-            self.start = np.empty(self.n_cells + 1, dtype=np.int64)
+            self.buf = np.empty(self.n_cells + 2, dtype=np.int32)
+            self.start = self.buf[:-1]
             self.order = np.empty(n, dtype=np.int64)
             self.lin = np.empty(n, dtype=np.int64)
         build_cells(
-            x, self.lo, self.cell, self.nc, self.periodic, self.cc, self.lin, self.start, self.order
+            x, self.lo, self.cell, self.nc, self.periodic, self.cc, self.lin, self.buf, self.order
         )
         self.listed_for = 0.0
         return self
@@ -121,21 +123,25 @@ def _cell_coords(x, lo, cell, nc, periodic, cc, lin):
 
 
 @njit(cache=True)
-def _counting_sort(lin, start, order):
-    start[:] = 0
+def _counting_sort(lin, buf, order):
+    """Stable counting sort of particles by cell into ``order``. ``buf`` has n_cells + 2
+    slots; on return ``buf[c]`` is the first sorted slot of cell c and ``buf[c + 1]`` its
+    end, so ``buf[:-1]`` is the cells' start array. Counting into ``buf[c + 2]`` and
+    scattering through ``buf[c + 1]`` needs no second array of the cells."""
+    buf[:] = 0
     for i in range(lin.shape[0]):
-        start[lin[i] + 1] += 1
-    for c in range(1, start.shape[0]):
-        start[c] += start[c - 1]
-    fill = start[:-1].copy()
+        buf[lin[i] + 2] += 1
+    for c in range(3, buf.shape[0]):
+        buf[c] += buf[c - 1]
     for i in range(lin.shape[0]):
-        c = lin[i]
-        order[fill[c]] = i
-        fill[c] += 1
+        c = lin[i] + 1
+        order[buf[c]] = i
+        buf[c] += 1
 
 
 @njit(cache=True)
-def build_cells(x, lo, cell, nc, periodic, cc, lin, start, order):
-    """Bin particles into cells and counting-sort them; fills ``cc``, ``start``, ``order``."""
+def build_cells(x, lo, cell, nc, periodic, cc, lin, buf, order):
+    """Bin particles into cells and counting-sort them; fills ``cc``, ``order`` and the
+    start array ``buf[:-1]``."""
     _cell_coords(x, lo, cell, nc, periodic, cc, lin)
-    _counting_sort(lin, start, order)
+    _counting_sort(lin, buf, order)
