@@ -55,12 +55,14 @@ def scaling_plot(scaling: dict, folder: Path) -> str | None:
 
 def phases_plot(ceiling: dict, folder: Path) -> str:
     fig, ax = plt.subplots(figsize=(6, 3.2))
+    names = list(ceiling["by_threads"][0]["phases"])  # one order, so colours match
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for k, c in enumerate(ceiling["by_threads"]):
-        names = list(c["phases"])
         left = 0.0
-        for name in names:
-            v = c["phases"][name] / c["steps"] * 1e3
-            ax.barh(k, v, left=left, label=name if k == 0 else None)
+        for m, name in enumerate(names):
+            v = c["phases"].get(name, 0.0) / c["steps"] * 1e3
+            ax.barh(k, v, left=left, color=colours[m % len(colours)],
+                    label=name if k == 0 else None)
             left += v
     ax.set_yticks(range(len(ceiling["by_threads"])),
                   [f"{c['threads']} thread(s)" for c in ceiling["by_threads"]])

@@ -38,6 +38,7 @@ FULL = Size(pysph_dx=(0.03, 0.015), threads=(1, 2), repeats=3, scaling=scaling.S
 QUICK = Size(pysph_dx=(0.03,), threads=(1, 2), repeats=3, scaling=scaling.SIZES_QUICK,
              scaling_steps=5, startup_repeats=1, ceiling_t_end=0.05)
 
+# name: (limit, why); "speedup" is a lower bound, the others upper bounds
 TARGETS = {
     "pysph_speedup": (3.0, "issue #6: the same end time at least 3x faster than PySPH at "
                            "2 threads, with a front error no worse"),
@@ -118,7 +119,8 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
         "specialisation": spec,
         "loop_options": loops,
         "interfoam": interfoam_cost(),
-        "targets": {k: {"limit": v, "why": why} for k, (v, why) in TARGETS.items()},
+        "targets": {k: {"limit": v, "bound": ">=" if k == "pysph_speedup" else "<=",
+                        "why": why} for k, (v, why) in TARGETS.items()},
     }
     data["verdicts"] = verdicts(data)
     write_json(out / "bench.json", data)
