@@ -1,10 +1,10 @@
 """The one module that owns the neighbour loops.
 
 A :class:`Pass` is a list of :class:`Term` pair functions evaluated over every neighbour
-pair (i, j) within a cut-off. The loop over i, over the 3^(dim-1) rows of cells around i
-and over the particles in them is generated here as Python source (cells are numbered
-along axis 0 first, so the three cells of a row are one run of sorted slots; a periodic
-axis 0 falls back to cell by cell at its ends), specialised to the dimension, the
+pair (i, j) within a cut-off. The loop over i, over the (2 SPLIT + 1)^(dim-1) rows of
+cells around i and over the particles in them is generated here as Python source (cells
+are numbered along axis 0 first, so the 2 SPLIT + 1 cells of a row are one run of sorted
+slots; a periodic axis 0 falls back to cell by cell at its ends), specialised to the dimension, the
 kernels and the terms in use, written to a cache folder and compiled by Numba with
 ``cache=True``. So a term a scheme does not use is never in the loop, and a second process
 loads the compiled pass from disk.
@@ -159,11 +159,12 @@ def _axis_block(d: int, indent: str, stop: str = str(SPLIT + 1)) -> list[str]:
 
 def generate_source(p: Pass, dim: int, mode: str = "scan") -> str:
     """Python source of the compiled pass ``run(s, start, order, cc, nc, periodic, box, nf,
-    prm, nbr, cnt)``. ``mode``: "scan" visits the cells around each target; "record" does
-    the same and stores each target's neighbours (j != i, within the cut-off, any source)
-    in ``nbr[i, :cnt[i]]`` (up to its width; ``cnt`` says how many there were); "read"
-    visits the stored neighbours only. A wall-target pass run after a record (``use_near``)
-    visits only the walls some fluid particle recorded (``near``)."""
+    prm, nbr, cnt, near, use_near)``. ``mode``: "scan" visits the cells around each
+    target; "record" does the same and stores each target's neighbours (j != i, within
+    the cut-off, any source) in ``nbr[i, :cnt[i]]`` (up to its width; ``cnt`` says how
+    many there were); "read" visits the stored neighbours only. A wall-target pass run
+    after a record (``use_near``) visits only the walls some fluid particle recorded
+    (``near``)."""
     if mode not in MODES:
         raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
     params = p.param_names()

@@ -1,8 +1,9 @@
 """Cell linked list: particles counting-sorted by cell, cells of edge support / SPLIT.
 
-Building is O(N): cell coordinates in parallel, then a counting sort (histogram, prefix
-sum, scatter). A query visits the 3^dim cells around a particle; on a periodic axis the
-neighbour cell index wraps and the image shift is applied to the pair vector. The query
+Building is O(N + cells): cell coordinates in parallel, then a counting sort (histogram,
+prefix sum, scatter). A query visits the (2 SPLIT + 1)^dim cells around a particle; on a
+periodic axis the neighbour cell index wraps and the image shift is applied to the pair
+vector. The query
 loops themselves are generated, per pass, in :mod:`sph.loops`, the one module that owns
 the neighbour loops.
 """

@@ -63,13 +63,19 @@ def _int_arg(name: str, text) -> int:
         raise InputError(f"{name}: expected an integer, got {text!r}") from None
 
 
-def _overrides(args) -> dict:
+def _key_values(flag: str, items) -> dict:
+    """{key: text} of repeated ``flag KEY=VALUE`` arguments."""
     out = {}
-    for item in args.set:
+    for item in items:
         if "=" not in item:
-            raise InputError(f"--set: expected KEY=VALUE, got {item!r}")
+            raise InputError(f"{flag}: expected KEY=VALUE, got {item!r}")
         key, value = item.split("=", 1)
         out[key.strip()] = value
+    return out
+
+
+def _overrides(args) -> dict:
+    out = _key_values("--set", args.set)
     if args.dx is not None:
         out["dx"] = args.dx
     if args.t_end is not None:
@@ -80,14 +86,8 @@ def _overrides(args) -> dict:
 def _health(items):
     from sph.simulation import Health
 
-    options = {}
-    for item in items:
-        if "=" not in item:
-            raise InputError(f"--health: expected KEY=VALUE, got {item!r}")
-        key, value = item.split("=", 1)
-        options[key.strip()] = value.strip()
     try:
-        return Health.from_options(options)
+        return Health.from_options(_key_values("--health", items))
     except ValueError as exc:
         raise InputError(f"--health: {exc}") from None
 

@@ -97,8 +97,9 @@ def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progr
     """Run one case with one SPH scheme; returns the result dictionary (also on disk).
     ``health`` holds the divergence bounds (``max_steps`` overrides its step budget)."""
     out_dir = check_writable(out_dir)
-    health = dataclasses.replace(health or Health(), max_steps=max_steps or
-                                 (health.max_steps if health else 0))
+    health = health or Health()
+    if max_steps:
+        health = dataclasses.replace(health, max_steps=max_steps)
     sim, setup = build_simulation(case, scheme_name, params, scheme_overrides, health)
     writer = SnapshotWriter(out_dir)
     bar = Progress(params.t_end, f"{case.NAME}/{scheme_name}") if show_progress else None
