@@ -9,7 +9,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 export WM_PROJECT_DIR ?= /usr/share/openfoam
 
-.PHONY: test validate bench openfoam-refs lint clean tools
+.PHONY: test validate bench openfoam-refs regression-update lint clean tools
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -36,6 +36,11 @@ bench: $(STAMP)
 
 openfoam-refs: $(STAMP) tools
 	$(PY) -m validation openfoam-refs
+
+# after an intended change of results: rerun the regression runs, rewrite
+# cases/<case>/regression.json (git diff shows what moved)
+regression-update: $(STAMP)
+	$(PY) -m validation regression-update
 
 lint: $(STAMP)
 	$(PY) -m ruff check sph validation cases tests

@@ -12,20 +12,22 @@ loads the compiled pass from disk.
 Every pair function has the signature ``pair(i, j, r, xv, w, f, lap, s, *params)``: ``r``
 is |x_ij|, ``xv`` is x_ij . v_ij, ``w``/``f``/``lap`` are the values of the term's kernel
 (only those it declares are computed, the others are 0), ``s`` is the
-:class:`sph.state.State`. It returns a tuple with one number per declared slot. A slot
-``(kind, name)`` accumulates into the accumulator ``name``:
+:class:`sph.state.State`. The names of ``params`` are the names of the scheme constants
+they receive (bound by name, read from the signature). It returns a tuple with one number
+per declared slot. A slot ``(kind, name)`` accumulates into the accumulator ``name``:
 
-* ``"s"``  — the number itself (a scalar sum),
-* ``"x"``  — the number times x_ij = x_i - x_j (a vector sum),
-* ``"v"``  — the number times v_i - vt_j (vt_j = v_j for fluid, the extrapolated wall
-  velocity for dummy walls; i is always fluid in such passes),
-* ``"vj"`` — the number times v_j,
-* ``"xx"`` — the number times x_ij x_ij^T (a dim x dim tensor sum).
+* ``SCALAR``       — the number itself,
+* ``TIMES_XIJ``    — the number times x_ij = x_i - x_j (a vector sum),
+* ``TIMES_VIJ``    — the number times v_i - vt_j (vt_j = v_j for fluid, the extrapolated
+  wall velocity for dummy walls; i is always fluid in such passes),
+* ``TIMES_VJ``     — the number times v_j,
+* ``TIMES_XIJ_XIJ`` — the number times x_ij x_ij^T (a dim x dim tensor sum).
 
 At the end of the pair loop the accumulators are stored into the State fields of the same
-name, or handed to the pass's finisher ``fin(i, s, *outputs, *accumulators, *params)``:
-``outputs`` are the State arrays it writes, accumulators come in order of first appearance
-(vectors as tuples, tensors as tuples of rows). Inside the parallel loop every write goes
+name, or handed to the pass's :class:`Finisher` ``fin(i, s, *outputs, *accumulators,
+*params)``: ``outputs`` are the State arrays it writes, accumulators come in order of first
+appearance (vectors as tuples, tensors as tuples of rows), and ``params``, like a pair
+function's, are bound by name. Inside the parallel loop every write goes
 to an array bound before the loop, never through a State attribute: Numba's parfor
 lowering drops writes made through a namedtuple attribute.
 
@@ -42,16 +44,22 @@ so sums may be reassociated but a NaN still reaches the step's health check.
 from __future__ import annotations
 
 import hashlib
+import importlib
 import importlib.util
+import inspect
 import os
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import NamedTuple
 
 from sph.kernels import get_kernel
 from sph.neighbours import SPLIT
 
-SLOT_KINDS = ("s", "x", "v", "vj", "xx")
+SCALAR, TIMES_XIJ, TIMES_VIJ, TIMES_VJ, TIMES_XIJ_XIJ = (
+    "scalar", "times_xij", "times_vij", "times_vj", "times_xij_xij")
+SLOT_KINDS = (SCALAR, TIMES_XIJ, TIMES_VIJ, TIMES_VJ, TIMES_XIJ_XIJ)
+PAIR_ARGS = ("i", "j", "r", "xv", "w", "f", "lap", "s")  # before a pair function's params
 # LLVM's fast-math flags without "nnan" and "ninf": sums may be reassociated, divisions
 # turned into reciprocal multiplications and products fused, but a NaN or an infinity
 # still propagates to the step's health check instead of being assumed away.
@@ -65,6 +73,12 @@ def _fast_literal(on: bool) -> str:
     return "{" + ", ".join(repr(f) for f in sorted(FAST_FLAGS)) + "}" if on else "False"
 
 
+def signature_names(module: str, func: str) -> list[str]:
+    """The argument names of ``module.func`` (the Python function behind a Numba one)."""
+    fn = getattr(importlib.import_module(module), func)
+    return list(inspect.signature(getattr(fn, "py_func", fn)).parameters)
+
+
 @dataclass(frozen=True)
 class Term:
     """A registered pair function and how the loop feeds and collects it."""
@@ -73,9 +87,30 @@ class Term:
     module: str
     kernel: str
     needs: tuple = ("f",)  # kernel values the pair function reads: "w", "f", "lap"
-    params: tuple = ()  # names of scalar parameters, resolved from the scheme constants
     slots: tuple = ()  # ((kind, accumulator), ...)
     func: str = "pair"
+
+    @property
+    def params(self) -> tuple:
+        """The names of the pair function's scalar parameters, after ``PAIR_ARGS``."""
+        names = signature_names(self.module, self.func)
+        if tuple(names[: len(PAIR_ARGS)]) != PAIR_ARGS:
+            raise TypeError(f"term {self.name}: {self.module}.{self.func} must start with "
+                            f"({', '.join(PAIR_ARGS)})")
+        return tuple(names[len(PAIR_ARGS):])
+
+
+class Finisher(NamedTuple):
+    """The per-target function ``fin(i, s, *outputs, *accumulators, *params)`` that ends a
+    pass instead of storing its sums; ``outputs`` name the State fields it writes."""
+
+    module: str
+    func: str
+    outputs: tuple
+
+    def params(self, n_accumulators: int) -> tuple:
+        names = signature_names(self.module, self.func)
+        return tuple(names[2 + len(self.outputs) + n_accumulators:])
 
 
 @dataclass(frozen=True)
@@ -90,7 +125,7 @@ class Pass:
     terms: tuple
     targets: str = "fluid"
     sources: str = "all"
-    finisher: tuple | None = None  # (module, func, params, outputs)
+    finisher: Finisher | None = None
     include_self: bool = False
     fastmath: bool = field(default=False, compare=True)
     record: bool = True  # fluid-target passes share one neighbour record per build
@@ -102,7 +137,7 @@ class Pass:
             for kind, name in term.slots:
                 if kind not in SLOT_KINDS:
                     raise ValueError(f"term {term.name}: slot kind must be one of {SLOT_KINDS}")
-                shape = {"s": "scalar", "xx": "tensor"}.get(kind, "vector")
+                shape = {SCALAR: "scalar", TIMES_XIJ_XIJ: "tensor"}.get(kind, "vector")
                 if seen.setdefault(name, shape) != shape:
                     raise ValueError(f"pass {self.name}: accumulator {name} used with two shapes")
         return list((shape, name) for name, shape in seen.items())
@@ -113,9 +148,11 @@ class Pass:
             names += [f"h:{kname}", f"norm:{kname}"]
         for term in self.terms:
             names += [p for p in term.params if p not in names]
-        if self.finisher:
-            names += [p for p in self.finisher[2] if p not in names]
+        names += [p for p in self.finisher_params() if p not in names]
         return names
+
+    def finisher_params(self) -> tuple:
+        return self.finisher.params(len(self.accumulators())) if self.finisher else ()
 
     def kernel_names(self) -> list[str]:
         out = []
@@ -131,7 +168,7 @@ def _sources_digest(p: Pass) -> str:
     kernel then yields a new file and a fresh compile instead of a stale cached pass."""
     mods = {get_kernel(k).module for k in p.kernel_names()} | {t.module for t in p.terms}
     if p.finisher:
-        mods.add(p.finisher[0])
+        mods.add(p.finisher.module)
     h = hashlib.sha1()
     for name in sorted(mods):
         spec = importlib.util.find_spec(name)
@@ -184,7 +221,7 @@ def generate_source(p: Pass, dim: int, mode: str = "scan") -> str:
     for t, term in enumerate(p.terms):
         lines.append(f"from {term.module} import {term.func} as t{t}")
     if p.finisher:
-        lines.append(f"from {p.finisher[0]} import {p.finisher[1]} as fin")
+        lines.append(f"from {p.finisher.module} import {p.finisher.func} as fin")
     lines += [
         "",
         "",
@@ -203,7 +240,7 @@ def generate_source(p: Pass, dim: int, mode: str = "scan") -> str:
         if ":" not in name and name != "cutoff":
             lines.append(f"    P_{name} = prm[{idx[name]}]")
     if p.finisher:
-        written = list(p.finisher[3])
+        written = list(p.finisher.outputs)
     else:
         written = [name for _, name in accs]
     lines += [f"    w_{name} = s.{name}" for name in written]
@@ -276,7 +313,7 @@ def _store(p: Pass, accs, written, dim: int) -> list[str]:
                 rows = ["(" + ", ".join(f"a_{name}_{a}{b}" for b in D) + ",)" for a in D]
                 args.append("(" + ", ".join(rows) + ",)")
         outs = "".join(f"w_{name}, " for name in written)
-        extra = "".join(f", P_{name}" for name in p.finisher[2])
+        extra = "".join(f", P_{name}" for name in p.finisher_params())
         lines.append(f"{ind}fin(i, s, {outs}{', '.join(args)}{extra})")
     else:
         for shape, name in accs:
@@ -329,7 +366,7 @@ def _pair_body(p: Pass, dim: int, kernels: list, mode: str = "scan") -> list[str
         "r = np.sqrt(r2)",
         "xv = " + " + ".join(f"dx{d} * (vi{d} - v[j, {d}])" for d in D),
     ]
-    if any(kind == "v" for term in p.terms for kind, _ in term.slots):
+    if any(kind == TIMES_VIJ for term in p.terms for kind, _ in term.slots):
         lines += [
             "if j < nf:",
             *[f"    vtj{d} = v[j, {d}]" for d in D],
@@ -350,13 +387,13 @@ def _pair_body(p: Pass, dim: int, kernels: list, mode: str = "scan") -> list[str
         lines.append(f"out{t} = t{t}(i, j, r, xv, {', '.join(qs)}, s{extra})")
         for slot, (kind, name) in enumerate(term.slots):
             val = f"out{t}[{slot}]"
-            if kind == "s":
+            if kind == SCALAR:
                 lines.append(f"a_{name} += {val}")
-            elif kind == "x":
+            elif kind == TIMES_XIJ:
                 lines += [f"a_{name}_{d} += {val} * dx{d}" for d in D]
-            elif kind == "v":
+            elif kind == TIMES_VIJ:
                 lines += [f"a_{name}_{d} += {val} * (vi{d} - vtj{d})" for d in D]
-            elif kind == "vj":
+            elif kind == TIMES_VJ:
                 lines += [f"a_{name}_{d} += {val} * v[j, {d}]" for d in D]
             else:
                 lines += [f"a_{name}_{a}{b} += {val} * dx{a} * dx{b}" for a in D for b in D]

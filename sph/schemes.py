@@ -5,7 +5,8 @@
   Adami dummy walls, free-surface CSF surface tension, kick-drift-kick with adaptive dt.
 * ``muller`` — Müller, Charypar & Gross (2003), as in the seed: poly6 summation density,
   p = k (rho - rho0), mean pressure with the spiky gradient, viscosity-kernel Laplacian,
-  colour-field surface tension, reflecting walls, symplectic Euler with a fixed dt.
+  colour-field surface tension, reflecting walls, symplectic Euler with the adaptive
+  step of the limits below (a fixed step when the option ``dt`` is set).
 
 A term the physics does not need is not added: no viscosity when nu = 0, no surface
 tension when sigma = 0, no body force when g = 0.
@@ -18,11 +19,11 @@ from dataclasses import replace
 
 import numpy as np
 
+from sph.builder import SchemeBuilder, make_config
 from sph.eos import EOS
 from sph.integrators import INTEGRATORS
 from sph.kernels import get_kernel
 from sph.registry import Registry
-from sph.scheme import SchemeBuilder, make_config
 from sph.terms import TERMS, curvature_band
 from sph.terms import curvature as curvature_term
 from sph.updates import add_body_force, colour_tension, integrate_density
@@ -64,7 +65,7 @@ def _common_consts(b: SchemeBuilder, b_tait: float, gamma: float, h: float) -> N
         gx=g[0], gy=g[1], gz=g[2], mu=cfg.nu * cfg.rho0, h=h, eta2=0.01 * h * h,
         sigma=cfg.sigma, normal_threshold=cfg.normal_threshold / h,
         free_slip=1.0 if cfg.wall_velocity == "free_slip" else 0.0,
-        pressure_form=1.0 if cfg.pressure_form == "seed" else 0.0,
+        divide_by_rho_i=1.0 if cfg.pressure_form == "rho_i" else 0.0,
     )
 
 
@@ -144,6 +145,8 @@ def _viscosity(b: SchemeBuilder) -> bool:
 
 @add_scheme("wcsph", WCSPH_DEFAULTS)
 def wcsph(cfg):
+    """Weakly-compressible SPH: Wendland C2, continuity density with delta-SPH diffusion,
+    Tait EOS, Adami dummy walls, CSF surface tension, kick-drift-kick, adaptive step."""
     cfg = replace(cfg, density_kernel=cfg.kernel, pressure_kernel=cfg.kernel,
                   viscosity_kernel=cfg.kernel)
     b = SchemeBuilder(cfg)
@@ -194,6 +197,8 @@ def _colour_update(b: SchemeBuilder, h: float) -> None:
 
 @add_scheme("muller", MULLER_DEFAULTS)
 def muller(cfg):
+    """Mueller, Charypar & Gross (2003): poly6 summation density, p = k (rho - rho0), spiky
+    mean pressure, viscosity-kernel Laplacian, colour-field tension, reflecting walls."""
     b = SchemeBuilder(cfg)
     h = cfg.h  # support radius, as in Müller et al. (2003)
     k = cfg.stiffness if cfg.stiffness > 0 else cfg.c0**2

@@ -1,7 +1,10 @@
 """The compiled state: one namedtuple of arrays that every pass and update reads.
 
-Fields a scheme does not use are allocated with zero rows, so that an unused term costs
-neither time nor memory. All float fields are float64; ``kind`` is int64.
+Its fields are the core ones below and those the pair terms declare in their ``FIELDS``
+(``sph.terms``), in sorted order so that the type, and so each compiled pass, is the same
+in every process. An optional field a scheme does not use is allocated with zero rows,
+so that an unused term costs neither time nor memory. All float fields are float64;
+``kind`` is int64.
 """
 
 from __future__ import annotations
@@ -10,35 +13,38 @@ from collections import namedtuple
 
 import numpy as np
 
-State = namedtuple(
-    "State",
-    [
-        "x",  # (n, dim) positions
-        "v",  # (n, dim) velocities
-        "vt",  # (n, dim) wall velocity seen by viscous terms (extrapolated on dummy walls)
-        "m",  # (n,) masses
-        "rho",  # (n,) densities
-        "p",  # (n,) pressures
-        "kind",  # (n,) 0 fluid, 1 wall
-        "acc",  # (n, dim) accelerations
-        "drho",  # (n,) density rates
-        "nrm",  # (n, dim) colour-field gradient (interface normal)
-        "curv",  # (n,) curvature, or colour Laplacian for the Müller model
-        "curv_band",  # (n,) surface curvature carried over the free-surface band (CSF)
-        "corr",  # (n, dim, dim) kernel-gradient correction matrices
-    ],
-)
+from sph.terms import FIELDS
 
-VECTOR_FIELDS = ("x", "v", "vt", "acc", "nrm")
-SCALAR_FIELDS = ("m", "rho", "p", "drho", "curv", "curv_band")
+CORE = (
+    "x",  # (n, dim) positions
+    "v",  # (n, dim) velocities
+    "vt",  # (n, dim) wall velocity seen by viscous terms (extrapolated on dummy walls)
+    "m",  # (n,) masses
+    "rho",  # (n,) densities
+    "p",  # (n,) pressures
+    "kind",  # (n,) 0 fluid, 1 wall
+    "acc",  # (n, dim) accelerations
+)
+SHAPES = ("scalar", "vector", "tensor")
+bad = {k: v for k, v in FIELDS.items() if v not in SHAPES or k in CORE}
+if bad:
+    raise ValueError(f"term FIELDS must be new names with a shape in {SHAPES}; got {bad}")
+OPTIONAL = {name: FIELDS[name] for name in sorted(FIELDS)}
+State = namedtuple("State", CORE + tuple(OPTIONAL))
+
+VECTOR_FIELDS = ("x", "v", "vt", "acc") + tuple(k for k, v in OPTIONAL.items()
+                                                if v == "vector")
+SCALAR_FIELDS = ("m", "rho", "p") + tuple(k for k, v in OPTIONAL.items() if v == "scalar")
+
+
+def _shape(kind: str, n: int, dim: int) -> tuple:
+    return {"scalar": (n,), "vector": (n, dim), "tensor": (n, dim, dim)}[kind]
 
 
 def make_state(particles, fields_used: set[str]) -> State:
     """A State holding copies of ``particles``' arrays; optional fields not in
     ``fields_used`` get zero rows."""
     n, dim = particles.n, particles.dim
-    optional = {"drho": (n,), "nrm": (n, dim), "curv": (n,), "curv_band": (n,),
-                "corr": (n, dim, dim)}
     arrays = {
         "x": particles.x.copy(),
         "v": particles.v.copy(),
@@ -49,7 +55,7 @@ def make_state(particles, fields_used: set[str]) -> State:
         "kind": particles.kind.copy(),
         "acc": np.zeros((n, dim)),
     }
-    for name, shape in optional.items():
-        rows = shape if name in fields_used else (0,) + shape[1:]
-        arrays[name] = np.zeros(rows)
+    for name, kind in OPTIONAL.items():
+        shape = _shape(kind, n if name in fields_used else 0, dim)
+        arrays[name] = np.zeros(shape)
     return State(**arrays)

@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from validation.case import CASE_NAMES, get_case
+from validation.case import case_names, get_case
 from validation.params import build_params
 from validation.runner import run_sph
 
@@ -14,7 +14,7 @@ KEYS = {"case", "solver", "scheme", "params", "status", "reason", "particles", "
 
 
 @pytest.mark.parametrize("scheme", ("wcsph", "muller"))
-@pytest.mark.parametrize("name", CASE_NAMES)
+@pytest.mark.parametrize("name", case_names())
 def test_case_runs_a_few_steps(name, scheme, tmp_path):
     case = get_case(name)
     defaults = case.Params()

@@ -29,12 +29,12 @@ def _periodic_box(rng, scheme_name, perturb, steps, vel=0.0, **opts):
 
 
 def test_muller_paper_form_conserves_momentum(rng):
-    drift, _ = _periodic_box(rng, "muller", 0.3, 50, 0.05, nu=1e-4, pressure_form="paper")
+    drift, _ = _periodic_box(rng, "muller", 0.3, 50, 0.05, nu=1e-4, pressure_form="rho_j")
     assert drift < 1e-12
 
 
 def test_muller_seed_form_momentum_drift_is_recorded(rng, record_property, capsys):
-    drift, _ = _periodic_box(rng, "muller", 0.3, 50, 0.05, nu=1e-4, pressure_form="seed")
+    drift, _ = _periodic_box(rng, "muller", 0.3, 50, 0.05, nu=1e-4, pressure_form="rho_i")
     record_property("seed_form_relative_momentum_drift", drift)
     with capsys.disabled():
         print("\n" + json.dumps({"muller_seed_form_relative_momentum_drift": drift}))

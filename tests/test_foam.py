@@ -7,7 +7,7 @@ import stat
 
 import pytest
 
-from validation.case import CASE_NAMES, get_case
+from validation.case import case_names, get_case
 from validation.foam.generate import render_case
 from validation.foam.runner import foam_module, missing_tools, run_interfoam
 from validation.params import build_params
@@ -24,7 +24,7 @@ def _spec(name, cells=10, **overrides):
 
 
 @pytest.mark.unit
-@pytest.mark.parametrize("name", CASE_NAMES)
+@pytest.mark.parametrize("name", case_names())
 def test_every_case_generates_a_2d_case_folder(name):
     _, spec = _spec(name)
     files = render_case(spec)

@@ -15,7 +15,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from sph.output import read_pvd
-from validation.case import CASE_NAMES, get_case
+from validation.case import case_names, get_case
 from validation.params import InputError, build_params
 from validation.plan import Job
 from validation.runner import run_sph
@@ -86,7 +86,7 @@ values = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(name=st.sampled_from(CASE_NAMES), data=st.data())
+@given(name=st.sampled_from(case_names()), data=st.data())
 def test_random_parameters_give_a_clean_error_or_a_valid_set_up(name, data):
     case = get_case(name)
     fields = [f for f in case.Params.__dataclass_fields__]

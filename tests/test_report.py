@@ -11,19 +11,10 @@ from pathlib import Path
 
 import pytest
 
-from validation.case import CASE_NAMES
+from validation.case import case_names
 
 ROOT = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.smoke
-
-
-@pytest.fixture(scope="module")
-def quick_report(tmp_path_factory):
-    work = tmp_path_factory.mktemp("validate")
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.run([sys.executable, "-m", "validation", "validate", "--quick"],
-                          cwd=work, env=env, capture_output=True, text=True, timeout=900)
-    return work, proc
 
 
 def test_validate_writes_results_and_exits_by_the_gates(quick_report):
@@ -33,7 +24,7 @@ def test_validate_writes_results_and_exits_by_the_gates(quick_report):
     summary = data["summary"]
     assert summary["runs"] == len(data["runs"]) > 100
     cases = {r["case"] for r in data["runs"]}
-    assert cases == set(CASE_NAMES)
+    assert cases == set(case_names())
     assert {r["solver"] for r in data["runs"]} == {"sph", "interfoam"}
     assert proc.returncode == (1 if summary["gates_failed"] else 0), proc.stderr[-2000:]
     if summary["gates_failed"]:
@@ -48,7 +39,7 @@ def _local_refs(html: str) -> list:
 def test_every_page_image_and_link_exists(quick_report):
     work, _ = quick_report
     reports = work / "reports"
-    pages = [reports / "index.html"] + [reports / f"{c}.html" for c in CASE_NAMES]
+    pages = [reports / "index.html"] + [reports / f"{c}.html" for c in case_names()]
     for page in pages:
         html = page.read_text()
         refs = _local_refs(html)
@@ -68,7 +59,7 @@ def test_pages_load_in_headless_chromium(quick_report):
     work, _ = quick_report
     reports = work / "reports"
     flags = ["--headless", "--no-sandbox", "--disable-gpu", "--allow-file-access-from-files"]
-    for name in ["index", *CASE_NAMES]:
+    for name in ["index", *case_names()]:
         url = (reports / f"{name}.html").as_uri()
         dom = subprocess.run([browser, *flags, "--dump-dom", url], capture_output=True,
                              text=True, timeout=120).stdout

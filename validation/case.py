@@ -1,14 +1,58 @@
-"""What a case provides, and the registry of cases (one folder each under ``cases/``)."""
+"""What a case provides, and the cases themselves: every folder ``cases/<name>/`` with an
+``__init__.py`` is a case, discovered at run time. Nothing outside a case's folder names it.
+
+A case module provides what :class:`CaseModule` lists; ``cases/<name>/foam.py`` (an
+interFoam set-up) and ``cases/<name>/plots.py`` (the comparison plots of its page) are
+optional. :func:`check_case` says, on one line, what a module lacks.
+"""
 
 from __future__ import annotations
 
 import importlib
+import math
 from dataclasses import dataclass, field
+from functools import cache
+from pathlib import Path
+from typing import Protocol, runtime_checkable
 
-from validation.params import InputError, _suggest
+from validation.params import InputError, suggest
 
-CASE_NAMES = ("hydrostatic_column", "poiseuille", "droplet_oscillation", "dam_break",
-              "dam_break_impact")
+CASES_DIR = Path(__file__).resolve().parents[1] / "cases"
+REQUIRED = ("NAME", "Params", "setup", "metrics", "METRICS", "PRIMARY", "SCALE", "GATES")
+
+
+@runtime_checkable
+class CaseModule(Protocol):
+    """The contract of ``cases/<name>/__init__.py``.
+
+    Required:
+
+    * ``NAME``: the folder's name;
+    * ``Params``: a frozen dataclass of the physical and numerical parameters, ``dx`` and
+      ``t_end`` among them, with an optional ``check()`` raising ``InputError``;
+    * ``setup(params, scheme) -> Setup``: particles, domain, scheme options and probes;
+    * ``metrics(params, sim, setup) -> dict``: the case's metrics at the end of a run;
+    * ``METRICS``: ``{metric: one-line definition}``;
+    * ``PRIMARY``: the metric the convergence and cost charts use;
+    * ``SCALE``: the length the resolution is counted across (a ``Params`` field name);
+    * ``GATES``: a list of :class:`Gate`.
+
+    Optional: ``profiles(params, sim, setup) -> dict`` (profiles at the end, for the
+    report), ``REFERENCES`` (names of tables in ``validation/reference`` the page cites),
+    ``FREE_SURFACE`` (True: the page shows particle snapshots), ``ORDER`` (an integer
+    placing the case in lists; default 100, then by name).
+    """
+
+    NAME: str
+    Params: type
+    METRICS: dict
+    PRIMARY: str
+    SCALE: str
+    GATES: list
+
+    def setup(self, params, scheme: str): ...
+
+    def metrics(self, params, sim, setup): ...
 
 
 @dataclass(frozen=True)
@@ -27,6 +71,13 @@ class Gate:
                 "why": self.why}
 
 
+def check_gates(gates, metrics: dict, scheme: str | None = None) -> list:
+    """Each gate of ``gates`` that applies to ``scheme`` (all of them when None), checked
+    against ``metrics``; a metric that is missing counts as NaN and fails."""
+    return [g.check(metrics.get(g.metric, math.nan)) for g in gates
+            if scheme is None or scheme in g.schemes]
+
+
 @dataclass
 class Setup:
     """Everything a run needs, built from a case's parameters for one scheme."""
@@ -41,10 +92,48 @@ class Setup:
     start_at_pressure: bool = False
 
 
+def check_case(module) -> None:
+    """Raise ``InputError`` naming what ``module`` lacks of :class:`CaseModule`."""
+    missing = [name for name in REQUIRED if not hasattr(module, name)]
+    if missing:
+        raise InputError(f"case {module.__name__} lacks {', '.join(missing)} "
+                         "(see validation.case.CaseModule)")
+    folder = module.__name__.rsplit(".", 1)[-1]
+    if module.NAME != folder:
+        raise InputError(f"case {module.__name__}: NAME is {module.NAME!r}, expected "
+                         f"its folder's name {folder!r}")
+    unknown = [g.metric for g in module.GATES if g.metric not in module.METRICS]
+    if module.PRIMARY not in module.METRICS or unknown:
+        raise InputError(f"case {module.NAME}: PRIMARY and every gate's metric must be in "
+                         f"METRICS; not there: {', '.join([module.PRIMARY] + unknown)}")
+
+
+def _folders() -> list[str]:
+    return sorted(p.parent.name for p in CASES_DIR.glob("*/__init__.py")
+                  if not p.parent.name.startswith(("_", ".")))
+
+
+@cache
+def case_names() -> tuple:
+    """The names of the case folders, ordered by their ``ORDER`` and then by name."""
+    mods = [get_case(name) for name in _folders()]
+    return tuple(m.NAME for m in sorted(mods, key=lambda m: (getattr(m, "ORDER", 100),
+                                                              m.NAME)))
+
+
 def get_case(name: str):
-    """The case module ``cases.<name>``."""
-    if name not in CASE_NAMES:
-        raise InputError(
-            f"unknown case '{name}'{_suggest(name, CASE_NAMES)}; allowed: {', '.join(CASE_NAMES)}"
-        )
-    return importlib.import_module(f"cases.{name}")
+    """The case module ``cases.<name>``, checked against :class:`CaseModule`."""
+    folders = _folders()
+    if name not in folders:
+        raise InputError(f"unknown case '{name}'{suggest(name, folders)}; "
+                         f"allowed: {', '.join(folders)}")
+    module = importlib.import_module(f"cases.{name}")
+    check_case(module)
+    return module
+
+
+def optional_part(case, part: str):
+    """``cases.<case>.<part>`` (``foam``, ``plots``), or None when the case has none."""
+    if not (CASES_DIR / case.NAME / f"{part}.py").exists():
+        return None
+    return importlib.import_module(f"cases.{case.NAME}.{part}")

@@ -1,4 +1,4 @@
-"""Command line: ``python -m validation list`` and ``python -m validation run CASE ...``.
+"""Command line: ``python -m validation list|run|sweep|validate|report|bench|...``.
 
 Bad input prints one line naming the field and the allowed values and exits with code 2.
 """
@@ -7,52 +7,88 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import re
 import sys
 from pathlib import Path
 
-from validation.case import CASE_NAMES, get_case
-from validation.params import InputError, build_params
+from validation.case import case_names, get_case
+from validation.params import InputError, build_params, scheme_options, suggest
 
 SOLVERS = ("sph", "interfoam")
+SPH_SCHEMES = ("wcsph", "muller")
+HEALTH = ("max_compression, max_kinetic_energy, escape_margin, wall_tolerance, every, "
+          "max_steps")
 
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):
+        m = re.match(r"argument (\S+): invalid choice: '(.*?)' \(choose from (.*)\)", message)
+        if m:
+            what = m.group(1).lstrip("-").lower()
+            allowed = [a.strip(" '") for a in m.group(3).split(",")]
+            raise InputError(f"unknown {what} '{m.group(2)}'{suggest(m.group(2), allowed)}; "
+                             f"allowed: {', '.join(allowed)}")
         raise InputError(message)
+
+
+def _case_arg(p):
+    names = case_names()
+    p.add_argument("case", choices=names, metavar="CASE",
+                   help=f"the case folder under cases/: {', '.join(names)}")
+
+
+def _scheme_args(p, many: bool):
+    p.add_argument("--solver", default="sph", choices=SOLVERS,
+                   help="sph (default) or the grid solver interfoam")
+    p.add_argument("--scheme", default="wcsph", choices=SPH_SCHEMES,
+                   help="the SPH scheme (default wcsph); see list --schemes")
+    p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
+                   help="any scheme option (list --schemes shows them), repeatable")
+    if many:
+        p.add_argument("--dx", nargs="+", default=[], metavar="DX",
+                       help="sph: the particle spacings")
+        p.add_argument("--cells", nargs="+", default=[], metavar="N",
+                       help="interfoam: the meshes, as cells across the length scale")
 
 
 def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog="python -m validation", description="SPH validation suite")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    sub.add_parser("list", help="list the cases, their parameters and metrics")
-    val = sub.add_parser("validate", help="run every case with both schemes, check gates")
+    ls = sub.add_parser("list", help="the cases, their parameters and metrics")
+    ls.add_argument("--schemes", action="store_true",
+                    help="the schemes instead: their parts and every option with its default")
+    val = sub.add_parser("validate", help="every case with both schemes, gates checked")
     val.add_argument("--quick", action="store_true", help="coarser CI-size resolutions")
+    val.add_argument("--case", nargs="+", default=[], choices=case_names(), metavar="CASE",
+                     help="only these cases (default: all)")
     run = sub.add_parser("run", help="run one case")
-    run.add_argument("case")
-    run.add_argument("--solver", default="sph")
-    run.add_argument("--scheme", default="wcsph")
-    run.add_argument("--dx", type=str)
-    run.add_argument("--t-end", type=str)
-    run.add_argument("--out")
-    run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
-    run.add_argument("--cells", type=str, help="interfoam: cells across the length scale")
-    run.add_argument("--np", type=str, default="1", help="interfoam: MPI ranks")
-    run.add_argument("--quiet", action="store_true")
+    _case_arg(run)
+    _scheme_args(run, many=False)
+    run.add_argument("--dx", help="sph: particle spacing (default: the case's)")
+    run.add_argument("--t-end", help="end time in seconds (default: the case's)")
+    run.add_argument("--out", help="output folder (default: runs/<case>/<solver>-...)")
+    run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                     help="any case parameter (list shows them), repeatable")
+    run.add_argument("--cells", help="interfoam: cells across the case's length scale")
+    run.add_argument("--np", default="1", help="interfoam: MPI ranks (default 1)")
+    run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.add_argument("--health", action="append", default=[], metavar="KEY=VALUE",
-                     help="divergence bounds: max_compression, max_kinetic_energy, "
-                          "escape_margin, wall_tolerance, every, max_steps")
-    sub.add_parser("openfoam-refs", help="regenerate validation/reference/interfoam")
-    sub.add_parser("report", help="rewrite the HTML report from reports/results.json")
+                     help=f"divergence bounds: {HEALTH}")
+    sub.add_parser("openfoam-refs", help="rerun and rewrite validation/reference/interfoam")
+    rep = sub.add_parser("report", help="rewrite the report from reports/results.json")
+    rep.add_argument("--markdown", metavar="FILE",
+                     help="also write the measured tables as Markdown to FILE")
     sw = sub.add_parser("sweep", help="one case at several resolutions, with the order "
                         "of convergence")
-    sw.add_argument("case")
-    sw.add_argument("--solver", default="sph")
-    sw.add_argument("--scheme", default="wcsph")
-    sw.add_argument("--dx", nargs="+", default=[], help="sph: particle spacings")
-    sw.add_argument("--cells", nargs="+", default=[], help="interfoam: cells across")
+    _case_arg(sw)
+    _scheme_args(sw, many=True)
     bench = sub.add_parser("bench", help="speed: PySPH side by side, ceiling, scaling, "
                            "start-up, specialisation; writes reports/bench.json and .html")
     bench.add_argument("--quick", action="store_true", help="the small version (minutes)")
+    reg = sub.add_parser("regression-update", help="rerun the regression runs and rewrite "
+                         "cases/<case>/regression.json")
+    reg.add_argument("--case", nargs="+", default=[], choices=case_names(), metavar="CASE",
+                     help="only these cases (default: all)")
     return p
 
 
@@ -63,7 +99,7 @@ def _int_arg(name: str, text) -> int:
         raise InputError(f"{name}: expected an integer, got {text!r}") from None
 
 
-def _key_values(flag: str, items) -> dict:
+def key_values(flag: str, items) -> dict:
     """{key: text} of repeated ``flag KEY=VALUE`` arguments."""
     out = {}
     for item in items:
@@ -75,7 +111,7 @@ def _key_values(flag: str, items) -> dict:
 
 
 def _overrides(args) -> dict:
-    out = _key_values("--set", args.set)
+    out = key_values("--set", args.set)
     if args.dx is not None:
         out["dx"] = args.dx
     if args.t_end is not None:
@@ -87,13 +123,18 @@ def _health(items):
     from sph.simulation import Health
 
     try:
-        return Health.from_options(_key_values("--health", items))
+        return Health.from_options(key_values("--health", items))
     except ValueError as exc:
         raise InputError(f"--health: {exc}") from None
 
 
-def cmd_list() -> int:
-    for name in CASE_NAMES:
+def cmd_list(schemes: bool) -> int:
+    if schemes:
+        from validation.schemes_doc import describe_schemes
+
+        print(describe_schemes())
+        return 0
+    for name in case_names():
         case = get_case(name)
         print(f"{name}: {case.__doc__.strip().splitlines()[0]}")
         for f in dataclasses.fields(case.Params):
@@ -104,17 +145,19 @@ def cmd_list() -> int:
 
 def cmd_run(args, argv) -> int:
     case = get_case(args.case)
-    if args.solver not in SOLVERS:
-        raise InputError(f"unknown solver '{args.solver}'; allowed: {', '.join(SOLVERS)}")
     params = build_params(case.Params, _overrides(args))
+    options = scheme_options(key_values("--option", args.option))
     if args.solver == "interfoam":
         result, out = _run_foam(case, params, args, argv)
     else:
-        from validation.runner import default_out_dir, run_sph
+        from validation.result import option_suffix, run_folder
+        from validation.runner import run_sph
 
-        out = args.out or default_out_dir(case.NAME, args.solver, args.scheme, params.dx)
+        out = args.out or run_folder(case.NAME, "sph", params.dx, args.scheme,
+                                     option_suffix(options))
         result = run_sph(case, args.scheme, params, out, argv=argv,
-                         show_progress=not args.quiet, health=_health(args.health))
+                         show_progress=not args.quiet, health=_health(args.health),
+                         scheme_overrides=options)
     head = f"{case.NAME} {args.solver}-{result['scheme']}: {result['status']} {result['reason']}"
     print(head.rstrip())
     for name, value in result["metrics"].items():
@@ -137,7 +180,7 @@ def _run_foam(case, params, args, argv):
     return run_interfoam(case, params, cells, out, nprocs=nprocs, argv=argv), out
 
 
-def cmd_report(folder: Path = Path("reports")) -> int:
+def cmd_report(folder: Path = Path("reports"), markdown: str | None = None) -> int:
     """The report from an existing results.json, without running anything."""
     import json
 
@@ -149,6 +192,10 @@ def cmd_report(folder: Path = Path("reports")) -> int:
     except (OSError, json.JSONDecodeError) as exc:
         raise InputError(f"{path}: cannot read it ({exc}); run make validate first") from None
     print(f"wrote {write_report(data['runs'], data['summary'], folder)}")
+    if markdown:
+        from validation.report.markdown import write_markdown
+
+        print(f"wrote {write_markdown(data, Path(markdown))}")
     return 0
 
 
@@ -167,29 +214,38 @@ def cmd_bench(quick: bool, folder: Path = Path("reports")) -> int:
     return 0
 
 
+def _dispatch(args, argv) -> int:
+    if args.command == "list":
+        return cmd_list(args.schemes)
+    if args.command == "validate":
+        from validation.suite import validate
+
+        return validate(quick=args.quick, cases=args.case or None)
+    if args.command == "report":
+        return cmd_report(markdown=args.markdown)
+    if args.command == "sweep":
+        from validation.sweep import run_sweep
+
+        options = scheme_options(key_values("--option", args.option))
+        return run_sweep(args.case, args.solver, args.scheme, args.dx, args.cells,
+                         options=options)
+    if args.command == "bench":
+        return cmd_bench(args.quick)
+    if args.command == "openfoam-refs":
+        from validation.foam.refs import regenerate
+
+        return regenerate()
+    if args.command == "regression-update":
+        from validation.regression import update
+
+        return update(args.case or None)
+    return cmd_run(args, ["python", "-m", "validation", *argv])
+
+
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
-        args = _parser().parse_args(argv)
-        if args.command == "list":
-            return cmd_list()
-        if args.command == "validate":
-            from validation.suite import validate
-
-            return validate(quick=args.quick)
-        if args.command == "report":
-            return cmd_report()
-        if args.command == "sweep":
-            from validation.sweep import run_sweep
-
-            return run_sweep(args.case, args.solver, args.scheme, args.dx, args.cells)
-        if args.command == "bench":
-            return cmd_bench(args.quick)
-        if args.command == "openfoam-refs":
-            from validation.foam.refs import regenerate
-
-            return regenerate()
-        return cmd_run(args, ["python", "-m", "validation", *argv])
+        return _dispatch(_parser().parse_args(argv), argv)
     except InputError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

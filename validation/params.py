@@ -3,17 +3,21 @@
 from __future__ import annotations
 
 import dataclasses
-import difflib
+import math
 import typing
+
+from sph.registry import closest as suggest
 
 
 class InputError(ValueError):
     """Bad user input; the CLI prints the message on one line and exits with code 2."""
 
 
-def _suggest(key: str, names) -> str:
-    match = difflib.get_close_matches(key, list(names), n=1, cutoff=0.4)
-    return f" (did you mean '{match[0]}'?)" if match else ""
+def finite(name: str, value: float) -> float:
+    """``value``, or an :class:`InputError` when it is nan or infinite."""
+    if not math.isfinite(value):
+        raise InputError(f"{name}: expected a finite number, got {value!r}")
+    return value
 
 
 def _coerce(name: str, kind, value):
@@ -28,15 +32,14 @@ def _coerce(name: str, kind, value):
                 raise ValueError
             if kind is int:
                 return int(text)
-            if kind is float:
-                return float(text)
-            return text
+            number = float(text) if kind is float else None
         except ValueError:
             raise InputError(
                 f"{name}: expected {kind.__name__}, got {value!r}"
             ) from None
+        return text if number is None else finite(name, number)
     if kind is float and isinstance(value, int | float) and not isinstance(value, bool):
-        return float(value)
+        return finite(name, float(value))
     if kind is int and isinstance(value, int) and not isinstance(value, bool):
         return value
     if kind is bool and isinstance(value, bool):
@@ -59,7 +62,7 @@ def build_params(cls, overrides: dict | None = None):
     for key, value in overrides.items():
         if key not in names:
             raise InputError(
-                f"unknown parameter '{key}' for {cls.__name__}{_suggest(key, names)}; "
+                f"unknown parameter '{key}' for {cls.__name__}{suggest(key, names)}; "
                 f"allowed: {', '.join(names)}"
             )
         values[key] = _coerce(key, hints[key], value)
@@ -95,3 +98,22 @@ def require_resolution(name: str, length: float, dx: float, minimum: int = 4) ->
 
 def as_dict(params) -> dict:
     return dataclasses.asdict(params)
+
+
+def scheme_options(items: dict) -> dict:
+    """``{name: text}`` of ``--option`` arguments as typed scheme options: each value is
+    read as the type of the option's default (a comma-separated list for a vector)."""
+    from sph.builder import all_options
+
+    known = all_options()
+    out = {}
+    for key, text in items.items():
+        if key not in known:
+            raise InputError(f"--option: unknown scheme option '{key}'{suggest(key, known)}; "
+                             f"allowed: {', '.join(sorted(known))}")
+        default = known[key][0]
+        if isinstance(default, tuple):
+            out[key] = tuple(_coerce(key, float, v) for v in str(text).split(","))
+        else:
+            out[key] = _coerce(key, type(default), text)
+    return out

@@ -12,7 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from validation.case import CASE_NAMES, get_case
+from validation.case import case_names, get_case, optional_part
+from validation.result import option_suffix, run_folder
 
 SCHEMES = ("wcsph", "muller")
 # dx = case default x factor. QUICK is the CI size. The gates count at GATED (the case
@@ -48,30 +49,43 @@ class Job:
         return f"{self.case} {self.scheme} {size} {extra}".strip()
 
 
-def sweep_jobs(quick: bool) -> list:
+def sph_job(case: str, scheme: str, dx: float, options: dict | None = None, **kw) -> Job:
+    """A run of ``case`` with ``scheme`` at spacing ``dx``, with scheme ``options`` over
+    the case's own, in its usual folder."""
+    options = dict(options or {})
+    folder = run_folder(case, "sph", dx, scheme, option_suffix(options))
+    return Job(case, "sph", scheme, str(folder), overrides={"dx": dx},
+               scheme_overrides=options, **kw)
+
+
+def sweep_jobs(quick: bool, cases=None) -> list:
+    """Every case (or those named in ``cases``) with each scheme at the sweep's
+    spacings, and with interFoam where the case has a set-up for it."""
     jobs = []
-    for name in CASE_NAMES:
-        case = get_case(name)
-        dx0 = case.Params().dx
+    for name in cases or case_names():
+        dx0 = get_case(name).Params().dx
         for scheme in SCHEMES:
             for f in SWEEP_QUICK if quick else SWEEP:
-                dx = dx0 * f
-                out = Path("runs") / name / f"sph-{scheme}-{dx:.6g}"
-                gated = f == (GATED_QUICK if quick else GATED)
-                jobs.append(Job(name, "sph", scheme, str(out), overrides={"dx": dx},
-                                gated=gated))
+                jobs.append(sph_job(name, scheme, dx0 * f,
+                                    gated=f == (GATED_QUICK if quick else GATED)))
         jobs += foam_jobs(name, quick)
     return jobs
 
 
 def foam_jobs(name: str, quick: bool) -> list:
-    from validation.foam.runner import default_foam_dir, foam_module
-
-    meshes = foam_module(get_case(name)).CELLS
+    """The interFoam runs of case ``name`` (none when it has no ``foam.py``)."""
+    foam = optional_part(get_case(name), "foam")
+    if foam is None:
+        return []
+    meshes = foam.CELLS
     if quick:
         meshes = tuple(max(4, round(c * FOAM_QUICK)) for c in meshes)
-    return [Job(name, "interfoam", "interfoam", str(default_foam_dir(name, c, 1)), cells=c,
-                gated=c == max(meshes)) for c in meshes]
+    return [foam_job(name, c, gated=c == max(meshes)) for c in meshes]
+
+
+def foam_job(case: str, cells: int, **kw) -> Job:
+    return Job(case, "interfoam", "interfoam", str(run_folder(case, "interfoam", cells)),
+               cells=int(cells), **kw)
 
 
 @dataclass(frozen=True)
@@ -162,7 +176,7 @@ def thread_jobs() -> list:
     """The dam break at twice its default dx with each scheme on 1 and on 2 threads, so
     the report can say by how much results differ between thread counts."""
     dx = get_case(THREAD_CASE).Params().dx * 2
-    return [Job(THREAD_CASE, "sph", scheme, str(Path("runs") / THREAD_CASE /
-                                                 f"sph-{scheme}-{dx:.6g}-t{n}"),
+    return [Job(THREAD_CASE, "sph", scheme, str(run_folder(THREAD_CASE, "sph", dx, scheme,
+                                                           f"-t{n}")),
                 overrides={"dx": dx}, group="threads", threads=n)
             for scheme in SCHEMES for n in THREAD_COUNTS]

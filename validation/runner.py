@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
-import math
 import signal
 import threading
 import traceback
@@ -18,16 +17,12 @@ from sph.output import write_log
 from sph.registry import UnknownName
 from sph.schemes import SCHEMES, make_scheme
 from sph.simulation import LOG_COLUMNS, Health, Simulation
-from validation.params import InputError, as_dict
+from validation.case import check_gates
+from validation.params import InputError
 from validation.progress import Progress
-from validation.provenance import provenance
-from validation.result import write_json
+from validation.result import envelope, write_json
 
 N_SNAPSHOTS = 40
-
-
-def default_out_dir(case_name: str, solver: str, scheme: str, dx: float) -> Path:
-    return Path("runs") / case_name / f"{solver}-{scheme}-{dx:.6g}"
 
 
 def check_writable(out_dir: Path) -> Path:
@@ -89,66 +84,49 @@ def probe_series(probes) -> dict:
     return out
 
 
-def gates_for(case, scheme_name: str, metrics: dict) -> list:
-    return [g.check(metrics.get(g.metric, math.nan)) for g in case.GATES
-            if scheme_name in g.schemes]
+def score_run(case, params, sim, setup, status: str, reason: str, out_dir: Path):
+    """(metrics, profiles, status, reason) at the end of a run. A metric that cannot be
+    computed makes the run ``failed`` (with the traceback in ``metrics_error.txt``);
+    it is never a crash of the command."""
+    try:
+        metrics = case.metrics(params, sim, setup)
+        profiles = case.profiles(params, sim, setup) if hasattr(case, "profiles") else {}
+    except Exception as exc:
+        (Path(out_dir) / "metrics_error.txt").write_text(traceback.format_exc())
+        return {}, {}, "failed" if status == "ok" else status, reason or f"metrics: {exc!r}"
+    return metrics, profiles, status, reason
 
 
 def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progress=True,
             extra: dict | None = None, scheme_overrides: dict | None = None,
             max_steps: int = 0, health: Health | None = None):
     """Run one case with one SPH scheme; returns the result dictionary (also on disk).
-    ``health`` holds the divergence bounds (``max_steps`` overrides its step budget)."""
+    ``scheme_overrides`` replace the case's scheme options; ``health`` holds the
+    divergence bounds (``max_steps`` overrides its step budget)."""
     out_dir = check_writable(out_dir)
     health = health or Health()
     if max_steps:
         health = dataclasses.replace(health, max_steps=max_steps)
     sim, setup = build_simulation(case, scheme_name, params, scheme_overrides, health)
-    writer = SnapshotWriter(out_dir)
     bar = Progress(params.t_end, f"{case.NAME}/{scheme_name}") if show_progress else None
     with stop_on_signals(sim):
-        res = sim.run(params.t_end, callbacks=setup.probes, writer=writer,
+        res = sim.run(params.t_end, callbacks=setup.probes, writer=SnapshotWriter(out_dir),
                       output_times=np.linspace(0.0, params.t_end, N_SNAPSHOTS + 1),
                       progress=bar)
     if bar:
         bar.close()
     write_log(out_dir / "log.csv", res.log, LOG_COLUMNS)
-    status, reason = res.status, res.reason
-    try:
-        metrics = case.metrics(params, sim, setup)
-        profiles = case.profiles(params, sim, setup) if hasattr(case, "profiles") else {}
-    except Exception as exc:  # a metric that cannot be computed is a failed run, not a crash
-        metrics, profiles = {}, {}
-        status = "failed" if status == "ok" else status
-        reason = reason or f"metrics: {exc!r}"
-        (out_dir / "metrics_error.txt").write_text(traceback.format_exc())
-    result = {
-        "case": case.NAME,
-        "solver": "sph",
-        "scheme": scheme_name,
-        "params": as_dict(params),
-        "scheme_parts": sim.scheme.describe(),
-        "scheme_overrides": dict(scheme_overrides or {}),
-        "status": status,
-        "reason": reason,
-        "particles": int(sim.state.x.shape[0]),
-        "fluid_particles": int(sim.nf),
-        "steps": res.steps,
-        "t_end": params.t_end,
-        "t_reached": res.t,
-        "wall_s": res.wall_s,
-        "metrics": metrics,
-        "series": probe_series(setup.probes),
-        "profiles": profiles,
-        "gates": gates_for(case, scheme_name, metrics),
-        "dt_limiter_counts": res.limiter_counts,
-        "dt_over_limits": res.dt_over_limits,
-        "health": dataclasses.asdict(health),
-        "phase_s": sim.phase_times(),
-        "notes": setup.notes,
-        "snapshots": "snapshots.pvd",
-        "provenance": provenance(argv),
-        **(extra or {}),
-    }
+    metrics, profiles, status, reason = score_run(case, params, sim, setup, res.status,
+                                                  res.reason, out_dir)
+    result = envelope(
+        case, "sph", scheme_name, params, status, reason, metrics,
+        check_gates(case.GATES, metrics, scheme_name), argv,
+        scheme_parts=sim.scheme.describe(), scheme_overrides=dict(scheme_overrides or {}),
+        particles=int(sim.state.x.shape[0]), fluid_particles=int(sim.nf), steps=res.steps,
+        t_end=params.t_end, t_reached=res.t, wall_s=res.wall_s,
+        series=probe_series(setup.probes), profiles=profiles,
+        dt_limiter_counts=res.limiter_counts, dt_over_limits=res.dt_over_limits,
+        health=dataclasses.asdict(health), phase_s=sim.phase_times(), notes=setup.notes,
+        snapshots="snapshots.pvd", **(extra or {}))
     write_json(out_dir / "result.json", result)
     return result

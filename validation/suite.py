@@ -131,16 +131,19 @@ def _crashed(job: Job, exc: Exception) -> dict:
 
 
 def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: int = 0,
-             stability: bool = True) -> int:
+             stability: bool = True, cases=None) -> int:
+    """Every run of the plan (only those of ``cases`` when given), the gates checked and
+    the report written; 1 when a gate fails."""
     from validation.foam.refs import foam_results
     from validation.foam.runner import foam_version, missing_tools
 
     digest = code_digest()
     have_foam = not missing_tools()
-    jobs = [j for j in sweep_jobs(quick) if have_foam or j.solver != "interfoam"]
+    jobs = [j for j in sweep_jobs(quick, cases) if have_foam or j.solver != "interfoam"]
     if stability:
         jobs += stability_jobs()
     jobs += thread_jobs()
+    jobs = [j for j in jobs if cases is None or j.case in cases]
     workers = workers or os.cpu_count() or 1
     print(f"validate: {len(jobs)} runs on {workers} worker(s)"
           f"{' (quick)' if quick else ''}", flush=True)
@@ -154,7 +157,7 @@ def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: i
         foam_note = ("OpenFOAM is not installed: the interFoam results are the committed "
                      "summary in validation/reference/interfoam, not runs on this machine")
         print(f"note: {foam_note}")
-        results += foam_results()
+        results += [r for r in foam_results() if cases is None or r["case"] in cases]
     return finish(results, digest, quick, report_dir, foam_note)
 
 

@@ -8,24 +8,19 @@ from __future__ import annotations
 
 import math
 import os
-from pathlib import Path
 
 from validation.case import get_case
 from validation.params import InputError, build_params
-from validation.plan import Job
+from validation.plan import foam_job, sph_job
 from validation.report.analysis import across, error, observed_order
 
 
-def sweep_jobs(case_name: str, solver: str, scheme: str, sizes: list) -> list:
+def sweep_jobs(case_name: str, solver: str, scheme: str, sizes: list,
+               options: dict | None = None) -> list:
     """Jobs for ``sizes``: spacings (SPH) or cells across the length scale (interFoam)."""
-    from validation.foam.runner import default_foam_dir
-
     if solver == "interfoam":
-        return [Job(case_name, "interfoam", "interfoam", str(default_foam_dir(case_name, c, 1)),
-                    cells=int(c)) for c in sizes]
-    return [Job(case_name, "sph", scheme, str(Path("runs") / case_name /
-                                              f"sph-{scheme}-{dx:.6g}"), overrides={"dx": dx})
-            for dx in sizes]
+        return [foam_job(case_name, c) for c in sizes]
+    return [sph_job(case_name, scheme, dx, options) for dx in sizes]
 
 
 def _sizes(solver: str, dx: list, cells: list) -> list:
@@ -51,7 +46,7 @@ def _sizes(solver: str, dx: list, cells: list) -> list:
 
 
 def run_sweep(case_name: str, solver: str, scheme: str, dx: list, cells: list,
-              workers: int = 0) -> int:
+              workers: int = 0, options: dict | None = None) -> int:
     from validation.foam.runner import foam_version, missing_tools
     from validation.suite import code_digest, run_all
 
@@ -64,7 +59,7 @@ def run_sweep(case_name: str, solver: str, scheme: str, dx: list, cells: list,
     if solver == "sph":
         for value in sizes:
             build_params(case.Params, {"dx": value})  # a bad dx is a one-line error here
-    jobs = sweep_jobs(case.NAME, solver, scheme, sizes)
+    jobs = sweep_jobs(case.NAME, solver, scheme, sizes, options)
     version = foam_version() if solver == "interfoam" and not missing_tools() else ""
     results = run_all(jobs, code_digest(), version, workers or os.cpu_count() or 1)
     print(f"\n{case.NAME} {solver}{'-' + scheme if solver == 'sph' else ''}: "

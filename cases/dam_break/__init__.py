@@ -31,8 +31,11 @@ from validation.probes import Series
 from validation.references import load_table
 
 NAME = "dam_break"
+ORDER = 40  # place in lists and the report's navigation
+FREE_SURFACE = True  # the page shows particle snapshots
 FRONT_TABLE = "martin_moyce_1952_front_n2-2_table"
 HEIGHT_TABLE = "martin_moyce_1952_height_n2-2_table"
+REFERENCES = (FRONT_TABLE, HEIGHT_TABLE,)  # the tables the case page cites
 SCALE = "a"  # the length resolutions are counted across
 PRIMARY = "front_mean_error"  # the error the convergence and cost charts use
 METRICS = {

@@ -26,7 +26,10 @@ from validation.probes import Series, shepard_pressure
 from validation.references import load_table
 
 NAME = "dam_break_impact"
+ORDER = 50  # place in lists and the report's navigation
+FREE_SURFACE = True  # the page shows particle snapshots
 TABLE = "lobovsky_2014_h300_p1"
+REFERENCES = (TABLE,)  # the tables the case page cites
 PLATEAU = (3.5, 5.5)  # t* window after the impact peak
 SCALE = "H"  # the length resolutions are counted across
 PRIMARY = "p1_plateau_error"  # the error the convergence and cost charts use

@@ -37,6 +37,8 @@ from validation.params import require_non_negative, require_positive, require_re
 from validation.probes import Series
 
 NAME = "droplet_oscillation"
+ORDER = 30  # place in lists and the report's navigation
+FREE_SURFACE = True  # the page shows particle snapshots
 SCALE = "R"  # the length resolutions are counted across
 PRIMARY = "period_error"  # the error the convergence and cost charts use
 METRICS = {

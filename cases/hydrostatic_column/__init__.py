@@ -33,6 +33,8 @@ from validation.geometry import lattice_smoothing, with_walls
 from validation.params import require_non_negative, require_positive, require_resolution
 
 NAME = "hydrostatic_column"
+ORDER = 10  # place in lists and the report's navigation
+FREE_SURFACE = True  # the page shows particle snapshots
 SCALE = "H"  # the length resolutions are counted across
 PRIMARY = "pressure_l2"  # the error the convergence and cost charts use
 METRICS = {

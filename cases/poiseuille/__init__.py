@@ -28,6 +28,7 @@ from validation.params import InputError, require_positive, require_resolution
 from validation.probes import AtTimes, fluid
 
 NAME = "poiseuille"
+ORDER = 20  # place in lists and the report's navigation
 TIMES = (0.0225, 0.1125, 0.225, 1.0)
 SCALE = "L"  # the length resolutions are counted across
 PRIMARY = "u_l2_steady"  # the error the convergence and cost charts use

@@ -1,30 +1,39 @@
-"""Pair terms: each module holds one ``@njit`` pair function and registers a builder.
+"""Pair terms: one file each, discovered. Every module of this package is imported here, and
+registers itself on import:
 
-A builder ``build(cfg) -> Term`` reads the scheme configuration ``cfg`` (a
-:class:`sph.schemes.SchemeConfig`) and returns the :class:`sph.loops.Term` that feeds the
-pair function into a pass. The pair function signature is documented in :mod:`sph.loops`.
+* ``@TERMS.add("name")`` on a builder ``build(cfg) -> Term``, which reads the scheme
+  configuration ``cfg`` (a :class:`sph.builder.SchemeConfig`) and returns the
+  :class:`sph.loops.Term` that feeds its ``@njit`` pair function into a pass. The pair
+  function's signature is documented in :mod:`sph.loops`; its parameters after the
+  standard ones are the names of the scheme constants or options it receives.
+* ``OPTIONS = {"name": sph.builder.option(...)}``: options of its own, which a scheme then
+  accepts (``--option name=value``) and binds to the pair parameter of the same name.
+* ``FIELDS = {"name": "scalar" | "vector" | "tensor"}``: per-particle arrays of its own,
+  added to :class:`sph.state.State`.
+
+A scheme that uses a term names it in one line: ``b.add_term(phase, TERMS.get("name")(cfg))``.
 """
+
+import importlib
+import pkgutil
 
 from sph.registry import Registry
 
 TERMS = Registry("term")
+OPTIONS: dict = {}
+FIELDS: dict = {}
 
 
-def _register_all():
-    from sph.terms import (  # noqa: F401
-        artificial_viscosity,
-        colour_field,
-        continuity,
-        curvature,
-        curvature_band,
-        density_diffusion,
-        laminar_viscosity,
-        mean_pressure,
-        muller_viscosity,
-        pressure_gradient,
-        summation_density,
-        surface_tension_csf,
-    )
+def _register_all() -> None:
+    for info in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
+        if info.name.startswith("_"):
+            continue
+        module = importlib.import_module(f"{__name__}.{info.name}")
+        for table, own in ((OPTIONS, "OPTIONS"), (FIELDS, "FIELDS")):
+            for key, value in getattr(module, own, {}).items():
+                if key in table and table[key] != value:
+                    raise ValueError(f"{own} '{key}' of {module.__name__} is declared twice")
+                table[key] = value
 
 
 _register_all()

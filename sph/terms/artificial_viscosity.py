@@ -6,7 +6,7 @@ mu_ij = h x_ij . v_ij / (r^2 + eta^2), rho_ij = (rho_i + rho_j) / 2; Pi_ij = 0 o
 
 from numba import njit
 
-from sph.loops import Term
+from sph.loops import TIMES_XIJ, Term
 from sph.terms import TERMS
 
 
@@ -23,6 +23,5 @@ def build(cfg) -> Term:
         name="artificial_viscosity",
         module=__name__,
         kernel=cfg.kernel,
-        params=("alpha", "c0", "h", "eta2"),
-        slots=(("x", "acc"),),
+        slots=((TIMES_XIJ, "acc"),),
     )

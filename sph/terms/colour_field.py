@@ -8,9 +8,10 @@ applied per particle by :func:`sph.updates.colour_tension` where |n| exceeds the
 
 from numba import njit
 
-from sph.loops import Term
+from sph.loops import SCALAR, TIMES_XIJ, Term
 from sph.terms import TERMS
 
+FIELDS = {"nrm": "vector", "curv": "scalar"}  # colour gradient and Laplacian
 
 @njit(cache=True, inline="always")
 def pair(i, j, r, xv, w, f, lap, s):
@@ -25,5 +26,5 @@ def build(cfg) -> Term:
         module=__name__,
         kernel=cfg.density_kernel,
         needs=("f", "lap"),
-        slots=(("x", "nrm"), ("s", "curv")),
+        slots=((TIMES_XIJ, "nrm"), (SCALAR, "curv")),
     )

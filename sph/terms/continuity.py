@@ -5,9 +5,10 @@ With grad_i W_ij = F(r) x_ij this is m_j F (x_ij . v_ij).
 
 from numba import njit
 
-from sph.loops import Term
+from sph.loops import SCALAR, Term
 from sph.terms import TERMS
 
+FIELDS = {"drho": "scalar"}  # the density rate, integrated by the scheme's update
 
 @njit(cache=True, inline="always")
 def pair(i, j, r, xv, w, f, lap, s):
@@ -16,4 +17,4 @@ def pair(i, j, r, xv, w, f, lap, s):
 
 @TERMS.add("continuity")
 def build(cfg) -> Term:
-    return Term(name="continuity", module=__name__, kernel=cfg.kernel, slots=(("s", "drho"),))
+    return Term(name="continuity", module=__name__, kernel=cfg.kernel, slots=((SCALAR, "drho"),))

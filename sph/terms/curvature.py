@@ -20,9 +20,10 @@ with s_i = 0, or whose neighbours do not span the tangent plane
 import numpy as np
 from numba import njit
 
-from sph.loops import Term
+from sph.loops import TIMES_XIJ, TIMES_XIJ_XIJ, Finisher, Term
 from sph.terms import TERMS
 
+FIELDS = {"nrm": "vector", "curv": "scalar"}  # interface normal and curvature
 
 @njit(cache=True, inline="always")
 def surface_weight(norm, thr):
@@ -63,9 +64,9 @@ def _unit(s, k, thr):
 
 
 @njit(cache=True, inline="always")
-def pair(i, j, r, xv, w, f, lap, s, thr):
-    ni0, ni1, ni2, wi = _unit(s, i, thr)
-    nj0, nj1, nj2, wj = _unit(s, j, thr)
+def pair(i, j, r, xv, w, f, lap, s, normal_threshold):
+    ni0, ni1, ni2, wi = _unit(s, i, normal_threshold)
+    nj0, nj1, nj2, wj = _unit(s, j, normal_threshold)
     if wi == 0.0 or wj == 0.0:
         return (0.0, 0.0, 0.0, 0.0)
     c = s.m[j] / s.rho[j] * f * wj
@@ -73,9 +74,9 @@ def pair(i, j, r, xv, w, f, lap, s, thr):
 
 
 @njit(cache=True)
-def finish2(i, s, out, m, t0, t1, thr):
+def finish2(i, s, out, m, t0, t1, normal_threshold):
     """2D: kappa = -(t . T t) / (t . (-M) t), the derivative of n^ along the tangent t."""
-    n0, n1, _, wi = _unit(s, i, thr)
+    n0, n1, _, wi = _unit(s, i, normal_threshold)
     if wi == 0.0:
         out[i] = 0.0
         return
@@ -89,9 +90,9 @@ def finish2(i, s, out, m, t0, t1, thr):
 
 
 @njit(cache=True)
-def finish3(i, s, out, m, t0, t1, t2, thr):
+def finish3(i, s, out, m, t0, t1, t2, normal_threshold):
     """3D: the surface divergence tr(Ms^-1 Ts) in a tangent basis (e1, e2) of n^."""
-    n0, n1, n2, wi = _unit(s, i, thr)
+    n0, n1, n2, wi = _unit(s, i, normal_threshold)
     if wi == 0.0:
         out[i] = 0.0
         return
@@ -125,16 +126,15 @@ def finish3(i, s, out, m, t0, t1, t2, thr):
 
 @TERMS.add("curvature")
 def build(cfg) -> Term:
-    slots = (("xx", "m"),) + tuple(("x", f"t{d}") for d in range(cfg.dim))
+    slots = ((TIMES_XIJ_XIJ, "m"),) + tuple((TIMES_XIJ, f"t{d}") for d in range(cfg.dim))
     return Term(
         name="curvature",
         module=__name__,
         kernel=cfg.kernel,
-        params=("normal_threshold",),
         slots=slots,
     )
 
 
 def finisher(cfg):
     func = "finish2" if cfg.dim == 2 else "finish3"
-    return (__name__, func, ("normal_threshold",), ("curv",))
+    return Finisher(__name__, func, ("curv",))

@@ -24,19 +24,21 @@ until the run diverged within two periods; with the band value it did not (issue
 
 from numba import njit
 
-from sph.loops import Term
+from sph.loops import SCALAR, Finisher, Term
 from sph.terms import TERMS
 from sph.terms.curvature import weight_of
 
 S_MIN = 0.2  # the floor of the weight sum (see above)
 
 
+FIELDS = {"curv_band": "scalar"}  # curvature carried over the surface band
+
 @njit(cache=True, inline="always")
-def pair(i, j, r, xv, w, f, lap, s, thr):
+def pair(i, j, r, xv, w, f, lap, s, normal_threshold):
     k = s.curv[j]
     if k == 0.0:
         return (0.0, 0.0)
-    vw = s.m[j] / s.rho[j] * w * weight_of(s, j, thr)
+    vw = s.m[j] / s.rho[j] * w * weight_of(s, j, normal_threshold)
     return (vw, vw * k)
 
 
@@ -52,10 +54,9 @@ def build(cfg) -> Term:
         module=__name__,
         kernel=cfg.kernel,
         needs=("w",),
-        params=("normal_threshold",),
-        slots=(("s", "band_w"), ("s", "band_k")),
+        slots=((SCALAR, "band_w"), (SCALAR, "band_k")),
     )
 
 
 def finisher(cfg):
-    return (__name__, "finish", (), ("curv_band",))
+    return Finisher(__name__, "finish", ("curv_band",))

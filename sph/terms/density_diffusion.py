@@ -11,12 +11,13 @@ dropped and the term is Molteni & Colagrossi's original.
 
 from numba import njit
 
-from sph.loops import Term
+from sph.loops import SCALAR, Term
 from sph.terms import TERMS
 
+FIELDS = {"drho": "scalar"}
 
 @njit(cache=True, inline="always")
-def pair(i, j, r, xv, w, f, lap, s, coef, rho0, gx, gy, gz, b_tait, inv_gamma, hydrostatic):
+def pair(i, j, r, xv, w, f, lap, s, delta_coef, rho0, gx, gy, gz, b_tait, inv_gamma, hydrostatic):
     drho = s.rho[j] - s.rho[i]
     if hydrostatic != 0.0:
         gdx = gx * (s.x[i, 0] - s.x[j, 0]) + gy * (s.x[i, 1] - s.x[j, 1])
@@ -25,7 +26,7 @@ def pair(i, j, r, xv, w, f, lap, s, coef, rho0, gx, gy, gz, b_tait, inv_gamma, h
         base = 1.0 - rho0 * gdx / b_tait
         if base > 0.0:
             drho -= rho0 * (base**inv_gamma - 1.0)
-    return (-2.0 * coef * drho * f * s.m[j] / s.rho[j],)
+    return (-2.0 * delta_coef * drho * f * s.m[j] / s.rho[j],)
 
 
 @TERMS.add("density_diffusion")
@@ -34,6 +35,5 @@ def build(cfg) -> Term:
         name="density_diffusion",
         module=__name__,
         kernel=cfg.kernel,
-        params=("delta_coef", "rho0", "gx", "gy", "gz", "b_tait", "inv_gamma", "hydrostatic"),
-        slots=(("s", "drho"),),
+        slots=((SCALAR, "drho"),),
     )

@@ -2,21 +2,22 @@
 
 f_i = - sum_j m_j (p_i + p_j) / (2 rho_j) grad W_spiky,   a_i = f_i / rho_i.
 
-``form = 0`` is the paper's (divide by rho_j; the pair force m_i m_j (p_i+p_j)/(2 rho_i rho_j)
-is antisymmetric, so momentum is conserved). ``form = 1`` is the seed text's variant, which
-divides by rho_i, so that a_i = - sum_j m_j (p_i + p_j) / (2 rho_i^2) grad W: the pair forces
-no longer cancel when rho_i != rho_j.
+``pressure_form = "rho_j"`` (``divide_by_rho_i = 0``) is the paper's: divide by rho_j,
+so that the pair force m_i m_j (p_i + p_j) / (2 rho_i rho_j) is antisymmetric and momentum
+is conserved. ``"rho_i"`` (``divide_by_rho_i = 1``) is the variant written in the seed's
+description of the method: a_i = - sum_j m_j (p_i + p_j) / (2 rho_i^2) grad W, whose pair
+forces no longer cancel when rho_i != rho_j.
 """
 
 from numba import njit
 
-from sph.loops import Term
+from sph.loops import TIMES_XIJ, Term
 from sph.terms import TERMS
 
 
 @njit(cache=True, inline="always")
-def pair(i, j, r, xv, w, f, lap, s, form):
-    rj = s.rho[i] if form != 0.0 else s.rho[j]
+def pair(i, j, r, xv, w, f, lap, s, divide_by_rho_i):
+    rj = s.rho[i] if divide_by_rho_i != 0.0 else s.rho[j]
     return (-s.m[j] * (s.p[i] + s.p[j]) / (2.0 * rj * s.rho[i]) * f,)
 
 
@@ -26,6 +27,5 @@ def build(cfg) -> Term:
         name="mean_pressure",
         module=__name__,
         kernel=cfg.pressure_kernel,
-        params=("pressure_form",),
-        slots=(("x", "acc"),),
+        slots=((TIMES_XIJ, "acc"),),
     )

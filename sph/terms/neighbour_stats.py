@@ -4,8 +4,9 @@ loops against a tree search; it is not part of any scheme."""
 
 from numba import njit
 
-from sph.loops import Pass, Term
+from sph.loops import SCALAR, Pass, Term
 
+FIELDS = {"drho": "scalar"}
 
 @njit(cache=True, inline="always")
 def pair(i, j, r, xv, w, f, lap, s):
@@ -19,6 +20,6 @@ def neighbour_pass(kernel: str = "wendland_c2") -> Pass:
         module=__name__,
         kernel=kernel,
         needs=(),
-        slots=(("s", "p"), ("s", "rho"), ("s", "drho")),
+        slots=((SCALAR, "p"), (SCALAR, "rho"), (SCALAR, "drho")),
     )
     return Pass(name="neighbour_stats", terms=(term,))

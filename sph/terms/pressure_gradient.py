@@ -5,7 +5,7 @@ a_i = - sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad_i W_ij.
 
 from numba import njit
 
-from sph.loops import Term
+from sph.loops import TIMES_XIJ, Term
 from sph.terms import TERMS
 
 
@@ -17,4 +17,5 @@ def pair(i, j, r, xv, w, f, lap, s):
 
 @TERMS.add("pressure_gradient")
 def build(cfg) -> Term:
-    return Term(name="pressure_gradient", module=__name__, kernel=cfg.kernel, slots=(("x", "acc"),))
+    return Term(name="pressure_gradient", module=__name__, kernel=cfg.kernel,
+                slots=((TIMES_XIJ, "acc"),))

@@ -5,7 +5,7 @@ Müller et al. (2003), eq. (3); Monaghan (1992), eq. (2.7).
 
 from numba import njit
 
-from sph.loops import Term
+from sph.loops import SCALAR, Term
 from sph.terms import TERMS
 
 
@@ -21,5 +21,5 @@ def build(cfg) -> Term:
         module=__name__,
         kernel=cfg.density_kernel,
         needs=("w",),
-        slots=(("s", "rho"),),
+        slots=((SCALAR, "rho"),),
     )

@@ -17,7 +17,7 @@ nothing is fitted.
 
 from numba import njit
 
-from sph.loops import Term
+from sph.loops import TIMES_XIJ, Term
 from sph.terms import TERMS
 
 
@@ -36,6 +36,5 @@ def build(cfg) -> Term:
         name="surface_tension_csf",
         module=__name__,
         kernel=cfg.kernel,
-        params=("sigma",),
-        slots=(("x", "acc"),),
+        slots=((TIMES_XIJ, "acc"),),
     )

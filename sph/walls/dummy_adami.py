@@ -10,7 +10,7 @@ The walls are fixed (a_w = 0); v_w is the prescribed wall velocity stored in ``s
 
 from numba import njit
 
-from sph.loops import Term
+from sph.loops import SCALAR, TIMES_VJ, TIMES_XIJ, Finisher, Term
 from sph.walls import WALLS
 
 
@@ -20,7 +20,7 @@ def pair(i, j, r, xv, w, f, lap, s):
 
 
 @njit(cache=True, inline="always")
-def finish(i, s, p_out, rho_out, vt_out, sumw, sump, sumrx, sumv, gx, gy, gz, rho0, b,
+def finish(i, s, p_out, rho_out, vt_out, sumw, sump, sumrx, sumv, gx, gy, gz, rho0, b_tait,
            inv_gamma, free_slip):
     dim = s.x.shape[1]
     if sumw > 0.0:
@@ -32,7 +32,7 @@ def finish(i, s, p_out, rho_out, vt_out, sumw, sump, sumrx, sumv, gx, gy, gz, rh
     else:
         p = 0.0
     p_out[i] = p
-    base = 1.0 + p / b
+    base = 1.0 + p / b_tait
     rho_out[i] = rho0 * base**inv_gamma if base > 1e-3 else rho0 * 1e-3**inv_gamma
     for d in range(dim):
         vf = sumv[d] / sumw if sumw > 0.0 else s.v[i, d]
@@ -46,16 +46,8 @@ def contribute(b):
         module=__name__,
         kernel=b.cfg.kernel,
         needs=("w",),
-        slots=(("s", "sumw"), ("s", "sump"), ("x", "sumrx"), ("vj", "sumv")),
+        slots=((SCALAR, "sumw"), (SCALAR, "sump"), (TIMES_XIJ, "sumrx"), (TIMES_VJ, "sumv")),
     )
     b.add_term("walls", term)
-    b.finisher(
-        "walls",
-        (
-            __name__,
-            "finish",
-            ("gx", "gy", "gz", "rho0", "b_tait", "inv_gamma", "free_slip"),
-            ("p", "rho", "vt"),
-        ),
-    )
+    b.finisher("walls", Finisher(__name__, "finish", ("p", "rho", "vt")))
     b.parts.append(f"walls:adami ({b.cfg.wall_velocity})")

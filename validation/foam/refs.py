@@ -9,7 +9,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from validation.case import CASE_NAMES, get_case
+from validation.case import case_names, get_case, optional_part
 from validation.params import build_params
 from validation.result import write_json
 
@@ -22,7 +22,6 @@ def regenerate(nprocs: int = 1) -> int:
     summary. Returns 0 when every run finished, 1 otherwise (the summary is still written)."""
     from validation.foam.runner import (
         default_foam_dir,
-        foam_module,
         foam_version,
         missing_tools,
         run_interfoam,
@@ -34,9 +33,11 @@ def regenerate(nprocs: int = 1) -> int:
               "(install with: apt-get install -y openfoam)")
         return 2
     version, bad = foam_version(), 0
-    for name in CASE_NAMES:
+    for name in case_names():
         case = get_case(name)
-        foam = foam_module(case)
+        foam = optional_part(case, "foam")
+        if foam is None:
+            continue
         params = build_params(case.Params, {})
         runs = []
         for cells in foam.CELLS:

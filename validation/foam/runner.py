@@ -11,7 +11,6 @@ from __future__ import annotations
 import hashlib
 import importlib
 import importlib.util
-import math
 import os
 import re
 import shutil
@@ -21,10 +20,10 @@ import time
 import traceback
 from pathlib import Path
 
+from validation.case import check_gates, optional_part
 from validation.foam.generate import case_key, render_case, write_case
-from validation.params import InputError, as_dict
-from validation.provenance import provenance
-from validation.result import write_json
+from validation.params import InputError
+from validation.result import envelope, run_folder, write_json
 
 FOAM_DIR = "/usr/share/openfoam"
 TOOLS = ("blockMesh", "interFoam")
@@ -55,7 +54,7 @@ def foam_version() -> str:
 
 
 def default_foam_dir(case_name: str, cells: int, nprocs: int) -> Path:
-    return Path("runs") / case_name / f"interfoam-{cells}-np{nprocs}"
+    return run_folder(case_name, "interfoam", cells, nprocs=nprocs)
 
 
 def tail(path: Path, n: int = TAIL_LINES) -> str:
@@ -86,10 +85,11 @@ def _log_failure(case_dir: Path, t_end: float) -> str:
 
 def foam_module(case):
     """``cases.<case>.foam``: the case's interFoam set-up, metrics, meshes and gates."""
-    try:
-        return importlib.import_module(f"cases.{case.NAME}.foam")
-    except ModuleNotFoundError:
-        raise InputError(f"case {case.NAME} has no interFoam set-up") from None
+    foam = optional_part(case, "foam")
+    if foam is None:
+        raise InputError(f"case {case.NAME} has no interFoam set-up "
+                         f"(cases/{case.NAME}/foam.py); run it with --solver sph")
+    return foam
 
 
 def build_case(foam, params, cells: int, nprocs: int, version: str):
@@ -101,6 +101,35 @@ def build_case(foam, params, cells: int, nprocs: int, version: str):
     spec.foam_api = version
     files = render_case(spec, nprocs)
     return spec, files, case_key(files, version)
+
+
+def _execute(foam, params, spec, files, case_dir: Path, nprocs: int, timeout):
+    """Run the generated case; returns (status, reason, metrics, series, profiles, wall)."""
+    missing = missing_tools(nprocs)
+    if missing:
+        return ("failed", f"OpenFOAM tools not found on PATH: {', '.join(missing)} "
+                "(install with: apt-get install -y openfoam)", {}, {}, {}, 0.0)
+    write_case(files, case_dir)
+    start = time.perf_counter()
+    try:
+        proc = subprocess.run(["sh", "Allrun"], cwd=case_dir, env=foam_env(),
+                              capture_output=True, text=True, timeout=timeout)
+        failed_rc = proc.returncode
+    except subprocess.TimeoutExpired:
+        failed_rc = "timeout"
+    wall = time.perf_counter() - start
+    why = _log_failure(case_dir, spec.t_end)
+    if failed_rc or why:
+        logs = sorted(case_dir.glob("log.*"), key=lambda p: p.stat().st_mtime)
+        last = logs[-1] if logs else case_dir / "log.interFoam"
+        return ("failed", f"{why or f'Allrun exited with {failed_rc}'}; last lines of "
+                f"{last.name}:\n{tail(last)}", {}, {}, {}, wall)
+    try:
+        metrics, series, profiles = post_process(foam, params, spec, case_dir)
+    except Exception as exc:  # a metric that cannot be read is a failed run
+        (case_dir.parent / "metrics_error.txt").write_text(traceback.format_exc())
+        return "failed", f"metrics: {exc!r}", {}, {}, {}, wall
+    return "ok", "", metrics, series, profiles, wall
 
 
 def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv=None,
@@ -116,60 +145,14 @@ def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv
     version = foam_version()
     spec, files, key = build_case(foam, params, cells, nprocs, version)
     case_dir = out_dir / "case"
-    status, reason, metrics, series, profiles, wall = "ok", "", {}, {}, {}, 0.0
-    missing = missing_tools(nprocs)
-    if missing:
-        status = "failed"
-        reason = (f"OpenFOAM tools not found on PATH: {', '.join(missing)} "
-                  "(install with: apt-get install -y openfoam)")
-    else:
-        write_case(files, case_dir)
-        start = time.perf_counter()
-        try:
-            proc = subprocess.run(["sh", "Allrun"], cwd=case_dir, env=foam_env(),
-                                  capture_output=True, text=True, timeout=timeout)
-            failed_rc = proc.returncode
-        except subprocess.TimeoutExpired:
-            failed_rc = "timeout"
-        wall = time.perf_counter() - start
-        why = _log_failure(case_dir, spec.t_end)
-        if failed_rc or why:
-            status = "failed"
-            logs = sorted(case_dir.glob("log.*"), key=lambda p: p.stat().st_mtime)
-            last = logs[-1] if logs else case_dir / "log.interFoam"
-            reason = (f"{why or f'Allrun exited with {failed_rc}'}; last lines of "
-                      f"{last.name}:\n{tail(last)}")
-        else:
-            try:
-                metrics, series, profiles = post_process(foam, params, spec, case_dir)
-            except Exception as exc:  # a metric that cannot be read is a failed run
-                status, reason = "failed", f"metrics: {exc!r}"
-                (out_dir / "metrics_error.txt").write_text(traceback.format_exc())
-    result = {
-        "case": case.NAME,
-        "solver": "interfoam",
-        "scheme": "interfoam",
-        "params": as_dict(params),
-        "cells_across": cells,
-        "status": status,
-        "reason": reason,
-        "cells": spec.n_cells,
-        "nprocs": nprocs,
-        "steps": _steps(case_dir),
-        "t_end": spec.t_end,
-        "wall_s": wall,
-        "metrics": metrics,
-        "series": series,
-        "profiles": profiles,
-        "gates": [g.check(metrics.get(g.metric, math.nan)) for g in
-                  getattr(foam, "GATES", [])],
-        "openfoam": version,
-        "post_key": post_key(case),
-        "case_dir": "case",
-        "input_key": key,
-        "provenance": provenance(argv),
-        **(extra or {}),
-    }
+    status, reason, metrics, series, profiles, wall = _execute(
+        foam, params, spec, files, case_dir, nprocs, timeout)
+    result = envelope(
+        case, "interfoam", "interfoam", params, status, reason, metrics,
+        check_gates(getattr(foam, "GATES", []), metrics), argv,
+        cells_across=cells, cells=spec.n_cells, nprocs=nprocs, steps=_steps(case_dir),
+        t_end=spec.t_end, wall_s=wall, series=series, profiles=profiles, openfoam=version,
+        post_key=post_key(case), case_dir="case", input_key=key, **(extra or {}))
     write_json(out_dir / "result.json", result)
     return result
 
@@ -204,8 +187,7 @@ def refresh(case, params, result: dict, out_dir: Path) -> dict:
     metrics, series, profiles = post_process(foam, params, spec, case_dir)
     result = dict(result, metrics=metrics, series=series, profiles=profiles,
                   post_key=post_key(case),
-                  gates=[g.check(metrics.get(g.metric, math.nan)) for g in
-                         getattr(foam, "GATES", [])])
+                  gates=check_gates(getattr(foam, "GATES", []), metrics))
     write_json(Path(out_dir) / "result.json", result)
     return result
 

@@ -12,11 +12,11 @@ from pathlib import Path
 import jinja2
 import numpy as np
 
-from validation.case import CASE_NAMES, get_case
+from validation.case import case_names, get_case, optional_part
 from validation.plan import STABILITY_MAPS
+from validation.references import source_of
 from validation.report import analysis as A
 from validation.report import plots as P
-from validation.report.series import comparison_plots
 from validation.report.snapshots import snapshot_figure
 
 TEMPLATES = Path(__file__).with_name("templates")
@@ -29,6 +29,12 @@ def _env():
                                                           not math.isfinite(v)) else f"{v:.4g}"
     env.globals.update(method=A.method, across=A.across)
     return env
+
+
+def comparison_plots(case, runs: list, folder: Path) -> list:
+    """The plots of ``cases/<case>/plots.py`` (none when the case has no such file)."""
+    part = optional_part(case, "plots")
+    return part.plots(runs, folder) if part is not None else []
 
 
 def case_page(name: str, runs: list, folder: Path) -> dict:
@@ -50,7 +56,9 @@ def case_page(name: str, runs: list, folder: Path) -> dict:
         "cheapest": cheapest,
         "conv_png": P.convergence(runs, case.PRIMARY, folder / f"{name}_convergence.png"),
         "cost_png": P.accuracy_cost(runs, case.PRIMARY, folder / f"{name}_cost.png"),
-        "plots": comparison_plots(name, runs, folder),
+        "plots": comparison_plots(case, runs, folder),
+        "sources": [source_of(t) for t in getattr(case, "REFERENCES", ())],
+        "grid_solver": optional_part(case, "foam") is not None,
         "snapshots": snapshot_figure(name, runs, folder),
         "method": A.method,
         "across": A.across,
@@ -82,9 +90,11 @@ def write_report(results: list, summary: dict, folder: Path) -> Path:
     folder.mkdir(parents=True, exist_ok=True)
     env = _env()
     env.globals["bench_page"] = (folder / "bench.html").exists()
+    env.globals["case_names"] = [n for n in case_names()
+                                 if any(r["case"] == n for r in results)]
     sweep = [r for r in results if r.get("group") == "sweep"]
     pages = []
-    for name in CASE_NAMES:
+    for name in case_names():
         runs = [r for r in sweep if r["case"] == name]
         if runs:
             page = case_page(name, runs, folder)

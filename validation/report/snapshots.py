@@ -11,7 +11,6 @@ from pathlib import Path
 from validation.report.analysis import across, by_method
 from validation.report.plots import _save, plt
 
-FREE_SURFACE = ("hydrostatic_column", "dam_break", "dam_break_impact", "droplet_oscillation")
 FRACTIONS = (1 / 3, 2 / 3, 1.0)
 
 
@@ -54,7 +53,9 @@ def _has_case(r):
 
 def snapshot_figure(name: str, runs: list, folder: Path) -> dict | None:
     """{"png", "note"} for a free-surface case, or None."""
-    if name not in FREE_SURFACE:
+    from validation.case import get_case
+
+    if not getattr(get_case(name), "FREE_SURFACE", False):
         return None
     sph = [(m, _finest(runs, m, _has_snapshots)) for m in ("sph-wcsph", "sph-muller")]
     sph = [(m, r) for m, r in sph if r is not None]

@@ -1,0 +1,289 @@
+"""A scheme is a list of registered parts. :class:`SchemeBuilder` asks each part to
+contribute its pair terms, per-particle updates and constants, and yields a
+:class:`Scheme`: the passes and updates in phase order, ready to bind to a simulation.
+
+Phases run in this order on every evaluation:
+density -> eos -> walls -> interface -> curvature -> band -> forces -> post.
+Each phase is one neighbour pass (if any part put a term in it) followed by its updates.
+Nothing here branches on a scheme's name; a term no part asked for is never compiled.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+
+from sph.loops import CompiledPass, Pass
+from sph.registry import UnknownName, closest
+
+PHASES = ("density", "eos", "walls", "interface", "curvature", "band", "forces", "post")
+TARGETS = {"walls": ("wall", "fluid")}
+
+
+def option(default, doc: str, choices=None, lower: str = ""):
+    """A scheme option: its default, a one-line meaning, the allowed values (``choices``:
+    a tuple, or "kernel" for the registered kernels) and a bound (``lower``: ">0" or ">=0")."""
+    return field(default=default, metadata={"doc": doc, "choices": choices, "lower": lower})
+
+
+@dataclass(frozen=True)
+class SchemeConfig:
+    """Every option of a scheme, with the physics it needs. Built by :func:`make_config`;
+    a part's own options (``OPTIONS`` in its module, see :func:`part_options`) are in
+    ``extra``."""
+
+    scheme: str
+    dim: int
+    dx: float
+    rho0: float = option(1000.0, "reference density", lower=">0")
+    nu: float = option(0.0, "kinematic viscosity", lower=">=0")
+    sigma: float = option(0.0, "surface tension coefficient", lower=">=0")
+    gravity: tuple = option((), "body acceleration, one component per axis")
+    U: float = option(1.0, "velocity scale of the scene; sets c0 = c0_factor U", lower=">0")
+    kernel: str = option("wendland_c2", "smoothing kernel", "kernel")
+    density_kernel: str = option("wendland_c2", "kernel of the density sum", "kernel")
+    pressure_kernel: str = option("wendland_c2", "kernel of the pressure force", "kernel")
+    viscosity_kernel: str = option("wendland_c2", "kernel of the viscous force", "kernel")
+    hdx: float = option(1.3, "h / dx (for Mueller's kernels h is the support radius)",
+                        lower=">0")
+    c0_factor: float = option(10.0, "speed of sound over U", lower=">0")
+    eos: str = option("tait", "equation of state", ("tait", "linear"))
+    gamma: float = option(7.0, "Tait exponent", lower=">0")
+    stiffness: float = option(0.0, "Mueller's k in p = k (rho - rho0); 0 means c0^2",
+                              lower=">=0")
+    density: str = option("continuity", "how density evolves", ("continuity", "summation"))
+    diffusion: str = option("fourtakas", "delta-SPH density diffusion",
+                            ("fourtakas", "molteni", "none"))
+    delta: float = option(0.1, "delta-SPH coefficient", lower=">=0")
+    viscosity: str = option("laminar", "viscous term",
+                            ("laminar", "artificial", "muller", "none"))
+    alpha: float = option(0.02, "artificial viscosity coefficient", lower=">=0")
+    pressure_form: str = option("rho_j", "Mueller's pressure force divides by rho_j (the "
+                                "paper) or by rho_i", ("rho_j", "rho_i"))
+    walls: str = option("adami", "wall treatment", ("adami", "reflect", "none"))
+    wall_velocity: str = option("no_slip", "wall condition on the tangential velocity",
+                                ("no_slip", "free_slip"))
+    wall_layers: int = option(0, "wall particle layers; 0 covers the kernel support",
+                              lower=">=0")
+    restitution: float = option(0.0, "normal restitution of reflecting walls", lower=">=0")
+    wall_offset: float = option(0.5, "reflecting walls keep particles this many dx from a "
+                                "face", lower=">=0")
+    surface_tension: str = option("csf", "surface tension model, used where sigma > 0",
+                                  ("csf", "colour", "none"))
+    normal_threshold: float = option(0.1, "|n| h that marks an interface particle",
+                                     lower=">=0")
+    integrator: str = option("kdk", "time integrator", ("kdk", "symplectic_euler"))
+    dt: float = option(0.0, "fixed step; 0 means adaptive", lower=">=0")
+    cfl: float = option(0.25, "acoustic CFL coefficient", lower=">0")
+    visc_coef: float = option(0.125, "viscous step coefficient", lower=">0")
+    force_coef: float = option(0.25, "force step coefficient", lower=">0")
+    cap_coef: float = option(0.25, "capillary step coefficient", lower=">0")
+    fastmath: bool = option(True, "LLVM fast-math without nnan/ninf in the pair loops")
+    neighbour_record: bool = option(True, "one cell scan per evaluation for the fluid "
+                                    "passes")
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def h(self) -> float:
+        return self.hdx * self.dx
+
+    @property
+    def c0(self) -> float:
+        return self.c0_factor * self.U
+
+    def value(self, name: str):
+        """The option ``name``: a field, or a part's own option from ``extra``."""
+        return self.extra[name] if name in self.extra else getattr(self, name)
+
+
+FIXED = ("scheme", "dim", "dx", "extra")
+
+
+def part_options() -> dict:
+    """{name: dataclasses.Field} of the options that parts declare in their own module
+    (``OPTIONS = {"name": option(...)}`` in a file of ``sph/terms``)."""
+    from sph.terms import OPTIONS
+
+    return dict(OPTIONS)
+
+
+def all_options() -> dict:
+    """{name: (default, metadata)} of every scheme option, the parts' own included."""
+    out = {f.name: (f.default, f.metadata) for f in fields(SchemeConfig)
+           if f.name not in FIXED}
+    out.update({k: (f.default, f.metadata) for k, f in part_options().items()})
+    return out
+
+
+def _check_value(key: str, value, meta) -> None:
+    from sph.kernels import KERNELS
+
+    allowed = meta.get("choices")
+    if allowed == "kernel":
+        allowed = tuple(KERNELS.names())
+    if allowed and value not in allowed:
+        raise ValueError(f"{key} must be one of {', '.join(allowed)}; got {value!r}"
+                         f"{closest(value, allowed)}")
+    lower = meta.get("lower")
+    if lower and isinstance(value, int | float):
+        if not math.isfinite(value):
+            raise ValueError(f"{key} must be a finite number, got {value!r}")
+        if (lower == ">0" and not value > 0) or (lower == ">=0" and not value >= 0):
+            raise ValueError(f"{key} must be {lower[:-1]} {lower[-1]}, got {value!r}")
+
+
+def make_config(scheme: str, defaults: dict, options: dict) -> SchemeConfig:
+    """Merge ``options`` over ``defaults`` and check every value; errors are one line and
+    name the field, the value and what is allowed."""
+    known = all_options()
+    for key in options:
+        if key not in known:
+            raise UnknownName(f"unknown scheme option '{key}'{closest(key, known)}; "
+                              f"allowed: {', '.join(sorted(known))}")
+    values = {**defaults, **options, "scheme": scheme}
+    for key, value in values.items():
+        if key in known:
+            _check_value(key, value, known[key][1])
+    dim = int(values["dim"])
+    g = tuple(float(a) for a in values.get("gravity") or (0.0,) * dim)
+    if len(g) != dim:
+        raise ValueError(f"gravity must have {dim} components, got {len(g)}")
+    values["gravity"] = g
+    parts = part_options()
+    extra = {k: values.pop(k, f.default) for k, f in parts.items()}
+    return SchemeConfig(**values, extra=extra)
+
+
+@dataclass
+class SchemeBuilder:
+    cfg: SchemeConfig
+    consts: dict = field(default_factory=dict)
+    terms: dict = field(default_factory=lambda: {ph: [] for ph in PHASES})
+    finishers: dict = field(default_factory=dict)
+    self_terms: set = field(default_factory=set)
+    updates: dict = field(default_factory=lambda: {ph: [] for ph in PHASES})
+    constraints: list = field(default_factory=list)
+    inits: list = field(default_factory=list)
+    dt_limits: list = field(default_factory=list)
+    parts: list = field(default_factory=list)
+    fields: set = field(default_factory=set)
+    integrator: object = None
+
+    def add_term(self, phase: str, term) -> None:
+        self.terms[phase].append(term)
+        self.fields |= {name for _, name in term.slots}
+        if not any(p.endswith(term.name) for p in self.parts):
+            self.parts.append(f"term:{term.name}")
+
+    def finisher(self, phase: str, fin: tuple) -> None:
+        if phase in self.finishers:
+            raise ValueError(f"phase {phase} already has a finisher")
+        self.finishers[phase] = fin
+        self.fields |= set(fin.outputs)
+
+    def include_self(self, phase: str) -> None:
+        """Let the pass of ``phase`` visit j = i as well."""
+        self.self_terms.add(phase)
+
+    def add_update(self, phase: str, fn) -> None:
+        self.updates[phase].append(fn)
+
+    def add_kernel_consts(self, name: str, h: float) -> None:
+        from sph.kernels import get_kernel
+
+        self.consts[f"h:{name}"] = h
+        self.consts[f"norm:{name}"] = get_kernel(name).norm(self.cfg.dim, h)
+
+    def _bind_options(self, passes) -> None:
+        """A pass parameter that no part set as a constant takes the scheme option of the
+        same name (a part's own option included), so that a term's constants are bound by
+        the names in its pair function's signature."""
+        for _, p in passes:
+            for name in p.param_names():
+                if name not in self.consts and ":" not in name:
+                    try:
+                        value = self.cfg.value(name)
+                    except AttributeError:
+                        continue  # CompiledPass names what is missing
+                    if isinstance(value, bool | int | float):
+                        self.consts[name] = float(value)
+
+    def build(self, cutoff: float, h_eff: float) -> Scheme:
+        passes = []
+        for phase in PHASES:
+            if self.terms[phase]:
+                targets, sources = TARGETS.get(phase, ("fluid", "all"))
+                p = Pass(
+                    name=phase,
+                    terms=tuple(self.terms[phase]),
+                    targets=targets,
+                    sources=sources,
+                    finisher=self.finishers.get(phase),
+                    include_self=phase in self.self_terms,
+                    fastmath=self.cfg.fastmath,
+                    record=self.cfg.neighbour_record,
+                )
+                passes.append((phase, p))
+        self.consts["cutoff"] = cutoff
+        self._bind_options(passes)
+        return Scheme(
+            cfg=self.cfg,
+            parts=list(self.parts),
+            consts=dict(self.consts),
+            passes=passes,
+            updates={ph: list(fns) for ph, fns in self.updates.items()},
+            constraints=list(self.constraints),
+            inits=list(self.inits),
+            dt_limits=list(self.dt_limits),
+            fields=set(self.fields),
+            integrator=self.integrator,
+            cutoff=cutoff,
+            h_eff=h_eff,
+        )
+
+
+@dataclass
+class Scheme:
+    """The parts of a built scheme, in the order one evaluation runs them."""
+
+    cfg: SchemeConfig
+    parts: list
+    consts: dict
+    passes: list
+    updates: dict
+    constraints: list
+    inits: list
+    dt_limits: list
+    fields: set
+    integrator: object
+    cutoff: float
+    h_eff: float
+
+    @property
+    def name(self) -> str:
+        return self.cfg.scheme
+
+    def stages(self, dim: int) -> dict:
+        """Callables ``stage(sim)`` for one evaluation, by phase, in phase order."""
+        compiled = {ph: CompiledPass(p, dim, self.consts) for ph, p in self.passes}
+        out = {}
+        for phase in PHASES:
+            fns = []
+            if phase in compiled:
+                cp = compiled[phase]
+                fns.append(lambda sim, cp=cp: cp(sim.state, sim.cells, sim.nf))
+            fns.extend(self.updates[phase])
+            if fns:
+                out[phase] = fns
+        return out
+
+    def describe(self) -> dict:
+        c = self.cfg
+        return {
+            "scheme": c.scheme,
+            "parts": self.parts,
+            "h": self.h_eff,
+            "cutoff": self.cutoff,
+            "c0": math.sqrt(self.consts["b_tait"] * self.consts["gamma"] / self.consts["rho0"]),
+            "dt_limits": [name for name, _ in self.dt_limits],
+        }

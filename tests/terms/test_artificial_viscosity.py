@@ -1,0 +1,26 @@
+"""Monaghan (1992) artificial viscosity, eq. 4.1 with beta = 0."""
+
+import numpy as np
+import pytest
+
+from terms.common import check_term, pairs, wendland_c2
+
+pytestmark = pytest.mark.unit
+
+
+def reference(st, c, nf, dim):
+    xij, r, mask = pairs(st.x, c["cutoff"])
+    w, f = wendland_c2(r, c["h"], dim)
+    M, X, F = mask[:nf], xij[:nf], f[:nf]
+    mj, rhoi, rhoj = st.m[None, :], st.rho[:nf, None], st.rho[None, :]
+    R = r[:nf]
+    xv = (xij * (st.v[:, None, :] - st.v[None, :, :])).sum(-1)[:nf]
+    mu_ij = c["h"] * xv / (R**2 + c["eta2"])
+    pi_ij = np.where(xv < 0, -c["alpha"] * c["c0"] * mu_ij / (0.5 * (rhoi + rhoj)), 0.0)
+    return {"acc": (np.where(M, -mj * pi_ij * F, 0.0)[..., None] * X).sum(1)}
+
+
+@pytest.mark.parametrize("dim", (2, 3))
+def test_artificial_viscosity(dim, rng):
+    check_term("artificial_viscosity", reference, rng, dim, scheme="wcsph",
+               gravity=(0, -9.81, 0)[:dim], nu=1e-3, U=2.0, viscosity="artificial", alpha=0.1)
