@@ -1,0 +1,89 @@
+"""The guides' examples work: the code blocks of ``docs/adding_a_case.md`` and
+``docs/adding_a_term.md`` are written into a fresh copy of the project, with no other
+edit, and the new case appears in ``list``, ``run``, ``validate --quick`` and the report;
+the new term in ``list --schemes``, its own NumPy test and a run."""
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+pytestmark = pytest.mark.smoke
+BLOCK = re.compile(r"^```python ([^\n]*)\n(.*?)^```", re.M | re.S)
+
+
+def _apply(guide: Path, root: Path) -> list:
+    """Write every ``file=PATH`` block of ``guide`` under ``root`` (a block with
+    ``after=TEXT`` goes in after the line holding TEXT); returns the paths."""
+    written = []
+    for info, code in BLOCK.findall(guide.read_text()):
+        path = root / re.search(r"file=(\S+)", info).group(1)
+        anchor = re.search(r"after=(\S+)", info)
+        if anchor:
+            lines = path.read_text().splitlines(keepends=True)
+            at = next(k for k, line in enumerate(lines) if anchor.group(1) in line)
+            path.write_text("".join(lines[: at + 1]) + code + "".join(lines[at + 1:]))
+        else:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(code)
+        written.append(path)
+    return written
+
+
+@pytest.fixture(scope="module")
+def copy(tmp_path_factory):
+    root = tmp_path_factory.mktemp("project")
+    for folder in ("sph", "validation", "cases", "tests"):
+        shutil.copytree(ROOT / folder, root / folder,
+                        ignore=shutil.ignore_patterns("__pycache__", "regression.json"))
+    shutil.copy(ROOT / "pyproject.toml", root)
+    for guide in ("adding_a_case.md", "adding_a_term.md"):
+        assert _apply(ROOT / "docs" / guide, root), guide
+    return root
+
+
+def _run(root, *args, timeout=600):
+    env = dict(os.environ, PYTHONPATH=str(root))
+    return subprocess.run([sys.executable, *args], cwd=root, env=env, capture_output=True,
+                          text=True, timeout=timeout)
+
+
+def test_the_guide_case_runs_through_list_run_validate_and_the_report(copy):
+    listed = _run(copy, "-m", "validation", "list")
+    assert listed.returncode == 0 and "shear_wave:" in listed.stdout, listed.stderr
+    run = _run(copy, "-m", "validation", "run", "shear_wave", "--quiet")
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "gate decay_rate_error <= 0.1: pass" in run.stdout
+    val = _run(copy, "-m", "validation", "validate", "--quick", "--case", "shear_wave")
+    assert val.returncode == 0, val.stdout[-3000:] + val.stderr[-3000:]
+    data = json.loads((copy / "reports" / "results.json").read_text())
+    assert {(r["case"], r["scheme"]) for r in data["runs"]} == {
+        ("shear_wave", "wcsph"), ("shear_wave", "muller")}
+    page = (copy / "reports" / "shear_wave.html").read_text()
+    assert "no grid-solver set-up" in page and "decay_rate_error" in page
+    assert 'href="shear_wave.html"' in (copy / "reports" / "index.html").read_text()
+
+
+def test_the_guide_term_is_registered_tested_and_runs(copy):
+    listed = _run(copy, "-m", "validation", "list", "--schemes")
+    assert "beta = 0 [>=0]" in listed.stdout, listed.stderr
+    tests = _run(copy, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+                 "tests/terms/test_artificial_viscosity_beta.py",
+                 "tests/terms/test_every_term.py")
+    assert tests.returncode == 0, tests.stdout[-3000:]
+    assert "artificial_viscosity_beta" in _run(
+        copy, "-m", "pytest", "--collect-only", "-q", "tests/terms").stdout
+    out = copy / "beta_run"
+    run = _run(copy, "-m", "validation", "run", "dam_break", "--option", "beta=1",
+               "--dx", "0.0095", "--t-end", "0.02", "--quiet", "--out", str(out))
+    assert run.returncode == 0, run.stdout + run.stderr
+    result = json.loads((out / "result.json").read_text())
+    assert result["status"] == "ok"
+    assert "term:artificial_viscosity_beta" in result["scheme_parts"]["parts"]
+    assert result["scheme_overrides"] == {"beta": 1.0}
