@@ -1,26 +1,33 @@
-"""Accuracy gates of every case, wcsph at the gate resolution (the case defaults).
+"""Accuracy gates of every case that gates wcsph, at the gate resolution (the case
+defaults), against the references only. The regression tier (``test_regression.py``)
+compares against stored results and is kept apart from these.
 
-Regression checks against stored results are kept apart from these (none yet); these
-compare against the references only. One target of issue #3 is not met yet and is
-marked as a strict expected failure with the measured numbers, so that the day it passes
-the suite says so; its limit is not moved.
+A gate the method is known to fail is a strict expected failure that names its
+exception, and it carries a bound: the measured value plus a stated margin, asserted
+before the gate, so that a known failure that gets worse fails loudly.
 """
 
 import pytest
 
-from validation.case import get_case
+from validation.case import case_names, get_case
 from validation.params import build_params
 from validation.runner import run_sph
 
 pytestmark = pytest.mark.gates
+# case: (reason, {metric: bound}); each bound is the value measured at the gate
+# resolution plus a margin of about 15% of it
 KNOWN_FAILURES = {
-    "dam_break": "front leads Martin & Moyce by ~0.25 a after release: mean error 9.6% at "
-                 "dx = a/25 and 10.2% at a/40 (target 5%)",
+    "dam_break": ("the front leads Martin & Moyce by about 0.25 a after the release, "
+                  "as interFoam's does: the experiment's gate opened in finite time "
+                  "(mean error 9.6% at dx = a/25, limit 5%)",
+                  {"front_mean_error": 0.11}),
 }
+GATED = [n for n in case_names() if any("wcsph" in g.schemes for g in get_case(n).GATES)]
 CASES = [
-    pytest.param(name, marks=pytest.mark.xfail(reason=KNOWN_FAILURES[name], strict=True))
+    pytest.param(name, marks=pytest.mark.xfail(reason=KNOWN_FAILURES[name][0], strict=True,
+                                               raises=AssertionError))
     if name in KNOWN_FAILURES else name
-    for name in ("hydrostatic_column", "poiseuille", "dam_break", "droplet_oscillation")
+    for name in GATED
 ]
 
 
@@ -31,7 +38,14 @@ def test_wcsph_gates(name, tmp_path, record_property):
     result = run_sph(case, "wcsph", params, tmp_path, show_progress=False)
     for gate in result["gates"]:
         record_property(gate["metric"], gate["value"])
-    assert result["status"] == "ok", result["reason"]
-    assert result["gates"], "every case has at least one wcsph gate"
+    if result["status"] != "ok" or name in KNOWN_FAILURES:
+        # not an AssertionError, so that a strict expected failure cannot absorb it
+        bounds = KNOWN_FAILURES.get(name, ("", {}))[1]
+        worse = {m: result["metrics"].get(m) for m, b in bounds.items()
+                 if not result["metrics"].get(m, float("inf")) <= b}
+        if result["status"] != "ok" or worse:
+            raise RuntimeError(f"{name}: {result['status']} {result['reason']}; beyond the "
+                               f"bound of a known failure: {worse}")
+    assert result["gates"], "every case here has at least one wcsph gate"
     failed = [g for g in result["gates"] if not g["pass"]]
     assert not failed, failed

@@ -1,4 +1,4 @@
-"""The README's falling-block snippet runs both schemes and writes VTU/PVD files that
+"""The falling-block snippet of docs/core.md runs both schemes and writes VTU/PVD files that
 meshio reads back with the documented arrays."""
 
 import re
@@ -11,14 +11,14 @@ import pytest
 from sph import read_pvd
 
 pytestmark = pytest.mark.smoke
-README = Path(__file__).resolve().parents[1] / "README.md"
+README = Path(__file__).resolve().parents[1] / "docs" / "core.md"
 
 
 def test_readme_snippet_writes_readable_snapshots(tmp_path, monkeypatch, capsys):
     code = re.search(r"## The core in ten lines.*?```python\n(.*?)```", README.read_text(),
                      re.S).group(1)
     monkeypatch.chdir(tmp_path)
-    exec(compile(code, "README.md", "exec"), {})
+    exec(compile(code, "docs/core.md", "exec"), {})
     printed = capsys.readouterr().out
     assert re.search(r"^wcsph ok t=0.500 \d+ steps", printed, re.M), printed
     for name in ("wcsph", "muller"):

@@ -64,8 +64,8 @@ class Params:
 
 GATES = [
     Gate("front_mean_error", 0.05,
-         "issue #3 target for wcsph: 5% mean front error for T >= 1; digitised data "
-         "scatter between Martin & Moyce's two columns is about 3%"),
+         "5% mean front error for T >= 1 against Martin & Moyce (1952): the scatter of "
+         "the digitised data between their two columns is about 3%"),
 ]
 
 

@@ -55,6 +55,6 @@ def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
 
 GATES = [
     Gate("front_mean_error", 0.05,
-         "the same 5% target as SPH (issue #3); measured 10.9% at 10 and 11.7% at 20 cells "
-         "across a: the grid solver's front also leads Martin & Moyce"),
+         "the same 5% limit as SPH, against Martin & Moyce (1952) for T >= 1: the "
+         "scatter of the digitised data between their two columns is about 3%"),
 ]

@@ -13,7 +13,7 @@ onto the ellipse by (x (1 + eps), y / (1 + eps)), which keeps each particle's ar
 lattice cut to an ellipse has a rim of steps one spacing high; their curvature noise is
 of order 1/dx, and with wcsph such a drop diverged before one period at R/20 and at once
 at R/40, while the ring drop runs both periods at R/10 to R/40 with eps = 0.05 and 0.1
-(period errors 0.2% to 3.7%, issue #3).
+(see the case page for the period errors).
 Modelled: pressure, laminar viscosity, surface tension; no gravity, no walls, and no
 density diffusion for wcsph: with Molteni's term (delta = 0.1, 0.05 or 0.02) the R/40
 drop diverged before two periods, although at R/20 it ran with a period error of 0.84%.
@@ -69,9 +69,9 @@ class Params:
 
 GATES = [
     Gate("period_error", 0.05,
-         "issue #3 target for wcsph: period within 5% of the Rayleigh/Lamb value; the fit "
-         "itself resolves the period to better than 0.5% over two periods; measured 3.7% "
-         "at R/20, and 0.2% to 3.7% from R/10 to R/40"),
+         "period within 5% of the linear value of Rayleigh and Lamb (1932): the initial "
+         "amplitude eps brings an O(eps^2) nonlinear shift of under 1%, and the fit over "
+         "two periods resolves the period to better than 0.5%"),
 ]
 
 

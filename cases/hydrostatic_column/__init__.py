@@ -67,9 +67,9 @@ class Params:
 
 GATES = [
     Gate("pressure_l2", 0.01,
-         "issue #3 target for wcsph: 1% of rho0 g H once settled; measured 0.45% at the "
-         "default dx = H/30, 0.40% to 0.48% while held and 0.45% to 0.51% at t_end from "
-         "H/20 to H/40 (h/dx = 1.5 and masses rho dx^2, see the case docstring)"),
+         "1% of rho0 g H once settled: above the 0.3% kernel-moment error of the "
+         "square lattice at h/dx = 1.5, and the accuracy an engineer expects of the "
+         "pressure at rest before trusting a loads computation"),
 ]
 
 

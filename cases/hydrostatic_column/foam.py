@@ -67,6 +67,6 @@ def foam_profiles(p, spec: FoamSpec, case_dir) -> dict:
 
 GATES = [
     Gate("pressure_l2", 1e-3,
-         "interFoam's p_rgh form balances gravity and pressure exactly at rest; measured "
-         "4e-6 at 20 cells across H, so 1e-3 leaves room only for solver tolerances"),
+         "interFoam's p_rgh form balances gravity and pressure exactly at rest, so "
+         "1e-3 of rho0 g H leaves room only for the linear solvers' tolerances"),
 ]

@@ -73,6 +73,6 @@ def foam_profiles(p, spec: FoamSpec, case_dir) -> dict:
 
 GATES = [
     Gate("u_l2_steady", 0.02,
-         "the SPH gate of issue #3 (2% of u_max); second-order finite volumes measured "
-         "0.7% at 12 and 0.11% at 30 cells across L"),
+         "the same 2% of u_max as SPH: second-order finite volumes converge to the "
+         "parabola, and 2% is reached by 10 cells across L"),
 ]

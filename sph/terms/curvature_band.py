@@ -19,7 +19,7 @@ diverged. The band value does two things the raw kappa does not:
   liquid.
 
 On the 2D oscillating drop (R/20 and R/40) the raw kappa let a surface-layer mode grow
-until the run diverged within two periods; with the band value it did not (issue #3).
+until the run diverged within two periods; with the band value it did not.
 """
 
 from numba import njit

@@ -8,7 +8,7 @@ record), for reference.
 
 Nothing else is done: no neighbour build, no EOS, no integration, no checks. The ratio
 of the full step's time to these loops' time says how much the generated loops and the
-plain-Python step around them cost over the least possible (issue #6, part 2).
+plain-Python step around them cost over the least possible.
 
 Kernel: Wendland C2, support 2h, F = W'/r = -5 s (1 - q/2)^3 / h^2 (Wendland 1995).
 """

@@ -1,5 +1,5 @@
-"""This project's ``wcsph`` and PySPH on the same dam break, side by side (issue #6,
-part 1). PySPH lives in its own ``.venv-peers`` (``pip install pysph``, built with the
+"""This project's ``wcsph`` and PySPH on the same dam break, side by side. PySPH lives in
+its own ``.venv-peers`` (``pip install pysph``, built with the
 machine's compiler), so it is never a dependency of the project; if it cannot be
 installed, the benchmark says why and goes on without it.
 

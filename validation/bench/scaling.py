@@ -1,4 +1,4 @@
-"""Cost against particle count (issue #6, part 3): the 2D dam-break scene at about 1e4,
+"""Cost against particle count: the 2D dam-break scene at about 1e4,
 1e5 and 1e6 particles and a 3D extrusion at about 1e5, each a fixed number of steps.
 
 Each size runs in its own process, so its peak resident memory is its own: the baseline

@@ -1,4 +1,4 @@
-"""PySPH's 2D dam-break scene, built for this project's ``wcsph`` (issue #6, part 1).
+"""PySPH's 2D dam-break scene, built for this project's ``wcsph``.
 
 The scene of ``pysph.examples.dam_break_2d`` (Gomez-Gesteira et al. 2010): a water column
 1 wide and 2 high in a 4 x 4 tank, rho0 = 1000, g = 9.81, c0 = 10 sqrt(2 g 2) = 62.6,

@@ -1,4 +1,4 @@
-"""What an unused term costs (issue #6, part 5): the dam-break scene's step with
+"""What an unused term costs: the dam-break scene's step with
 Morris laminar viscosity (nu = 1e-6) and CSF surface tension (sigma = 0.0728) switched
 on, against the same scene with both switched off (no physical viscosity, sigma = 0).
 

@@ -1,4 +1,4 @@
-"""Start-up cost (issue #6, part 4): from process start to the end of the first step of
+"""Start-up cost: from process start to the end of the first step of
 the dam-break case, per scheme.
 
 Cold: an empty Numba cache and an empty generated-pass cache (``NUMBA_CACHE_DIR`` and

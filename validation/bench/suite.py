@@ -1,4 +1,4 @@
-"""``make bench``: the six parts of issue #6, run side by side in one call, written to
+"""``make bench``: its six parts, run side by side in one call, written to
 ``reports/bench.json`` and ``reports/bench.html``.
 
 Every figure is a median over ``repeats`` runs after a warm-up; every ratio comes from
@@ -40,18 +40,18 @@ QUICK = Size(pysph_dx=(0.03,), threads=(1, 2), repeats=3, scaling=scaling.SIZES_
 
 # name: (limit, why); "speedup" is a lower bound, the others upper bounds
 TARGETS = {
-    "pysph_speedup": (3.0, "issue #6: the same end time at least 3x faster than PySPH at "
+    "pysph_speedup": (3.0, "the same end time at least 3x faster than PySPH at "
                            "2 threads, with a front error no worse"),
-    "ceiling_ratio": (2.0, "issue #6: the full step within 2x of the hand-written loops"),
-    "scaling_exponent": (1.05, "issue #6: cost grows no faster than N^1.05"),
-    "warm_s": (3.0, "issue #6: a warm start under 3 s"),
-    "cold_s": (30.0, "issue #6: a cold compile under 30 s"),
+    "ceiling_ratio": (2.0, "the full step within 2x of the hand-written loops"),
+    "scaling_exponent": (1.05, "cost grows no faster than N^1.05"),
+    "warm_s": (3.0, "a warm start under 3 s"),
+    "cold_s": (30.0, "a cold compile under 30 s"),
 }
 
 
 def interfoam_cost(results_path: Path = Path("reports/results.json")) -> dict:
     """interFoam's and SPH's dam-break runs from the last ``make validate``, so that the
-    time each takes to reach a front error can be read side by side (issue #6, part 6)."""
+    time each takes to reach a front error can be read side by side."""
     if results_path.exists():
         runs = json.loads(results_path.read_text())["runs"]
         source = str(results_path)

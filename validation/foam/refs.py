@@ -7,6 +7,7 @@ suite reads it when OpenFOAM is not installed.
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 from validation.case import case_names, get_case, optional_part
@@ -56,11 +57,17 @@ def regenerate(nprocs: int = 1) -> int:
 
 def foam_results() -> list:
     """The committed interFoam results, marked as such, for the report."""
+    from validation.case import check_gates
+    from validation.foam.runner import foam_module
+
     out = []
     for path in sorted(FOLDER.glob("*.json")):
         data = json.loads(path.read_text())
+        gates = foam_module(get_case(data["header"]["case"])).GATES
         for r in data["runs"]:
-            out.append(dict(r, reused=True, group="sweep",
+            # the gates as the case states them now, checked on the stored metrics
+            metrics = {k: math.nan if v is None else v for k, v in r["metrics"].items()}
+            out.append(dict(r, reused=True, group="sweep", gates=check_gates(gates, metrics),
                             gated=r["cells_across"] == max(data["header"]["meshes"]),
                             source=f"committed summary {path.name} "
                                    f"({data['header']['openfoam']})"))
