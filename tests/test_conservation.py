@@ -33,11 +33,11 @@ def test_muller_paper_form_conserves_momentum(rng):
     assert drift < 1e-12
 
 
-def test_muller_seed_form_momentum_drift_is_recorded(rng, record_property, capsys):
+def test_muller_rho_i_form_momentum_drift_is_recorded(rng, record_property, capsys):
     drift, _ = _periodic_box(rng, "muller", 0.3, 50, 0.05, nu=1e-4, pressure_form="rho_i")
-    record_property("seed_form_relative_momentum_drift", drift)
+    record_property("rho_i_form_relative_momentum_drift", drift)
     with capsys.disabled():
-        print("\n" + json.dumps({"muller_seed_form_relative_momentum_drift": drift}))
+        print("\n" + json.dumps({"muller_rho_i_form_relative_momentum_drift": drift}))
     assert np.isfinite(drift)
 
 

@@ -124,3 +124,12 @@ def check_term(name, reference, rng, dim, scheme="wcsph", include_self=False,
     for field, value in want.items():
         close(getattr(state, field)[:nf], value, rtol)
     return want
+
+
+def wendland_pairs(st, c, nf, dim, include_self=False):
+    """The pair quantities of the wcsph references for fluid targets i < nf: the mask of
+    pairs in range M, x_ij X, the kernel value w and gradient factor F, m_j, rho_i, rho_j."""
+    xij, r, mask = pairs(st.x, c["cutoff"], include_self)
+    w, f = wendland_c2(r, c["h"], dim)
+    return (mask[:nf], xij[:nf], w[:nf], f[:nf], st.m[None, :], st.rho[:nf, None],
+            st.rho[None, :])

@@ -3,18 +3,15 @@
 import numpy as np
 import pytest
 
-from terms.common import check_term, pairs, wendland_c2
+from terms.common import check_term, wendland_pairs
 
 pytestmark = pytest.mark.unit
 
 
 def reference(st, c, nf, dim):
-    xij, r, mask = pairs(st.x, c["cutoff"])
-    w, f = wendland_c2(r, c["h"], dim)
-    M, X, F = mask[:nf], xij[:nf], f[:nf]
-    mj, rhoi, rhoj = st.m[None, :], st.rho[:nf, None], st.rho[None, :]
-    R = r[:nf]
-    xv = (xij * (st.v[:, None, :] - st.v[None, :, :])).sum(-1)[:nf]
+    M, X, _, F, mj, rhoi, rhoj = wendland_pairs(st, c, nf, dim)
+    R = np.linalg.norm(X, axis=-1)
+    xv = (X * (st.v[:nf, None, :] - st.v[None, :, :])).sum(-1)
     mu_ij = c["h"] * xv / (R**2 + c["eta2"])
     pi_ij = np.where(xv < 0, -c["alpha"] * c["c0"] * mu_ij / (0.5 * (rhoi + rhoj)), 0.0)
     return {"acc": (np.where(M, -mj * pi_ij * F, 0.0)[..., None] * X).sum(1)}

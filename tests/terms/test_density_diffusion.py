@@ -4,16 +4,13 @@ part removed (Fourtakas et al. 2019) when ``hydrostatic`` = 1."""
 import numpy as np
 import pytest
 
-from terms.common import check_term, pairs, wendland_c2
+from terms.common import check_term, wendland_pairs
 
 pytestmark = pytest.mark.unit
 
 
 def reference(st, c, nf, dim):
-    xij, r, mask = pairs(st.x, c["cutoff"])
-    w, f = wendland_c2(r, c["h"], dim)
-    M, X, F = mask[:nf], xij[:nf], f[:nf]
-    mj, rhoi, rhoj = st.m[None, :], st.rho[:nf, None], st.rho[None, :]
+    M, X, _, F, mj, rhoi, rhoj = wendland_pairs(st, c, nf, dim)
     g = np.array([c["gx"], c["gy"], c["gz"]][:dim])
     base = 1 - c["rho0"] * (X @ g) / c["b_tait"]
     rho_h = c["rho0"] * (np.clip(base, 1e-300, None) ** c["inv_gamma"] - 1) * c["hydrostatic"]

@@ -3,16 +3,13 @@
 import numpy as np
 import pytest
 
-from terms.common import check_term, pairs, wendland_c2
+from terms.common import check_term, wendland_pairs
 
 pytestmark = pytest.mark.unit
 
 
 def reference(st, c, nf, dim):
-    xij, r, mask = pairs(st.x, c["cutoff"])
-    w, f = wendland_c2(r, c["h"], dim)
-    M, X, F = mask[:nf], xij[:nf], f[:nf]
-    mj, rhoi, rhoj = st.m[None, :], st.rho[:nf, None], st.rho[None, :]
+    M, X, _, F, mj, rhoi, rhoj = wendland_pairs(st, c, nf, dim)
     pi, pj = st.p[:nf, None], st.p[None, :]
     coef = -mj * (pi / rhoi**2 + pj / rhoj**2) * F
     return {"acc": (np.where(M, coef, 0.0)[..., None] * X).sum(1)}

@@ -63,7 +63,7 @@ def foam_results() -> list:
     out = []
     for path in sorted(FOLDER.glob("*.json")):
         data = json.loads(path.read_text())
-        gates = foam_module(get_case(data["header"]["case"])).GATES
+        gates = getattr(foam_module(get_case(data["header"]["case"])), "GATES", [])
         for r in data["runs"]:
             # the gates as the case states them now, checked on the stored metrics
             metrics = {k: math.nan if v is None else v for k, v in r["metrics"].items()}
