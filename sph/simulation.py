@@ -201,6 +201,47 @@ class Simulation:
                         f"({worst:.3g} beyond the face, allowed {tol:.3g})")
         return ""
 
+    def health_check(self, comp: float, ke: float, finite: bool) -> tuple[str, str]:
+        """("", "") while the run may go on, else its (status, reason): non-finite values,
+        compression or kinetic energy beyond the bounds, particles that left the domain
+        or passed a wall (every ``health.every`` steps), a stop request, the step budget."""
+        h = self.health
+        if not finite:
+            return "diverged", "non-finite velocity, acceleration or density"
+        if comp > h.max_compression:
+            return "diverged", (f"compression (rho - rho0) / rho0 = {comp:.3g} exceeds "
+                                f"{h.max_compression:g}")
+        if 0 < h.max_kinetic_energy < ke:
+            return "diverged", f"kinetic energy {ke:.4g} exceeds {h.max_kinetic_energy:g}"
+        if self.step_count % h.every == 0:
+            if self._escaped():
+                return "diverged", "fluid particles left the domain"
+            reason = self._through_wall()
+            if reason:
+                return "diverged", reason
+        if self.stop_reason:
+            return "interrupted", self.stop_reason
+        if h.max_steps and self.step_count >= h.max_steps:
+            return "over_budget", f"step budget {h.max_steps} spent"
+        return "", ""
+
+    def _advance(self, dt: float, limiter: str, callbacks, writer, pending) -> None:
+        """One step of ``dt``, then the probes and the snapshots that fall due."""
+        t0 = time.perf_counter()
+        self.scheme.integrator.step(self, dt)
+        self._add_time("step", t0)
+        self.t += dt
+        self.step_count += 1
+        t0 = time.perf_counter()
+        for cb in callbacks:
+            cb(self)
+        self._add_time("probes", t0)
+        t0 = time.perf_counter()
+        while writer is not None and pending and self.t >= pending[0] - 1e-12:
+            writer.write(self)
+            pending.pop(0)
+        self._add_time("output", t0)
+
     def run(self, t_end: float, callbacks=(), writer=None, output_times=(), progress=None):
         """Advance to ``t_end``. ``callbacks`` are called as ``cb(sim)`` after every step;
         ``writer.write(sim)`` is called at each of ``output_times`` (and at the end, or at a
@@ -223,32 +264,9 @@ class Simulation:
             t0 = time.perf_counter()
             vmax, amax, ke, dev, comp, finite = fluid_stats(s.v, s.acc, s.m, s.rho, self.nf, rho0)
             self._add_time("checks", t0)
-            if not finite:
-                status, reason = "diverged", "non-finite velocity, acceleration or density"
-                break
-            if comp > self.health.max_compression:
-                status, reason = "diverged", (
-                    f"compression (rho - rho0) / rho0 = {comp:.3g} exceeds "
-                    f"{self.health.max_compression:g}"
-                )
-                break
-            if 0 < self.health.max_kinetic_energy < ke:
-                status, reason = "diverged", (
-                    f"kinetic energy {ke:.4g} exceeds {self.health.max_kinetic_energy:g}")
-                break
-            if self.step_count % self.health.every == 0:
-                if self._escaped():
-                    status, reason = "diverged", "fluid particles left the domain"
-                    break
-                reason = self._through_wall()
-                if reason:
-                    status = "diverged"
-                    break
-            if self.stop_reason:
-                status, reason = "interrupted", self.stop_reason
-                break
-            if self.health.max_steps and self.step_count >= self.health.max_steps:
-                status, reason = "over_budget", f"step budget {self.health.max_steps} spent"
+            stop, why = self.health_check(comp, ke, finite)
+            if stop:
+                status, reason = stop, why
                 break
             if (self.reorder_every and self.step_count % self.reorder_every == 0
                     and len(self.ids) >= self.REORDER_MIN):
@@ -260,34 +278,13 @@ class Simulation:
             for name, lim in limits.items():
                 if lim > 0 and math.isfinite(lim):
                     worst[name] = max(worst.get(name, 0.0), dt / lim)
-            t0 = time.perf_counter()
-            self.scheme.integrator.step(self, dt)
-            self._add_time("step", t0)
-            self.t += dt
-            self.step_count += 1
+            self._advance(dt, limiter, callbacks, writer, pending)
             counts[limiter] = counts.get(limiter, 0) + 1
             log.append((self.step_count, self.t, dt, limiter, ke, dev))
-            t0 = time.perf_counter()
-            for cb in callbacks:
-                cb(self)
-            self._add_time("probes", t0)
-            t0 = time.perf_counter()
-            while writer is not None and pending and self.t >= pending[0] - 1e-12:
-                writer.write(self)
-                pending.pop(0)
-            self._add_time("output", t0)
             if progress is not None:
                 progress(self)
         if writer is not None and (status != "ok" or not writer.written_at(self.t)):
             writer.write(self)
-        wall = time.perf_counter() - start
-        return RunResult(
-            status=status,
-            reason=reason,
-            steps=self.step_count,
-            t=self.t,
-            wall_s=wall,
-            log=log,
-            limiter_counts=counts,
-            dt_over_limits=worst,
-        )
+        return RunResult(status=status, reason=reason, steps=self.step_count, t=self.t,
+                         wall_s=time.perf_counter() - start, log=log, limiter_counts=counts,
+                         dt_over_limits=worst)
