@@ -7,7 +7,7 @@ import stat
 
 import pytest
 
-from validation.case import case_names, get_case
+from validation.case import case_names, get_case, optional_part
 from validation.foam.generate import render_case
 from validation.foam.runner import foam_module, missing_tools, run_interfoam
 from validation.params import build_params
@@ -24,7 +24,8 @@ def _spec(name, cells=10, **overrides):
 
 
 @pytest.mark.unit
-@pytest.mark.parametrize("name", case_names())
+@pytest.mark.parametrize("name", [n for n in case_names()
+                                  if optional_part(get_case(n), "foam")])
 def test_every_case_generates_a_2d_case_folder(name):
     _, spec = _spec(name)
     files = render_case(spec)

@@ -11,12 +11,11 @@ Units: R = rho = sigma = 1, so omega = sqrt(6) and the period is 2.565.
 Set-up: the particles lie on concentric rings (:func:`sph.particles.disc_rings`) mapped
 onto the ellipse by (x (1 + eps), y / (1 + eps)), which keeps each particle's area. A
 lattice cut to an ellipse has a rim of steps one spacing high; their curvature noise is
-of order 1/dx, and with wcsph such a drop diverged before one period at R/20 and at once
-at R/40, while the ring drop runs both periods at R/10 to R/40 with eps = 0.05 and 0.1
-(see the case page for the period errors).
+of order 1/dx, which the CSF model turns into a force of order sigma / dx^2 on the rim;
+the rings have no steps.
 Modelled: pressure, laminar viscosity, surface tension; no gravity, no walls, and no
-density diffusion for wcsph: with Molteni's term (delta = 0.1, 0.05 or 0.02) the R/40
-drop diverged before two periods, although at R/20 it ran with a period error of 0.84%.
+density diffusion for wcsph: with Molteni's term the finest drops of the sweep diverge
+within two periods, whatever its coefficient (the mechanism is not established).
 The drop has no hydrostatic gradient and its flow Mach number is about 0.02.
 Runtime: about 5 s with wcsph at the default dx = R/20 on 2 cores (both drops).
 """

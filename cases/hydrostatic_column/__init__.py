@@ -9,10 +9,9 @@ a_damp = -v / tau applied for t < t_damp (documented in ``notes``), then free ev
 to t_end.
 Smoothing: wcsph at h/dx = 1.5 (:func:`validation.geometry.lattice_smoothing`). At the
 scheme's default 1.3 the lattice's kernel-gradient moment is 0.974, so the pressure
-gradient holding the water up must be 2.7% steeper: held, the column sat at a pressure
-L2 of 2.5% at H/20, H/30 and H/40 (about 4% high at the floor), and after release the
-square lattice rearranged, leaving 1.6%, 0.8% and 2.7% at t_end. With the masses of
-rho0 dx^2 (not rho dx^2) at h/dx = 1.5 it sat at a steady 1.1%.
+gradient holding the water up must be 2.7% steeper, and once released the square lattice
+rearranges; at 1.5 the moment is 0.997. Masses of rho0 dx^2 instead of rho dx^2 would
+leave the column holding the density of the top at every depth, a steady pressure error.
 Modelled: gravity, pressure, walls, laminar viscosity of water; no surface tension.
 Runtime: about 5 s with wcsph at the default dx on 2 cores (1,278 particles, 5,800 steps).
 """
