@@ -335,12 +335,12 @@ def _store(p: Pass, accs, written, dim: int) -> list[str]:
     return lines
 
 
-def _pair_body(p: Pass, dim: int, kernels: list, mode: str = "scan") -> list[str]:
-    """The loop body for one candidate slot ``k``: the distance test, the kernel values the
-    terms need, the pair functions and the accumulation into their slots. In "record" mode
-    every neighbour j != i is stored before the pass's own source filter; in "read" mode
-    slot k = -1 is the particle itself (passes that include it) and a periodic axis takes
-    the nearest image (its period is at least three cut-offs, so that image is the one)."""
+def _neighbour_lines(p: Pass, dim: int, mode: str) -> list[str]:
+    """The first lines of the loop body: which j, its separation and the distance test.
+    In "record" mode every neighbour j != i is stored before the pass's own source
+    filter; in "read" mode slot k = -1 is the particle itself (passes that include it)
+    and a periodic axis takes the nearest image (its period is at least three cut-offs,
+    so that image is the one)."""
     D = range(dim)
     fluid_only = ["if j >= nf:", "    continue"] if p.sources == "fluid" else []
     if mode == "read":
@@ -353,24 +353,43 @@ def _pair_body(p: Pass, dim: int, kernels: list, mode: str = "scan") -> list[str
                       f"        dx{d} -= box[{d}]",
                       f"    elif dx{d} < -0.5 * box[{d}]:",
                       f"        dx{d} += box[{d}]"]
-        lines += ["r2 = " + " + ".join(f"dx{d} * dx{d}" for d in D)]
-    else:
-        lines = ["j = order[k]"]
-        if not p.include_self:
-            lines += ["if j == i:", "    continue"]
-        if mode == "scan":
-            lines += fluid_only
-        lines += [f"dx{d} = xi{d} - x[j, {d}] - sh{d}" for d in D]
-        lines += [
-            "r2 = " + " + ".join(f"dx{d} * dx{d}" for d in D),
-            "if r2 >= rc2:",
-            "    continue",
-        ]
-        if mode == "record":
-            store = ["if m_i < cap:", "    nbr[i, m_i] = j", "m_i += 1",
-                     "if j >= nf:", "    near[j] = 1"]
-            lines += (["if j != i:"] + [f"    {x}" for x in store]) if p.include_self else store
-            lines += fluid_only
+        return lines + ["r2 = " + " + ".join(f"dx{d} * dx{d}" for d in D)]
+    lines = ["j = order[k]"]
+    if not p.include_self:
+        lines += ["if j == i:", "    continue"]
+    if mode == "scan":
+        lines += fluid_only
+    lines += [f"dx{d} = xi{d} - x[j, {d}] - sh{d}" for d in D]
+    lines += ["r2 = " + " + ".join(f"dx{d} * dx{d}" for d in D), "if r2 >= rc2:",
+              "    continue"]
+    if mode == "record":
+        store = ["if m_i < cap:", "    nbr[i, m_i] = j", "m_i += 1",
+                 "if j >= nf:", "    near[j] = 1"]
+        lines += (["if j != i:"] + [f"    {x}" for x in store]) if p.include_self else store
+        lines += fluid_only
+    return lines
+
+
+def _accumulate(kind: str, name: str, val: str, dim: int) -> list[str]:
+    """``val`` summed into accumulator ``name`` as its slot ``kind`` says."""
+    D = range(dim)
+    if kind == SCALAR:
+        return [f"a_{name} += {val}"]
+    if kind == TIMES_XIJ:
+        return [f"a_{name}_{d} += {val} * dx{d}" for d in D]
+    if kind == TIMES_VIJ:
+        return [f"a_{name}_{d} += {val} * (vi{d} - vtj{d})" for d in D]
+    if kind == TIMES_VJ:
+        return [f"a_{name}_{d} += {val} * v[j, {d}]" for d in D]
+    return [f"a_{name}_{a}{b} += {val} * dx{a} * dx{b}" for a in D for b in D]
+
+
+def _pair_body(p: Pass, dim: int, kernels: list, mode: str = "scan") -> list[str]:
+    """The loop body for one candidate slot ``k``: the neighbour and distance test
+    (:func:`_neighbour_lines`), the kernel values the terms need, the pair functions and
+    the accumulation into their slots."""
+    D = range(dim)
+    lines = _neighbour_lines(p, dim, mode)
     lines += [
         "r = np.sqrt(r2)",
         "xv = " + " + ".join(f"dx{d} * (vi{d} - v[j, {d}])" for d in D),
@@ -395,18 +414,9 @@ def _pair_body(p: Pass, dim: int, kernels: list, mode: str = "scan") -> list[str
         extra = "".join(f", P_{name}" for name in term.params)
         lines.append(f"out{t} = t{t}(i, j, r, xv, {', '.join(qs)}, s{extra})")
         for slot, (kind, name) in enumerate(term.slots):
-            val = f"out{t}[{slot}]"
-            if kind == SCALAR:
-                lines.append(f"a_{name} += {val}")
-            elif kind == TIMES_XIJ:
-                lines += [f"a_{name}_{d} += {val} * dx{d}" for d in D]
-            elif kind == TIMES_VIJ:
-                lines += [f"a_{name}_{d} += {val} * (vi{d} - vtj{d})" for d in D]
-            elif kind == TIMES_VJ:
-                lines += [f"a_{name}_{d} += {val} * v[j, {d}]" for d in D]
-            else:
-                lines += [f"a_{name}_{a}{b} += {val} * dx{a} * dx{b}" for a in D for b in D]
+            lines += _accumulate(kind, name, f"out{t}[{slot}]", dim)
     return lines
+
 
 def cache_dir() -> Path:
     """Where generated passes live: ``$SPH_CACHE_DIR`` or ``~/.cache/sph-suite``."""
