@@ -22,12 +22,14 @@ def test_case_runs_a_few_steps(name, scheme, tmp_path):
     result = run_sph(case, scheme, params, tmp_path, show_progress=False)
     on_disk = json.loads((tmp_path / "result.json").read_text())
     assert KEYS <= set(on_disk)
-    assert on_disk["status"] in ("ok", "diverged", "failed")
+    assert on_disk["status"] == "ok", on_disk["reason"]
     assert on_disk["steps"] >= 1 and on_disk["particles"] > 0
     assert on_disk["params"] == result["params"] and on_disk["params"]["t_end"] == params.t_end
     assert {"git_commit", "packages", "cpu", "threads", "date", "command"} <= set(
         on_disk["provenance"])
     assert (tmp_path / "snapshots.pvd").exists() and (tmp_path / "log.csv").exists()
     assert len(list(tmp_path.glob("snap_*.vtu"))) >= 2
+    for metric, value in on_disk["metrics"].items():  # a run too short for a metric
+        assert value is not None or on_disk["metric_notes"].get(metric), metric
     for gate in on_disk["gates"]:
         assert {"metric", "value", "limit", "pass", "why"} <= set(gate) and gate["why"]

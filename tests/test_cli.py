@@ -1,5 +1,7 @@
 """Bad input gets a one-line error naming the field and exit code 2."""
 
+import json
+import re
 import subprocess
 import sys
 
@@ -60,5 +62,29 @@ def test_sweep_runs_a_case_at_each_dx_and_fits_the_order(tmp_path):
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     table = proc.stdout.split("pressure_l2 by resolution")[1]
     assert table.count(" ok ") == 2
-    assert "observed order" in table or "does not converge" in table
+    from validation.report.analysis import observed_order
+
+    results = [json.loads(p.read_text()) for p in
+               (tmp_path / "runs" / "hydrostatic_column").glob("*/result.json")]
+    printed = float(re.search(r"order (-?[0-9.]+)", table).group(1))
+    assert printed == pytest.approx(observed_order(results)["order"], abs=0.005)
     assert len(list((tmp_path / "runs" / "hydrostatic_column").glob("*/result.json"))) == 2
+
+
+@pytest.mark.parametrize("order", (1.0, 2.0))
+def test_sweep_prints_the_order_of_synthetic_results(order, monkeypatch, capsys):
+    """``sweep`` on results of known order (the runs replaced by synthetic ones) prints
+    that order."""
+    import validation.suite
+    from validation.sweep import run_sweep
+
+    def fake_run_all(jobs, digest, version, workers):
+        return [{"case": j.case, "solver": "sph", "scheme": j.scheme, "status": "ok",
+                 "params": {"L": 1e-3, "dx": j.overrides["dx"]}, "wall_s": 1.0, "steps": 10,
+                 "metrics": {"u_l2_steady": 2.0 * (j.overrides["dx"] / 1e-3) ** order}}
+                for j in jobs]
+
+    monkeypatch.setattr(validation.suite, "run_all", fake_run_all)
+    assert run_sweep("poiseuille", "sph", "wcsph", ["1e-4", "5e-5", "2.5e-5"], []) == 0
+    out = capsys.readouterr().out
+    assert f"observed order {order:.2f}" in out, out

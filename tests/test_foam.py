@@ -99,11 +99,14 @@ def test_missing_interfoam_is_reported_not_crashed(tmp_path, monkeypatch):
     assert result["status"] == "failed" and "apt-get install -y openfoam" in result["reason"]
 
 
+# case: (reason, {metric: bound}); a bound is the value measured at the coarse mesh plus
+# about 15% of it, asserted before the gate so that a known failure that gets worse fails
 KNOWN = {
-    "dam_break": "interFoam's front also leads Martin & Moyce: mean error 10.9% at 10 cells "
-                 "across a (target 5%)",
-    "droplet_oscillation": "interFoam's period is 17.6% long at 10 cells across R, and does "
-                           "not improve at 20 (18.2%)",
+    "dam_break": ("interFoam's front also leads Martin & Moyce: mean error 10.9% at 10 "
+                  "cells across a (limit 5%)", {"front_mean_error": 0.125}),
+    "droplet_oscillation": ("interFoam's period is 17.6% long at 10 cells across R: its "
+                            "curvature from the compressed alpha field is biased",
+                            {"period_error": 0.20}),
 }
 COARSE = {"hydrostatic_column": 20, "poiseuille": 15, "dam_break": 10,
           "droplet_oscillation": 10}
@@ -111,15 +114,21 @@ COARSE = {"hydrostatic_column": 20, "poiseuille": 15, "dam_break": 10,
 
 @pytest.mark.gates
 @pytest.mark.parametrize("name", [
-    pytest.param(n, marks=pytest.mark.xfail(reason=KNOWN[n], strict=True)) if n in KNOWN
+    pytest.param(n, marks=pytest.mark.xfail(reason=KNOWN[n][0], strict=True,
+                                            raises=AssertionError)) if n in KNOWN
     else n for n in COARSE])
 def test_interfoam_gates_at_a_coarse_mesh(name, tmp_path, record_property):
     if not HAVE_FOAM:
         pytest.skip(NO_FOAM)
     case = get_case(name)
     result = run_interfoam(case, build_params(case.Params, {}), COARSE[name], tmp_path)
-    assert result["status"] == "ok", result["reason"]
-    assert result["gates"]
     for g in result["gates"]:
         record_property(g["metric"], g["value"])
+    bounds = KNOWN.get(name, ("", {}))[1]
+    worse = {m: result["metrics"].get(m) for m, b in bounds.items()
+             if not result["metrics"].get(m, float("inf")) <= b}
+    if result["status"] != "ok" or not result["gates"] or worse:
+        # not an AssertionError, so that a strict expected failure cannot absorb it
+        raise RuntimeError(f"{name}: {result['status']} {result['reason'][:300]}; gates "
+                           f"{len(result['gates'])}; beyond a known failure's bound: {worse}")
     assert all(g["pass"] for g in result["gates"]), result["gates"]

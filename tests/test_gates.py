@@ -49,3 +49,16 @@ def test_wcsph_gates(name, tmp_path, record_property):
     assert result["gates"], "every case here has at least one wcsph gate"
     failed = [g for g in result["gates"] if not g["pass"]]
     assert not failed, failed
+
+
+def test_wcsph_hydrostatic_column_from_uniform_density_settles(tmp_path):
+    """Started at rho0 everywhere (zero pressure), the column must reach the hydrostatic
+    pressure by the end of the damping, within the same gate: a scheme that did nothing
+    would keep p = 0, an L2 error of 0.58."""
+    case = get_case("hydrostatic_column")
+    params = build_params(case.Params, {"start": "uniform"})
+    result = run_sph(case, "wcsph", params, tmp_path, show_progress=False)
+    assert result["status"] == "ok", result["reason"]
+    [gate] = [g for g in case.GATES if g.metric == "pressure_l2"]
+    assert result["metrics"]["pressure_l2_damped"] <= gate.limit, result["metrics"]
+    assert result["metrics"]["pressure_l2"] <= gate.limit, result["metrics"]

@@ -60,7 +60,7 @@ def test_sigterm_writes_interrupted_and_a_rerun_completes_it(tmp_path):
     result = json.loads((out / "result.json").read_text())
     assert result["status"] == "interrupted" and "SIGTERM" in result["reason"]
     assert result["t_reached"] < result["t_end"]
-    assert not list(out.glob(".*.tmp")), "no half-written files are left behind"
+    assert not list(out.glob(".*.tmp*")), "no half-written files are left behind"
     frames = read_pvd(out / "snapshots.pvd")
     assert all((out / f).exists() for _, f in frames)
     job = Job("dam_break", "sph", "wcsph", str(out), overrides={"dx": 0.05715 / 12})

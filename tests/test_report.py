@@ -48,7 +48,23 @@ def test_every_page_image_and_link_exists(quick_report):
         assert not missing, (page.name, missing)
     index = (reports / "index.html").read_text()
     assert "Stability maps" in index and "stability_wcsph_cfl_c0.png" in index
-    assert "Thread counts" in index and index.count("bitwise identical") == 2
+    assert "Thread counts" in index
+
+
+def test_thread_runs_used_the_thread_counts_they_compare(quick_report):
+    """The 1- and 2-thread runs really ran on 1 and 2 threads (numba.get_num_threads()
+    in their provenance), and only then does the page call them bitwise identical."""
+    import numba
+
+    if (os.cpu_count() or 1) < 2 or numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("one core (or NUMBA_NUM_THREADS=1): two thread counts cannot be compared")
+    work, _ = quick_report
+    runs = json.loads((work / "reports" / "results.json").read_text())["runs"]
+    used = sorted((r["scheme"], r["provenance"]["threads"]) for r in runs
+                  if r.get("group") == "threads")
+    assert used == [("muller", 1), ("muller", 2), ("wcsph", 1), ("wcsph", 2)]
+    index = (work / "reports" / "index.html").read_text()
+    assert index.count("bitwise identical") == 2 and "not compared" not in index
 
 
 def test_pages_load_in_headless_chromium(quick_report):
@@ -56,14 +72,23 @@ def test_pages_load_in_headless_chromium(quick_report):
     if browser is None:
         pytest.skip("Chromium is not installed (apt-get install -y chromium): the browser "
                     "check was NOT run")
+    from browser_check import inspect, serve
+
     work, _ = quick_report
     reports = work / "reports"
+    server = serve(reports)
+    try:
+        for name in ["index", *case_names()]:
+            seen = inspect(browser, reports, server, f"{name}.html", work / "profile")
+            assert seen["h1"] == 1 and seen["images"] > 0, (name, seen)
+            assert not seen["undecoded"], (name, seen["undecoded"])
+            assert all(rows > 0 for rows in seen["gate_rows"]), (name, seen["gate_rows"])
+            assert not seen["console_errors"], (name, seen["console_errors"])
+            if name == "index":
+                assert seen["gate_rows"], "the summary page has a gate table"
+    finally:
+        server.shutdown()
     flags = ["--headless", "--no-sandbox", "--disable-gpu", "--allow-file-access-from-files"]
-    for name in ["index", *case_names()]:
-        url = (reports / f"{name}.html").as_uri()
-        dom = subprocess.run([browser, *flags, "--dump-dom", url], capture_output=True,
-                             text=True, timeout=120).stdout
-        assert "</html>" in dom and "<h1>" in dom, name
     shot = reports / "screenshot_index.png"
     subprocess.run([browser, *flags, f"--screenshot={shot}", "--window-size=1200,2400",
                     (reports / "index.html").as_uri()], capture_output=True, timeout=120)

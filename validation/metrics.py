@@ -33,22 +33,56 @@ def damped_cosine(t, mean, amp, gamma, omega, phase):
     return mean + amp * np.exp(-gamma * t) * np.cos(omega * t + phase)
 
 
-def fit_damped_cosine(t, y, omega_guess: float) -> dict:
+MIN_FIT_POINTS = 8  # five parameters, and at least one period's worth of samples
+
+
+def no_fit(reason: str) -> dict:
+    nan = math.nan
+    return {"period": nan, "decay_rate": nan, "omega": nan, "amplitude": nan,
+            "initial_amplitude": nan, "residual": nan, "reason": reason}
+
+
+def frequency_guess(t, y) -> float:
+    """The angular frequency of ``y(t)`` read from the data alone: from the mean spacing of
+    its crossings of the mean (half a period each), or, with fewer than three crossings,
+    from the peak of its spectrum; NaN when neither shows an oscillation."""
+    t, y = np.asarray(t, float), np.asarray(y, float)
+    d = y - np.mean(y)
+    cross = np.nonzero(np.signbit(d[1:]) != np.signbit(d[:-1]))[0]
+    if len(cross) >= 3:
+        tc = t[cross] - d[cross] * (t[cross + 1] - t[cross]) / (d[cross + 1] - d[cross])
+        return float(math.pi / np.mean(np.diff(tc)))
+    spectrum = np.abs(np.fft.rfft(d * np.hanning(len(d))))
+    if len(spectrum) < 3 or not np.any(spectrum[1:] > 0):
+        return math.nan
+    k = int(np.argmax(spectrum[1:])) + 1
+    return float(2 * math.pi * k / (t[-1] - t[0]))
+
+
+def fit_damped_cosine(t, y) -> dict:
     """Least-squares fit of y = m + A exp(-gamma t) cos(omega t + phi) with
-    ``scipy.optimize.curve_fit``; returns the parameters, the period and the fit residual."""
-    t, y = np.asarray(t), np.asarray(y)
+    ``scipy.optimize.curve_fit``, started from the data (:func:`frequency_guess`), never
+    from an expected answer. Returns the period, the decay rate, the amplitude A, the
+    fitted initial displacement A cos(phi), and the residual rms(fit - y) / |A|; NaN
+    values and a ``reason`` when the series is too short or shows no oscillation."""
+    t, y = np.asarray(t, float), np.asarray(y, float)
+    if len(t) < MIN_FIT_POINTS:
+        return no_fit(f"{len(t)} samples, fewer than the {MIN_FIT_POINTS} a fit needs")
+    omega0 = frequency_guess(t, y)
+    if not omega0 > 0 or np.ptp(y) == 0:
+        return no_fit("the series shows no oscillation")
     mean0 = float(np.mean(y))
-    amp0 = float(y[0] - mean0) or float(np.std(y))
-    p0 = [mean0, amp0, 0.0, omega_guess, 0.0]
+    p0 = [mean0, float(y[0] - mean0) or float(np.std(y)), 0.0, omega0, 0.0]
     try:
         popt, _ = curve_fit(damped_cosine, t, y, p0=p0, maxfev=20000)
-    except (RuntimeError, ValueError):
-        return {"period": math.nan, "decay_rate": math.nan, "omega": math.nan,
-                "amplitude": math.nan, "residual": math.nan}
-    mean, amp, gamma, omega, _ = popt
+    except (RuntimeError, ValueError, TypeError) as exc:
+        return no_fit(f"the fit did not converge ({type(exc).__name__})")
+    mean, amp, gamma, omega, phase = popt
     resid = float(np.sqrt(np.mean((damped_cosine(t, *popt) - y) ** 2)) / (abs(amp) + 1e-300))
     return {"period": float(2 * math.pi / abs(omega)), "decay_rate": float(gamma),
-            "omega": float(abs(omega)), "amplitude": float(abs(amp)), "residual": resid}
+            "omega": float(abs(omega)), "amplitude": float(abs(amp)),
+            "initial_amplitude": float(amp * math.cos(phase)), "residual": resid,
+            "reason": ""}
 
 
 def binned_profile(coord, values, lo: float, hi: float, width: float) -> dict:

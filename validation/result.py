@@ -54,9 +54,12 @@ def envelope(case, solver: str, scheme: str, params, status: str, reason: str,
     from validation.params import as_dict
     from validation.provenance import provenance
 
+    metrics = dict(metrics)
+    notes = metrics.pop("_why", {})
     return {"case": case.NAME, "solver": solver, "scheme": scheme,
             "params": as_dict(params), "status": status, "reason": reason,
-            "metrics": metrics, "gates": gates, **rest, "provenance": provenance(argv)}
+            "metrics": metrics, "metric_notes": notes, "gates": gates, **rest,
+            "provenance": provenance(argv)}
 
 
 def option_suffix(options: dict) -> str:

@@ -34,6 +34,8 @@ def check_writable(out_dir: Path) -> Path:
         probe.unlink()
     except OSError as exc:
         raise InputError(f"--out: cannot write to {out_dir} ({exc.strerror or exc})") from None
+    for stale in out_dir.glob(".*.tmp*"):  # left by a writer that was killed mid-write
+        stale.unlink(missing_ok=True)
     return out_dir
 
 

@@ -114,12 +114,20 @@ def score(p: Params, t, xf, hb) -> dict:
     href, _ = load_table(HEIGHT_TABLE)
     herr = M.compare_series(t * math.sqrt(p.g / p.a), hb / (2 * p.a), href["tau"], href["eta"])
     nan = math.nan
-    return {
+    out = {
         "front_mean_error": float(errors.mean()) if errors.size else nan,
         "front_max_error": float(errors.max()) if errors.size else nan,
         "height_mean_error": float(herr.mean()) if herr.size else nan,
         "front_points": int(errors.size),
     }
+    why = {}
+    if not errors.size:
+        why.update(dict.fromkeys(("front_mean_error", "front_max_error"),
+                                 f"the series ends at T = {T[-1]:.3g}, before the first "
+                                 "Martin & Moyce point with T >= 1"))
+    if not herr.size:
+        why["height_mean_error"] = "the series ends before the first Martin & Moyce point"
+    return {**out, "_why": why} if why else out
 
 
 def metrics(p: Params, sim, setup: Setup) -> dict:

@@ -82,7 +82,7 @@ def score(p: Params, t, pres) -> dict:
     wref = (ref["t_star"] >= PLATEAU[0]) & (ref["t_star"] <= PLATEAU[1])
     plateau = float(ps[win].mean()) if np.any(win) else math.nan
     plateau_ref = float(ref["p_star"][wref].mean())
-    return {
+    out = {
         "p1_peak": float(ps[k]),
         "p1_peak_error": abs(ps[k] - ref["p_star"][kr]) / ref["p_star"][kr],
         "p1_peak_time": float(ts[k]),
@@ -90,6 +90,18 @@ def score(p: Params, t, pres) -> dict:
         "p1_plateau": plateau,
         "p1_plateau_error": abs(plateau - plateau_ref) / plateau_ref,
     }
+    why = {}
+    if ts[-1] < ref["t_star"][kr]:
+        why.update(dict.fromkeys(("p1_peak", "p1_peak_error", "p1_peak_time",
+                                  "p1_peak_time_error"),
+                                 f"the series ends at t* = {ts[-1]:.3g}, before the "
+                                 f"measured peak at t* = {ref['t_star'][kr]:.3g}"))
+    if not np.any(win):
+        why.update(dict.fromkeys(("p1_plateau", "p1_plateau_error"),
+                                 f"no sample in the plateau window t* = {PLATEAU}"))
+    for key in why:
+        out[key] = math.nan
+    return {**out, "_why": why} if why else out
 
 
 def metrics(p: Params, sim, setup: Setup) -> dict:

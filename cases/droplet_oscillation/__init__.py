@@ -30,7 +30,7 @@ import numpy as np
 from sph import Domain
 from sph.particles import Particles, disc_rings
 from validation import metrics as M
-from validation.analytic import drop_decay_rate_2d, drop_frequency_2d, drop_period_2d
+from validation.analytic import drop_decay_rate_2d, drop_period_2d
 from validation.case import Gate, Setup
 from validation.params import require_non_negative, require_positive, require_resolution
 from validation.probes import Series
@@ -46,6 +46,7 @@ METRICS = {
     "area_drift": "(sum m/rho at t_end - at t = 0) / at t = 0",
     "spurious_speed": "max |v| / sqrt(sigma / (rho R)) of a circular drop at rest at t_end",
     "fit_residual": "rms residual of the fit / fitted amplitude",
+    "amplitude_error": "|fitted initial displacement A cos(phi) - eps R| / (eps R)",
 }
 
 
@@ -71,6 +72,14 @@ GATES = [
          "period within 5% of the linear value of Rayleigh and Lamb (1932): the initial "
          "amplitude eps brings an O(eps^2) nonlinear shift of under 1%, and the fit over "
          "two periods resolves the period to better than 0.5%"),
+    Gate("fit_residual", 0.15,
+         "the series must be a damped oscillation for its period to mean anything: the "
+         "higher modes and rim noise of a drop that oscillates leave a residual well "
+         "under 15% of the amplitude, a still or noisy series one of order 1"),
+    Gate("amplitude_error", 0.2,
+         "the fitted initial displacement must be the eps R the drop started with: "
+         "20% allows for the faster modes the start also excites and for the decay the "
+         "fit may misplace (Lamb's rate takes about 10% a period at this viscosity)"),
 ]
 
 
@@ -130,12 +139,13 @@ def _static_drop(p: Params, scheme: str):
 
 
 def score(p: Params, t, a, area_drift: float, rho_out: float = 0.0) -> dict:
-    """Period and decay of the semi-axis series against the Lamb values (any solver)."""
-    omega = drop_frequency_2d(p.sigma, p.R, p.rho0, rho_out)
-    fit = M.fit_damped_cosine(t, a, omega)
+    """Period, decay and the fit's own quality of the semi-axis series, against the Lamb
+    values (any solver). The fit starts from the series, not from the expected period."""
+    fit = M.fit_damped_cosine(t, a)
     period_ref = drop_period_2d(p.sigma, p.R, p.rho0, p.nu, rho_out)
     gamma_ref = drop_decay_rate_2d(p.nu, p.R)
-    return {
+    eps_r = p.eps * p.R
+    out = {
         "period": fit["period"],
         "period_ref": period_ref,
         "period_error": abs(fit["period"] - period_ref) / period_ref,
@@ -144,7 +154,14 @@ def score(p: Params, t, a, area_drift: float, rho_out: float = 0.0) -> dict:
                         else math.nan),
         "area_drift": float(area_drift),
         "fit_residual": fit["residual"],
+        "amplitude_error": (abs(fit["initial_amplitude"] - eps_r) / eps_r if eps_r > 0
+                            else math.nan),
     }
+    if fit["reason"]:
+        out["_why"] = {k: fit["reason"] for k in ("period", "period_error", "decay_rate",
+                                                   "decay_error", "fit_residual",
+                                                   "amplitude_error")}
+    return out
 
 
 def metrics(p: Params, sim, setup: Setup) -> dict:

@@ -6,7 +6,9 @@ Reference: the analytic hydrostatic pressure (:func:`validation.analytic.hydrost
 Start: particles on a lattice with the hydrostatic density of the scheme's EOS, each with
 the mass of its lattice cell at that density (rho dx^2), and a velocity damping
 a_damp = -v / tau applied for t < t_damp (documented in ``notes``), then free evolution
-to t_end.
+to t_end. With ``start = "uniform"`` every particle starts at rho0 and zero pressure,
+with mass rho0 dx^2: the column must then compress itself into the hydrostatic state by
+the end of the damping, so that the pressure is the scheme's, not the start's.
 Smoothing: wcsph at h/dx = 1.5 (:func:`validation.geometry.lattice_smoothing`). At the
 scheme's default 1.3 the lattice's kernel-gradient moment is 0.974, so the pressure
 gradient holding the water up must be 2.7% steeper, and once released the square lattice
@@ -29,9 +31,17 @@ from validation import metrics as M
 from validation.analytic import hydrostatic_pressure
 from validation.case import Gate, Setup
 from validation.geometry import lattice_smoothing, with_walls
-from validation.params import require_non_negative, require_positive, require_resolution
+from validation.params import (
+    InputError,
+    require_non_negative,
+    require_positive,
+    require_resolution,
+)
+from validation.probes import AtTimes
+from validation.probes import fluid as fluid_state
 
 NAME = "hydrostatic_column"
+STARTS = ("hydrostatic", "uniform")
 ORDER = 10  # place in lists and the report's navigation
 FREE_SURFACE = True  # the page shows particle snapshots
 SCALE = "H"  # the length resolutions are counted across
@@ -41,6 +51,7 @@ METRICS = {
     "pressure_linf": "L-infinity pressure error / (rho0 g H), same particles",
     "max_speed": "max |v| / sqrt(g H) at t_end",
     "surface_drift": "(free-surface height at t_end - H) / H",
+    "pressure_l2_damped": "pressure_l2 at the end of the damping, t = t_damp",
 }
 
 
@@ -56,8 +67,11 @@ class Params:
     t_damp: float = 0.5
     damp_tau: float = 0.02
     hdx: float = 1.5  # wcsph h/dx (see the module docstring)
+    start: str = "hydrostatic"  # or "uniform": rho0 everywhere, the scheme must settle it
 
     def check(self):
+        if self.start not in STARTS:
+            raise InputError(f"start must be one of {', '.join(STARTS)}; got {self.start!r}")
         require_positive(self, "H", "width", "rho0", "g", "dx", "t_end", "damp_tau", "hdx")
         require_non_negative(self, "nu", "t_damp")
         require_resolution("H", self.H, self.dx, 8)
@@ -89,15 +103,16 @@ def setup(p: Params, scheme: str) -> Setup:
                 **lattice_smoothing(scheme, p.hdx))
     # the runner turns this pressure into each particle's density with the built scheme's
     # EOS, keeping its volume dx^2: its mass becomes rho dx^2, that of its lattice cell
-    fluid.p[:] = hydrostatic_pressure(fluid.x[:, 1], p.rho0, p.g, p.H)
+    if p.start == "hydrostatic":
+        fluid.p[:] = hydrostatic_pressure(fluid.x[:, 1], p.rho0, p.g, p.H)
     parts = with_walls(fluid, scheme, lo, hi, p.dx, p.rho0, [(0, -1), (0, 1), (1, -1)])
     return Setup(
         particles=parts,
         domain=Domain(lo=lo, hi=hi),
         scheme_options=opts,
         start_at_pressure=True,
-        probes=[_damping(p)],
-        notes={"start": f"hydrostatic density; velocity damping tau = {p.damp_tau:g} s "
+        probes=[_damping(p), AtTimes("damped", fluid_state, [min(p.t_damp, p.t_end)])],
+        notes={"start": f"{p.start} density; velocity damping tau = {p.damp_tau:g} s "
                         f"for t < {p.t_damp:g} s"},
     )
 
@@ -117,16 +132,25 @@ def profiles(p: Params, sim, setup: Setup) -> dict:
     return {"pressure": {"t": sim.t, **prof}}
 
 
-def metrics(p: Params, sim, setup: Setup) -> dict:
-    s, nf = sim.state, sim.nf
-    x, pres = s.x[:nf], s.p[:nf]
-    band = sim.scheme.cutoff
+def _pressure_errors(p: Params, x, pres, band: float) -> tuple:
+    """(L2, L-infinity) of the pressure / (rho0 g H) below the free-surface band."""
     below = x[:, 1] < p.H - band
     exact = hydrostatic_pressure(x[below, 1], p.rho0, p.g, p.H)
     scale = p.rho0 * p.g * p.H
+    return M.rel_l2(pres[below], exact, scale), M.rel_linf(pres[below], exact, scale)
+
+
+def metrics(p: Params, sim, setup: Setup) -> dict:
+    s, nf = sim.state, sim.nf
+    x, pres = s.x[:nf], s.p[:nf]
+    l2, linf = _pressure_errors(p, x, pres, sim.scheme.cutoff)
+    damped = setup.probes[1].samples
+    held = next(iter(damped.values()))[1] if damped else None
     return {
-        "pressure_l2": M.rel_l2(pres[below], exact, scale),
-        "pressure_linf": M.rel_linf(pres[below], exact, scale),
+        "pressure_l2": l2,
+        "pressure_linf": linf,
+        "pressure_l2_damped": (_pressure_errors(p, held["x"], held["p"], sim.scheme.cutoff)[0]
+                               if held else math.nan),
         "max_speed": float(np.linalg.norm(s.v[:nf], axis=1).max() / math.sqrt(p.g * p.H)),
         "surface_drift": (surface_height(x, p.dx) - p.H) / p.H,
     }

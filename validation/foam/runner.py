@@ -185,7 +185,8 @@ def refresh(case, params, result: dict, out_dir: Path) -> dict:
     foam = foam_module(case)
     spec = foam.foam_spec(params, result["cells_across"])
     metrics, series, profiles = post_process(foam, params, spec, case_dir)
-    result = dict(result, metrics=metrics, series=series, profiles=profiles,
+    notes = metrics.pop("_why", {})
+    result = dict(result, metrics=metrics, metric_notes=notes, series=series, profiles=profiles,
                   post_key=post_key(case),
                   gates=check_gates(getattr(foam, "GATES", []), metrics))
     write_json(Path(out_dir) / "result.json", result)

@@ -116,11 +116,11 @@ def thread_differences(results: list) -> list:
                     break
                 series_diff = max([series_diff] + [abs(a - b) for a, b in zip(s["y"], o["y"],
                                                                                strict=True)])
-            out.append({"scheme": scheme, "case": base["case"],
-                        "threads": (base["provenance"]["threads"],
-                                    other["provenance"]["threads"]),
+            threads = (base["provenance"]["threads"], other["provenance"]["threads"])
+            out.append({"scheme": scheme, "case": base["case"], "threads": threads,
+                        "compared": threads[0] != threads[1],
                         "steps": (base["steps"], other["steps"]),
                         "metric_rel_diff": metric_diff, "series_abs_diff": series_diff,
-                        "identical": metric_diff == 0 and series_diff == 0 and
-                        base["steps"] == other["steps"]})
+                        "identical": threads[0] != threads[1] and metric_diff == 0 and
+                        series_diff == 0 and base["steps"] == other["steps"]})
     return out

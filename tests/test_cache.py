@@ -1,0 +1,95 @@
+"""Reuse of finished runs: every kind of input change forces a rerun, an unchanged run is
+reused, an unfinished one is not, and a change of post-processing code makes a reused
+interFoam run be read again."""
+
+import dataclasses
+import json
+
+import pytest
+
+from validation import suite
+from validation.case import get_case
+from validation.foam.generate import case_key
+from validation.foam.runner import build_case, foam_module, post_key, refresh
+from validation.params import build_params
+from validation.plan import sph_job
+
+pytestmark = pytest.mark.unit
+
+
+def _key(job, digest="code1"):
+    params = build_params(get_case(job.case).Params, job.overrides)
+    return suite.sph_key(job, params, digest)
+
+
+def test_each_sph_input_changes_the_key():
+    base = sph_job("hydrostatic_column", "wcsph", 0.05)
+    keys = {
+        "base": _key(base),
+        "dx": _key(sph_job("hydrostatic_column", "wcsph", 0.04)),
+        "scheme": _key(sph_job("hydrostatic_column", "muller", 0.05)),
+        "option": _key(sph_job("hydrostatic_column", "wcsph", 0.05, {"cfl": 0.2})),
+        "parameter": _key(dataclasses.replace(base, overrides={"dx": 0.05, "t_end": 1.0})),
+        "code": _key(base, "code2"),
+        "threads": _key(dataclasses.replace(base, threads=2)),
+        "budget": _key(dataclasses.replace(base, max_steps=100)),
+    }
+    assert len(set(keys.values())) == len(keys), keys
+    assert _key(base) == keys["base"]  # and the same inputs give the same key
+
+
+def test_code_digest_follows_the_sources(tmp_path, monkeypatch):
+    for folder in ("sph", "cases", "validation"):
+        (tmp_path / folder).mkdir()
+        (tmp_path / folder / "a.py").write_text("x = 1\n")
+    (tmp_path / "validation" / "report").mkdir()
+    monkeypatch.setattr(suite, "ROOT", tmp_path)
+    first = suite.code_digest()
+    (tmp_path / "validation" / "report" / "page.py").write_text("y = 2\n")
+    assert suite.code_digest() == first  # the report cannot change a run's result
+    (tmp_path / "cases" / "a.py").write_text("x = 2\n")
+    assert suite.code_digest() != first
+
+
+def test_cached_reuses_only_finished_runs_with_the_same_key(tmp_path):
+    (tmp_path / "result.json").write_text(json.dumps({"status": "ok", "input_key": "k1"}))
+    assert suite.cached(tmp_path, "k1")["status"] == "ok"
+    assert suite.cached(tmp_path, "k2") is None
+    (tmp_path / "result.json").write_text(json.dumps({"status": "interrupted",
+                                                      "input_key": "k1"}))
+    assert suite.cached(tmp_path, "k1") is None
+    (tmp_path / "result.json").write_text('{"status": "ok", "inp')  # truncated
+    assert suite.cached(tmp_path, "k1") is None
+
+
+def test_interfoam_key_follows_mesh_templates_and_version():
+    case = get_case("hydrostatic_column")
+    foam = foam_module(case)
+    params = build_params(case.Params, {})
+    _, files, key = build_case(foam, params, 10, 1, "v1912")
+    assert key == build_case(foam, params, 10, 1, "v1912")[2]
+    assert key != build_case(foam, params, 12, 1, "v1912")[2]
+    assert key != build_case(foam, params, 10, 1, "v2006")[2]
+    edited = dict(files, **{"system/fvSchemes": files["system/fvSchemes"] + "\n// edit\n"})
+    assert case_key(edited, "v1912") != key  # a template edit changes the case files
+
+
+def test_a_stale_post_key_reads_the_case_again(tmp_path, monkeypatch):
+    case = get_case("hydrostatic_column")
+    params = build_params(case.Params, {})
+    (tmp_path / "case").mkdir()
+    calls = []
+
+    def fake_post(foam, p, spec, case_dir):
+        calls.append(case_dir)
+        return {"pressure_l2": 1e-6}, {}, {}
+
+    monkeypatch.setattr("validation.foam.runner.post_process", fake_post)
+    result = {"status": "ok", "cells_across": 10, "case_dir": "case", "metrics": {},
+              "post_key": post_key(case)}
+    assert refresh(case, params, result, tmp_path) is result and not calls
+    stale = dict(result, post_key="old")
+    fresh = refresh(case, params, stale, tmp_path)
+    assert calls and fresh["metrics"] == {"pressure_l2": 1e-6}
+    assert fresh["post_key"] == post_key(case) and fresh["gates"][0]["pass"]
+    assert json.loads((tmp_path / "result.json").read_text())["post_key"] == post_key(case)

@@ -1,0 +1,55 @@
+"""The drop's scorer cannot be fooled: its fit starts from the data, and the gates fail
+on a still series and on noise, while a damped cosine gives back its own period."""
+
+import math
+
+import numpy as np
+import pytest
+
+from validation import metrics as M
+from validation.case import check_gates, get_case
+
+pytestmark = pytest.mark.unit
+CASE = get_case("droplet_oscillation")
+P = CASE.Params()
+T = np.linspace(0.0, P.t_end, 200)
+
+
+def _gates(series):
+    out = CASE.score(P, T, series, 0.0)
+    return out, check_gates(CASE.GATES, out, "wcsph")
+
+
+def test_a_damped_cosine_gives_back_its_period_and_amplitude():
+    period, gamma, amp = 2.2, 0.05, P.eps * P.R  # 14% off Lamb's period on purpose
+    y = P.R + amp * np.exp(-gamma * T) * np.cos(2 * math.pi / period * T)
+    fit = M.fit_damped_cosine(T, y)
+    assert fit["period"] == pytest.approx(period, rel=1e-6)
+    assert fit["decay_rate"] == pytest.approx(gamma, rel=1e-5)
+    assert fit["initial_amplitude"] == pytest.approx(amp, rel=1e-6)
+    out, gates = _gates(y)
+    assert out["period_error"] == pytest.approx(abs(period - out["period_ref"]) /
+                                                out["period_ref"], rel=1e-5)
+    assert [g["pass"] for g in gates] == [False, True, True]  # only the period fails
+
+
+def test_the_frequency_guess_does_not_need_the_answer():
+    y = np.cos(3.7 * T + 0.4)
+    assert M.frequency_guess(T, y) == pytest.approx(3.7, rel=0.02)
+    assert M.frequency_guess(T[:60], np.cos(0.3 * T[:60])) > 0  # under a crossing: FFT
+
+
+@pytest.mark.parametrize("series", [
+    np.full_like(T, P.R),  # perfectly still
+    P.R + 1e-9 * np.random.default_rng(1).standard_normal(T.size),  # still, with round-off
+    P.R + P.eps * P.R * np.random.default_rng(2).standard_normal(T.size),  # pure noise
+])
+def test_still_and_noisy_series_fail_the_drop_gates(series):
+    out, gates = _gates(series)
+    assert not all(g["pass"] for g in gates), out
+
+
+def test_too_short_a_series_gives_nan_with_a_reason_not_a_crash():
+    out = CASE.score(P, T[:4], np.full(4, P.R), 0.0)
+    assert math.isnan(out["period_error"])
+    assert "fewer than" in out["_why"]["period_error"]
