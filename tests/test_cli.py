@@ -28,7 +28,7 @@ def _run(*args):
         (["run", "poiseuille", "--dx", "0.5"], "too coarse"),
         (["run", "poiseuille", "--out", "/proc/forbidden"], "--out: cannot write"),
         (["sweep", "poisuille", "--dx", "1e-4"], "unknown case 'poisuille'"),
-        (["sweep", "poiseuille", "--dx", "-1"], "--dx must be positive numbers"),
+        (["sweep", "poiseuille", "--dx", "-1"], "--dx must be positive"),
         (["sweep", "poiseuille", "--dx", "0.5"], "too coarse"),
         (["sweep", "poiseuille"], "give --dx DX"),
         (["sweep", "poiseuille", "--solver", "interfoam", "--cells", "2"],
@@ -78,7 +78,7 @@ def test_sweep_prints_the_order_of_synthetic_results(order, monkeypatch, capsys)
     import validation.suite
     from validation.sweep import run_sweep
 
-    def fake_run_all(jobs, digest, version, workers):
+    def fake_run_all(jobs, digest, version, workers, estimates=None):
         return [{"case": j.case, "solver": "sph", "scheme": j.scheme, "status": "ok",
                  "params": {"L": 1e-3, "dx": j.overrides["dx"]}, "wall_s": 1.0, "steps": 10,
                  "metrics": {"u_l2_steady": 2.0 * (j.overrides["dx"] / 1e-3) ** order}}

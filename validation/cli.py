@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 import re
 import sys
 from pathlib import Path
@@ -29,6 +30,29 @@ class _Parser(argparse.ArgumentParser):
             raise InputError(f"unknown {what} '{m.group(2)}'{suggest(m.group(2), allowed)}; "
                              f"allowed: {', '.join(allowed)}")
         raise InputError(message)
+
+
+def _bounds_args(p):
+    p.add_argument("--max-wall", metavar="SECONDS",
+                   help="refuse a run whose estimated wall time is longer")
+    p.add_argument("--max-memory", metavar="GB",
+                   help="refuse a run whose estimated peak memory is larger (GiB)")
+    p.add_argument("--dry-run", action="store_true",
+                   help="print the estimates (particles or cells, steps, memory, time) "
+                        "and run nothing")
+
+
+def _bound(flag: str, text):
+    """A positive finite number from ``text`` (None stays None)."""
+    if text is None:
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise InputError(f"{flag}: expected a positive finite number, got {text!r}")
+    return value
 
 
 def _case_arg(p):
@@ -61,6 +85,7 @@ def _parser() -> argparse.ArgumentParser:
     val.add_argument("--quick", action="store_true", help="coarser CI-size resolutions")
     val.add_argument("--case", nargs="+", default=[], choices=case_names(), metavar="CASE",
                      help="only these cases (default: all)")
+    _bounds_args(val)
     run = sub.add_parser("run", help="run one case")
     _case_arg(run)
     _scheme_args(run, many=False)
@@ -74,6 +99,7 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.add_argument("--health", action="append", default=[], metavar="KEY=VALUE",
                      help=f"divergence bounds: {HEALTH}")
+    _bounds_args(run)
     sub.add_parser("openfoam-refs", help="rerun and rewrite validation/reference/interfoam")
     rep = sub.add_parser("report", help="rewrite the report from reports/results.json")
     rep.add_argument("--markdown", metavar="FILE",
@@ -82,6 +108,7 @@ def _parser() -> argparse.ArgumentParser:
                         "of convergence")
     _case_arg(sw)
     _scheme_args(sw, many=True)
+    _bounds_args(sw)
     bench = sub.add_parser("bench", help="speed: PySPH side by side, ceiling, scaling, "
                            "start-up, specialisation; writes reports/bench.json and .html")
     bench.add_argument("--quick", action="store_true", help="the small version (minutes)")
@@ -147,8 +174,17 @@ def cmd_run(args, argv) -> int:
     case = get_case(args.case)
     params = build_params(case.Params, _overrides(args))
     options = scheme_options(key_values("--option", args.option))
+    health = _health(args.health)
+    try:
+        estimate = _preflight(case, params, args, options)
+    except (OverflowError, ZeroDivisionError) as exc:  # from the case's own arithmetic
+        given = ", ".join([*args.set, *args.option]) or "the defaults"
+        raise InputError(f"{case.NAME}: the parameters are out of range for the case's "
+                         f"formulas ({exc}); given: {given}") from None
+    if estimate is None:
+        return 0
     if args.solver == "interfoam":
-        result, out = _run_foam(case, params, args, argv)
+        result, out = _run_foam(case, params, args, argv, estimate)
     else:
         from validation.result import option_suffix, run_folder
         from validation.runner import run_sph
@@ -156,8 +192,8 @@ def cmd_run(args, argv) -> int:
         out = args.out or run_folder(case.NAME, "sph", params.dx, args.scheme,
                                      option_suffix(options))
         result = run_sph(case, args.scheme, params, out, argv=argv,
-                         show_progress=not args.quiet, health=_health(args.health),
-                         scheme_overrides=options)
+                         show_progress=not args.quiet, health=health,
+                         scheme_overrides=options, estimate=estimate)
     head = f"{case.NAME} {args.solver}-{result['scheme']}: {result['status']} {result['reason']}"
     print(head.rstrip())
     for name, value in result["metrics"].items():
@@ -168,7 +204,31 @@ def cmd_run(args, argv) -> int:
     return 0 if result["status"] == "ok" else 1
 
 
-def _run_foam(case, params, args, argv):
+def _preflight(case, params, args, options):
+    """The run's estimate, printed; None for a dry run. A run that cannot finish within
+    the memory available or the given bounds is refused with a one-line error."""
+    from validation.preflight import describe, foam_estimate, refusal, sph_estimate
+
+    if args.solver == "interfoam":
+        from validation.foam.runner import foam_module
+
+        cells = _int_arg("--cells", args.cells) if args.cells else foam_module(case).CELLS[0]
+        estimate = foam_estimate(case, params, cells)
+    else:
+        estimate = sph_estimate(case, args.scheme, params, options)
+    print(describe(estimate), flush=True)
+    why = refusal(estimate, _bound("--max-wall", args.max_wall),
+                  _bound("--max-memory", args.max_memory))
+    if args.dry_run:
+        if why:
+            print(f"  it would be refused: {why}")
+        return None
+    if why:
+        raise InputError(f"{case.NAME}: refused before it started: {why}")
+    return estimate
+
+
+def _run_foam(case, params, args, argv, estimate=None):
     from validation.foam.runner import default_foam_dir, foam_module, run_interfoam
 
     foam = foam_module(case)
@@ -177,7 +237,8 @@ def _run_foam(case, params, args, argv):
     out = args.out or default_foam_dir(case.NAME, cells, nprocs)
     if not args.quiet:
         print(f"{case.NAME}: interFoam, {cells} cells across, {nprocs} rank(s), in {out}/case")
-    return run_interfoam(case, params, cells, out, nprocs=nprocs, argv=argv), out
+    return run_interfoam(case, params, cells, out, nprocs=nprocs, argv=argv,
+                         estimate=estimate), out
 
 
 def cmd_report(folder: Path = Path("reports"), markdown: str | None = None) -> int:
@@ -220,7 +281,10 @@ def _dispatch(args, argv) -> int:
     if args.command == "validate":
         from validation.suite import validate
 
-        return validate(quick=args.quick, cases=args.case or None)
+        return validate(quick=args.quick, cases=args.case or None,
+                        max_wall=_bound("--max-wall", args.max_wall),
+                        max_memory=_bound("--max-memory", args.max_memory),
+                        dry_run=args.dry_run)
     if args.command == "report":
         return cmd_report(markdown=args.markdown)
     if args.command == "sweep":
@@ -228,7 +292,9 @@ def _dispatch(args, argv) -> int:
 
         options = scheme_options(key_values("--option", args.option))
         return run_sweep(args.case, args.solver, args.scheme, args.dx, args.cells,
-                         options=options)
+                         options=options, max_wall=_bound("--max-wall", args.max_wall),
+                         max_memory=_bound("--max-memory", args.max_memory),
+                         dry_run=args.dry_run)
     if args.command == "bench":
         return cmd_bench(args.quick)
     if args.command == "openfoam-refs":

@@ -19,6 +19,7 @@ from sph.schemes import SCHEMES, make_scheme
 from sph.simulation import LOG_COLUMNS, Health, Simulation
 from validation.case import check_gates
 from validation.params import InputError
+from validation.preflight import measured_over_estimated
 from validation.progress import Progress
 from validation.result import envelope, write_json
 
@@ -101,7 +102,7 @@ def score_run(case, params, sim, setup, status: str, reason: str, out_dir: Path)
 
 def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progress=True,
             extra: dict | None = None, scheme_overrides: dict | None = None,
-            max_steps: int = 0, health: Health | None = None):
+            max_steps: int = 0, health: Health | None = None, estimate: dict | None = None):
     """Run one case with one SPH scheme; returns the result dictionary (also on disk).
     ``scheme_overrides`` replace the case's scheme options; ``health`` holds the
     divergence bounds (``max_steps`` overrides its step budget)."""
@@ -130,5 +131,8 @@ def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progr
         dt_limiter_counts=res.limiter_counts, dt_over_limits=res.dt_over_limits,
         health=dataclasses.asdict(health), phase_s=sim.phase_times(), notes=setup.notes,
         snapshots="snapshots.pvd", **(extra or {}))
+    if estimate:
+        result["estimate"] = estimate
+        result["estimate_ratio"] = measured_over_estimated(result, estimate)
     write_json(out_dir / "result.json", result)
     return result

@@ -62,7 +62,44 @@ def cached(out: Path, key: str):
         else None
 
 
-def execute(job: Job, digest: str, foam_version: str) -> dict:
+def estimate_job(job: Job) -> dict:
+    """The pre-flight estimate of ``job`` (:mod:`validation.preflight`)."""
+    from validation.preflight import foam_estimate, sph_estimate
+
+    case = get_case(job.case)
+    params = build_params(case.Params, job.overrides)
+    if job.solver == "interfoam":
+        return foam_estimate(case, params, job.cells)
+    return sph_estimate(case, job.scheme, params, job.scheme_overrides)
+
+
+def preflight(jobs: list, max_wall=None, max_memory=None, dry_run=False):
+    """(jobs to run, their estimates, skipped results) after the estimates and bounds;
+    with ``dry_run`` the estimates of every run and their total are printed and no job
+    is returned."""
+    from validation.preflight import describe, refusal
+
+    estimates = [estimate_job(j) for j in jobs]
+    run, kept, skipped = [], [], []
+    for job, est in zip(jobs, estimates, strict=True):
+        why = refusal(est, max_wall, max_memory)
+        if dry_run:
+            print(f"{job.label:48s} {describe(est)}{'; refused: ' + why if why else ''}")
+        if why:
+            skipped.append(dict(_crashed(job, RuntimeError(why)), status="skipped",
+                                reason=f"refused before it started: {why}", estimate=est))
+        elif not dry_run:
+            run.append(job)
+            kept.append(est)
+    if dry_run:
+        total = sum(e["wall_s"] for e in estimates)
+        print(f"total: {len(jobs)} runs, about {total:.4g} s of work "
+              f"({total / max(1, os.cpu_count() or 1):.4g} s on {os.cpu_count() or 1} "
+              f"cores), {len(skipped)} refused")
+    return run, kept, skipped
+
+
+def execute(job: Job, digest: str, foam_version: str, estimate: dict | None = None) -> dict:
     """Run ``job`` unless an up-to-date result exists; returns its result with
     ``reused`` and ``group`` added."""
     case = get_case(job.case)
@@ -76,7 +113,7 @@ def execute(job: Job, digest: str, foam_version: str) -> dict:
         if reused:
             result = refresh(case, params, result, Path(job.out))
         else:
-            result = run_interfoam(case, params, job.cells, job.out)
+            result = run_interfoam(case, params, job.cells, job.out, estimate=estimate)
     else:
         import numba
 
@@ -89,7 +126,7 @@ def execute(job: Job, digest: str, foam_version: str) -> dict:
             numba.set_num_threads(min(job.threads, numba.config.NUMBA_NUM_THREADS))
             result = run_sph(case, job.scheme, params, job.out, show_progress=False,
                              extra={"input_key": key}, scheme_overrides=job.scheme_overrides,
-                             max_steps=job.max_steps)
+                             max_steps=job.max_steps, estimate=estimate)
             numba.set_num_threads(1)
     return dict(result, reused=reused, group=job.group, out=str(job.out), gated=job.gated)
 
@@ -100,13 +137,15 @@ def _worker_init():
     numba.set_num_threads(1)
 
 
-def run_all(jobs: list, digest: str, foam_version: str, workers: int) -> list:
+def run_all(jobs: list, digest: str, foam_version: str, workers: int,
+            estimates: list | None = None) -> list:
     """Every job, in parallel worker processes of one thread each; a progress line."""
+    estimates = estimates or [None] * len(jobs)
     results = [None] * len(jobs)
     start = time.perf_counter()
     with ProcessPoolExecutor(max_workers=workers, initializer=_worker_init) as pool:
-        futures = {pool.submit(execute, j, digest, foam_version): i for i, j in
-                   enumerate(jobs)}
+        futures = {pool.submit(execute, j, digest, foam_version, estimates[i]): i
+                   for i, j in enumerate(jobs)}
         for done, fut in enumerate(as_completed(futures), 1):
             i = futures[fut]
             try:
@@ -131,7 +170,8 @@ def _crashed(job: Job, exc: Exception) -> dict:
 
 
 def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: int = 0,
-             stability: bool = True, cases=None) -> int:
+             stability: bool = True, cases=None, max_wall=None, max_memory=None,
+             dry_run: bool = False) -> int:
     """Every run of the plan (only those of ``cases`` when given), the gates checked and
     the report written; 1 when a gate fails."""
     from validation.foam.refs import foam_results
@@ -144,14 +184,20 @@ def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: i
         jobs += stability_jobs()
     jobs += thread_jobs()
     jobs = [j for j in jobs if cases is None or j.case in cases]
+    jobs, estimates, skipped = preflight(jobs, max_wall, max_memory, dry_run)
+    if dry_run:
+        return 0
+    est = dict(zip(jobs, estimates, strict=True))
     workers = workers or os.cpu_count() or 1
     print(f"validate: {len(jobs)} runs on {workers} worker(s)"
           f"{' (quick)' if quick else ''}", flush=True)
     version = foam_version() if have_foam else ""
     multi = [j for j in jobs if j.threads > 1]  # alone, so their threads have the cores
-    results = run_all([j for j in jobs if j.threads == 1], digest, version, workers)
+    single = [j for j in jobs if j.threads == 1]
+    results = run_all(single, digest, version, workers, [est[j] for j in single])
     if multi:
-        results += run_all(multi, digest, version, 1)
+        results += run_all(multi, digest, version, 1, [est[j] for j in multi])
+    results += skipped
     foam_note = ""
     if not have_foam:
         foam_note = ("OpenFOAM is not installed: the interFoam results are the committed "

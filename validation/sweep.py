@@ -39,16 +39,17 @@ def _sizes(solver: str, dx: list, cells: list) -> list:
             value = float(text)
         except ValueError:
             value = math.nan
-        if not value > 0:
-            raise InputError(f"--dx must be positive numbers, got {text!r}")
+        if not (value > 0 and math.isfinite(value)):
+            raise InputError(f"--dx must be positive finite numbers, got {text!r}")
         out.append(value)
     return sorted(set(out), reverse=True)
 
 
 def run_sweep(case_name: str, solver: str, scheme: str, dx: list, cells: list,
-              workers: int = 0, options: dict | None = None) -> int:
+              workers: int = 0, options: dict | None = None, max_wall=None,
+              max_memory=None, dry_run: bool = False) -> int:
     from validation.foam.runner import foam_version, missing_tools
-    from validation.suite import code_digest, run_all
+    from validation.suite import code_digest, preflight, run_all
 
     case = get_case(case_name)
     if solver not in ("sph", "interfoam"):
@@ -61,7 +62,11 @@ def run_sweep(case_name: str, solver: str, scheme: str, dx: list, cells: list,
             build_params(case.Params, {"dx": value})  # a bad dx is a one-line error here
     jobs = sweep_jobs(case.NAME, solver, scheme, sizes, options)
     version = foam_version() if solver == "interfoam" and not missing_tools() else ""
-    results = run_all(jobs, code_digest(), version, workers or os.cpu_count() or 1)
+    jobs, estimates, skipped = preflight(jobs, max_wall, max_memory, dry_run)
+    if dry_run:
+        return 0
+    results = run_all(jobs, code_digest(), version, workers or os.cpu_count() or 1,
+                      estimates) + skipped
     print(f"\n{case.NAME} {solver}{'-' + scheme if solver == 'sph' else ''}: "
           f"{case.PRIMARY} by resolution ({case.SCALE} / spacing)")
     print(f"  {'across':>8} {'status':>10} {case.PRIMARY:>20} {'wall s':>9} {'steps':>7}")

@@ -133,7 +133,8 @@ def _execute(foam, params, spec, files, case_dir: Path, nprocs: int, timeout):
 
 
 def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv=None,
-                  extra: dict | None = None, timeout: float | None = None) -> dict:
+                  extra: dict | None = None, timeout: float | None = None,
+                  estimate: dict | None = None) -> dict:
     """Run one case in interFoam; returns the result dictionary (also on disk)."""
     foam = foam_module(case)
     if cells < 4:
@@ -153,6 +154,11 @@ def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv
         cells_across=cells, cells=spec.n_cells, nprocs=nprocs, steps=_steps(case_dir),
         t_end=spec.t_end, wall_s=wall, series=series, profiles=profiles, openfoam=version,
         post_key=post_key(case), case_dir="case", input_key=key, **(extra or {}))
+    if estimate:
+        from validation.preflight import measured_over_estimated
+
+        result["estimate"] = estimate
+        result["estimate_ratio"] = measured_over_estimated(result, estimate)
     write_json(out_dir / "result.json", result)
     return result
 

@@ -1,0 +1,239 @@
+"""What a run will cost, said before it starts: particles or cells, steps, peak memory and
+wall time, and the refusal of a run that cannot finish.
+
+* Particles: the case is set up at twice the spacing (a quarter of the particles in 2D,
+  an eighth in 3D) and the count scaled by 2^dim; where the geometry is too small for
+  that spacing, at the spacing itself. Cells: the grid solver's own mesh count.
+* Steps: t_end over the smallest of the scheme's step limits at the start, with the
+  scene's velocity scale U for the flow speed and |g| for the acceleration. A grid run
+  steps at its Courant number on U.
+* Memory and time: the latest ``make bench`` figures (``reports/bench.json``: bytes and
+  seconds per particle-step at the nearest size) when they exist, else the built-in
+  defaults below, which are rough figures of a 2-core x86 machine. For interFoam the
+  committed runs in ``validation/reference/interfoam`` give seconds per cell-step.
+
+A ``MemoryError`` while the particles are made is a refusal too, with the size asked.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import os
+import resource
+from pathlib import Path
+
+from validation.params import InputError, build_params
+
+# rough defaults, used when reports/bench.json has no figures: a 2-core x86 machine
+BYTES_PER_PARTICLE = 400.0
+SECONDS_PER_PARTICLE_STEP = {2: 2.0e-7, 3: 3.0e-7}
+BYTES_PER_CELL = 2000.0
+SECONDS_PER_CELL_STEP = 4.0e-6
+START_S = 2.0  # process start and loading the compiled passes
+BASE_MEMORY = 300 * 2**20  # a process with NumPy, Numba and the compiled passes loaded
+PROBE_MEMORY = 2 * 2**30  # at most this much for the coarse set-ups of an estimate
+BENCH = Path("reports") / "bench.json"
+
+
+def available_memory() -> float:
+    """Bytes of memory available now (MemAvailable of /proc/meminfo; inf if unknown)."""
+    try:
+        for line in Path("/proc/meminfo").read_text().splitlines():
+            if line.startswith("MemAvailable:"):
+                return float(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return math.inf
+
+
+def _bench_rates(dim: int, n: float) -> tuple[float, float, str]:
+    """(seconds per particle-step, bytes per particle, source) for ``n`` particles."""
+    try:
+        data = json.loads(BENCH.read_text())
+        runs = [r for r in data["scaling"]["runs"] if r.get("dim", 2) == dim]
+        nearest = min(runs, key=lambda r: abs(math.log(r["particles"] / max(n, 1))))
+        per = data["scaling"].get("marginal_bytes_per_particle") or BYTES_PER_PARTICLE
+        return float(nearest["s_per_particle_step"]), float(per), str(BENCH)
+    except (OSError, KeyError, ValueError, TypeError, json.JSONDecodeError):
+        return (SECONDS_PER_PARTICLE_STEP.get(dim, 3e-7), BYTES_PER_PARTICLE,
+                "built-in defaults (rough; run make bench for this machine's figures)")
+
+
+@contextlib.contextmanager
+def memory_guard():
+    """While the probes are set up, an address-space limit of the process's present size
+    plus ``PROBE_MEMORY`` (at most a quarter of the memory available now): an allocation
+    beyond it raises ``MemoryError`` at once, where the kernel would otherwise grant it
+    and then kill the process as it fills it."""
+    try:
+        status = Path("/proc/self/status").read_text()
+        vm = float(next(li for li in status.splitlines() if li.startswith("VmSize:"))
+                   .split()[1]) * 1024
+        soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+        cap = int(vm + min(available_memory() / 4, PROBE_MEMORY))
+        if hard != resource.RLIM_INFINITY:
+            cap = min(cap, hard)
+        resource.setrlimit(resource.RLIMIT_AS, (cap, hard))
+    except (OSError, StopIteration, ValueError, OverflowError):
+        yield
+        return
+    try:
+        yield
+    finally:
+        resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
+
+
+def _count(case, params, scheme: str, factor: int):
+    """The set-up of ``case`` at ``factor`` times the spacing, or None where the geometry
+    is too small for it."""
+    try:
+        return case.setup(build_params(type(params), {**_fields(params),
+                                                      "dx": factor * params.dx}), scheme)
+    except InputError:
+        return None
+
+
+def _probe(case, params, scheme: str):
+    """(estimated particles, dim, the case's scheme options). The case is set up at 2 and
+    3 times the spacing, and the count extrapolated as n ~ dx^-p with p fitted between
+    them and kept within [1, dim] (a periodic length given in spacings, wall layers and
+    the fluid scale differently); with one coarse set-up, n ~ dx^-dim; with none, the
+    run's own set-up is counted. Where even the set-up at 2 dx does not fit in memory,
+    coarser ones (8, 32, ... dx) give the estimate, with n ~ dx^-dim."""
+    try:
+        with memory_guard():
+            fine = _count(case, params, scheme, 2)
+            coarse = _count(case, params, scheme, 3) if fine is not None else None
+            setup = fine or case.setup(params, scheme)
+    except (MemoryError, ValueError) as exc:  # NumPy: "array is too big" is a ValueError
+        if isinstance(exc, InputError):
+            raise
+        return _coarse_probe(case, params, scheme)
+    d = setup.domain.dim
+    if fine is None:
+        return int(setup.particles.n), d, setup.scheme_options
+    p = float(d)
+    if coarse is not None and coarse.particles.n > 0:
+        p = math.log(fine.particles.n / coarse.particles.n) / math.log(1.5)
+        p = min(max(p, 1.0), float(d))
+    return int(round(fine.particles.n * 2**p)), d, setup.scheme_options
+
+
+def _coarse_probe(case, params, scheme: str):
+    for factor in (8, 32, 128, 512, 2048):
+        try:
+            with memory_guard():
+                setup = _count(case, params, scheme, factor)
+        except (MemoryError, ValueError) as exc:
+            if isinstance(exc, InputError):
+                raise
+            continue
+        if setup is not None:
+            d = setup.domain.dim
+            return int(setup.particles.n * factor**d), d, setup.scheme_options
+    raise InputError(f"{case.NAME}: its particles do not fit in the "
+                     f"{available_memory() / 2**30:.3g} GiB available: a set-up at twice "
+                     "the spacing already exceeds it; use a larger dx or a smaller domain")
+
+
+def _fields(params) -> dict:
+    import dataclasses
+
+    return {f.name: getattr(params, f.name) for f in dataclasses.fields(params)}
+
+
+def sph_estimate(case, scheme: str, params, options: dict | None = None) -> dict:
+    """The estimate of an SPH run (see the module docstring)."""
+    from sph.schemes import make_scheme
+
+    n, dim, opts = _probe(case, params, scheme)
+    try:
+        built = make_scheme(scheme, dim=dim, dx=params.dx, **{**opts, **(options or {})})
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
+    vmax = built.cfg.U
+    amax = math.sqrt(sum(g * g for g in built.cfg.gravity))
+    limits = {name: f(vmax, amax) for name, f in built.dt_limits}
+    dt = built.cfg.dt or min(limits.values())
+    steps = params.t_end / dt if dt > 0 else math.inf
+    if not (math.isfinite(steps) and steps < 1e15):
+        name = min(limits, key=limits.get)
+        raise InputError(f"{case.NAME}: the {name} step limit gives dt = {dt:.3g} s, so "
+                         f"t_end = {params.t_end:g} s takes {steps:.3g} steps; check the "
+                         "parameters that set it (viscosity, velocity scale, spacing)")
+    steps = math.ceil(steps)
+    rate, per, source = _bench_rates(dim, n)
+    return {"solver": "sph", "particles": n, "steps": steps,
+            "memory_bytes": BASE_MEMORY + n * per,
+            "wall_s": START_S + n * steps * rate, "source": source}
+
+
+def foam_estimate(case, params, cells: int) -> dict:
+    """The estimate of an interFoam run: its mesh, and steps and seconds per cell-step
+    scaled from the committed run of the same case nearest in mesh (the step follows the
+    Courant number, so steps grow with the cells across); without one, t_end over the
+    largest step the set-up allows, and the built-in rate."""
+    from validation.foam.refs import foam_results
+    from validation.foam.runner import foam_module
+
+    spec = foam_module(case).foam_spec(params, cells)
+    refs = [r for r in foam_results() if r["case"] == case.NAME and r.get("steps")
+            and r.get("cells") and r.get("wall_s")]
+    if refs:
+        ref = min(refs, key=lambda r: abs(r["cells_across"] - cells))
+        steps = math.ceil(ref["steps"] * cells / ref["cells_across"] * params.t_end
+                          / ref["params"]["t_end"])
+        rate, source = ref["wall_s"] / (ref["cells"] * ref["steps"]), "committed interFoam runs"
+    else:
+        steps = math.ceil(spec.t_end / (spec.max_dt or spec.t_end / 100))
+        rate, source = SECONDS_PER_CELL_STEP, "built-in defaults (rough)"
+    return {"solver": "interfoam", "cells": spec.n_cells, "steps": steps,
+            "memory_bytes": BASE_MEMORY + spec.n_cells * BYTES_PER_CELL,
+            "wall_s": START_S + spec.n_cells * steps * rate, "source": source}
+
+
+def refusal(estimate: dict, max_wall: float | None = None,
+            max_memory_gb: float | None = None) -> str:
+    """Why a run with ``estimate`` must not start ('' when it may)."""
+    mem, free = estimate["memory_bytes"], available_memory()
+    if mem > free:
+        return (f"needs about {mem / 2**30:.3g} GiB of memory, {free / 2**30:.3g} GiB are "
+                "available")
+    if max_memory_gb is not None and mem > max_memory_gb * 2**30:
+        return f"needs about {mem / 2**30:.3g} GiB, over --max-memory {max_memory_gb:g}"
+    if max_wall is not None and estimate["wall_s"] > max_wall:
+        return f"would take about {estimate['wall_s']:.3g} s, over --max-wall {max_wall:g}"
+    return ""
+
+
+def describe(estimate: dict) -> str:
+    """The one line printed before a run."""
+    size = (f"{estimate['particles']:,} particles" if "particles" in estimate
+            else f"{estimate['cells']:,} cells")
+    return (f"estimate: {size}, {estimate['steps']:,} steps, "
+            f"{estimate['memory_bytes'] / 2**20:.4g} MiB, about {estimate['wall_s']:.3g} s "
+            f"on this machine ({estimate['source']})")
+
+
+def measured_over_estimated(result: dict, estimate: dict) -> dict:
+    """The ratios that show whether the estimates hold, for ``result.json``."""
+    size = result.get("particles") or result.get("cells") or 0
+    est_size = estimate.get("particles") or estimate.get("cells") or 0
+    peak = _peak_rss()
+    return {"size": size / est_size if est_size else math.nan,
+            "steps": result.get("steps", 0) / estimate["steps"] if estimate["steps"] else
+            math.nan,
+            "wall_s": (result.get("wall_s") or 0.0) / estimate["wall_s"],
+            "memory": peak / estimate["memory_bytes"] if estimate["memory_bytes"] else
+            math.nan}
+
+
+def _peak_rss() -> float:
+    """This process's peak resident memory in bytes (a pool worker's covers its earlier
+    runs too, so the ratio is an upper bound there)."""
+    import resource
+
+    kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return float(kb) * 1024 if os.uname().sysname == "Linux" else float(kb)
