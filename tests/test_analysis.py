@@ -40,8 +40,11 @@ def test_observed_order_with_noise_and_failures():
 
 
 def test_pareto_front():
-    points = [(1, 0.5), (2, 0.2), (3, 0.3), (0.5, 1.0), (math.nan, 0.1), (2, 0.2)]
-    assert A.pareto(points) == [0, 1, 3, 5]  # (3, 0.3) is beaten by (2, 0.2)
+    points = [(1, 0.5), (2, 0.2), (3, 0.3), (0.5, 1.0), (math.nan, 0.1), (2, 0.2),
+              (4, 0.2), (1, 0.6)]
+    # (3, 0.3) is beaten by (2, 0.2) on both; (4, 0.2) and (1, 0.6) each on one, tied on
+    # the other; the two (2, 0.2) do not beat each other
+    assert A.pareto(points) == [0, 1, 3, 5]
 
 
 def test_cheapest_to():

@@ -36,7 +36,9 @@ def test_a_damped_cosine_gives_back_its_period_and_amplitude():
 def test_the_frequency_guess_does_not_need_the_answer():
     y = np.cos(3.7 * T + 0.4)
     assert M.frequency_guess(T, y) == pytest.approx(3.7, rel=0.02)
-    assert M.frequency_guess(T[:60], np.cos(0.3 * T[:60])) > 0  # under a crossing: FFT
+    noisy = np.cos(3.7 * T) + np.random.default_rng(4).standard_normal(T.size)
+    assert M.frequency_guess(T, noisy) == pytest.approx(3.7, rel=0.05)
+    assert math.isnan(M.frequency_guess(T, np.ones_like(T)))
 
 
 @pytest.mark.parametrize("series", [
@@ -53,3 +55,22 @@ def test_too_short_a_series_gives_nan_with_a_reason_not_a_crash():
     out = CASE.score(P, T[:4], np.full(4, P.R), 0.0)
     assert math.isnan(out["period_error"])
     assert "fewer than" in out["_why"]["period_error"]
+
+
+def _lamb(amp, t=T):
+    """The Lamb oscillation of the case with initial displacement ``amp``."""
+    from validation.analytic import drop_decay_rate_2d, drop_period_2d
+
+    w = 2 * math.pi / drop_period_2d(P.sigma, P.R, P.rho0, P.nu)
+    return P.R + amp * np.exp(-drop_decay_rate_2d(P.nu, P.R) * t) * np.cos(w * t)
+
+
+def test_the_right_period_at_a_tiny_amplitude_fails_on_the_amplitude():
+    out, gates = _gates(_lamb(1e-3 * P.eps * P.R))
+    assert [g["metric"] for g in gates if not g["pass"]] == ["amplitude_error"], out
+
+
+def test_the_right_oscillation_buried_in_noise_fails_on_the_residual():
+    noise = 0.5 * P.eps * P.R * np.random.default_rng(5).standard_normal(T.size)
+    out, gates = _gates(_lamb(P.eps * P.R) + noise)
+    assert [g["metric"] for g in gates if not g["pass"]] == ["fit_residual"], out

@@ -43,20 +43,18 @@ def no_fit(reason: str) -> dict:
 
 
 def frequency_guess(t, y) -> float:
-    """The angular frequency of ``y(t)`` read from the data alone: from the mean spacing of
-    its crossings of the mean (half a period each), or, with fewer than three crossings,
-    from the peak of its spectrum; NaN when neither shows an oscillation."""
+    """The angular frequency of ``y(t)`` read from the data alone: the peak of the
+    spectrum of the windowed, zero-padded series (robust to noise, which the crossings of
+    the mean are not); NaN when the series does not vary."""
     t, y = np.asarray(t, float), np.asarray(y, float)
     d = y - np.mean(y)
-    cross = np.nonzero(np.signbit(d[1:]) != np.signbit(d[:-1]))[0]
-    if len(cross) >= 3:
-        tc = t[cross] - d[cross] * (t[cross + 1] - t[cross]) / (d[cross + 1] - d[cross])
-        return float(math.pi / np.mean(np.diff(tc)))
-    spectrum = np.abs(np.fft.rfft(d * np.hanning(len(d))))
-    if len(spectrum) < 3 or not np.any(spectrum[1:] > 0):
+    if len(d) < 3 or not np.any(d):
         return math.nan
+    pad = 16 * len(d)
+    spectrum = np.abs(np.fft.rfft(d * np.hanning(len(d)), n=pad))
     k = int(np.argmax(spectrum[1:])) + 1
-    return float(2 * math.pi * k / (t[-1] - t[0]))
+    dt = (t[-1] - t[0]) / (len(t) - 1)
+    return float(2 * math.pi * k / (pad * dt))
 
 
 def fit_damped_cosine(t, y) -> dict:
