@@ -20,8 +20,9 @@ def _gates(series):
     return out, check_gates(CASE.GATES, out, "wcsph")
 
 
-def test_a_damped_cosine_gives_back_its_period_and_amplitude():
-    period, gamma, amp = 2.2, 0.05, P.eps * P.R  # 14% off Lamb's period on purpose
+@pytest.mark.parametrize("period", (2.2, 0.7))  # 14% and 73% off Lamb's 2.565
+def test_a_damped_cosine_gives_back_its_period_and_amplitude(period):
+    gamma, amp = 0.05, P.eps * P.R
     y = P.R + amp * np.exp(-gamma * T) * np.cos(2 * math.pi / period * T)
     fit = M.fit_damped_cosine(T, y)
     assert fit["period"] == pytest.approx(period, rel=1e-6)
