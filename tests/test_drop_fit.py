@@ -50,6 +50,8 @@ def test_the_frequency_guess_does_not_need_the_answer():
 def test_still_and_noisy_series_fail_the_drop_gates(series):
     out, gates = _gates(series)
     assert not all(g["pass"] for g in gates), out
+    # a fit started from the expected period stays there when the data hold none
+    assert not out["period_error"] < 0.01, out
 
 
 def test_too_short_a_series_gives_nan_with_a_reason_not_a_crash():
