@@ -67,3 +67,35 @@ def test_sigkill_at_several_points_then_a_rerun_completes(tmp_path):
     _check_folder(out)
     assert json.loads((out / "result.json").read_text())["status"] == "ok"
     assert not list(out.glob(".*.tmp*")), "the rerun clears the killed writers' temporaries"
+
+
+def test_a_write_cut_short_leaves_no_file_that_passes_for_finished(tmp_path, monkeypatch):
+    """Each writer is cut off halfway through its bytes (as SIGKILL would): the final
+    name never appears, and what is left is a hidden temporary."""
+    import numpy as np
+
+    from sph import output
+    from validation import result
+
+    def half_then_die(path, *args, **kwargs):
+        Path(path).write_bytes(b"<?xml version='1.0'?><VTKFile")  # half a file
+        raise SystemExit("killed while writing")
+
+    monkeypatch.setattr(output.meshio, "write", half_then_die)
+    x = np.zeros((3, 2))
+    with pytest.raises(SystemExit):
+        output.write_vtu(tmp_path / "snap_0001.vtu", x, x, np.ones(3), np.ones(3),
+                         np.ones(3), np.zeros(3, int))
+
+    def die(*args, **kwargs):
+        raise SystemExit("killed before the rename")
+
+    monkeypatch.setattr(output.os, "replace", die)
+    monkeypatch.setattr(result.os, "replace", die)
+    for write in (lambda: result.write_json(tmp_path / "result.json", {"status": "ok"}),
+                  lambda: output.atomic_write_text(tmp_path / "snapshots.pvd", "<VTKFile/>"),
+                  lambda: output.write_log(tmp_path / "log.csv", [(1, 0.1)], ("step", "t"))):
+        with pytest.raises(SystemExit):
+            write()
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert names and all(n.startswith(".") and ".tmp" in n for n in names), names
