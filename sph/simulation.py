@@ -53,7 +53,7 @@ class Health:
                 what = "an integer" if kind is int else "a number"
                 raise ValueError(f"health bound {key} must be {what} >= 0, got {text!r}") from None
             if not (values[key] >= 0 and math.isfinite(values[key])):
-                raise ValueError(f"health bound {key} must be a finite number >= 0, "
+                raise ValueError(f"health bound {key} must be >= 0 and finite, "
                                  f"got {text!r}")
         return cls(**values)
 

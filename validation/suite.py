@@ -154,6 +154,8 @@ def run_all(jobs: list, digest: str, foam_version: str, workers: int,
                 results[i] = _crashed(jobs[i], exc)
             r = results[i]
             cost = "reused" if r.get("reused") else f"{r.get('wall_s') or 0.0:.1f} s"
+            if estimates[i] and not r.get("reused"):
+                cost += f" (estimated {estimates[i]['wall_s']:.1f} s)"
             print(f"[{done:3d}/{len(jobs)} {time.perf_counter() - start:6.0f} s] "
                   f"{jobs[i].label:48s} {r['status']:11s} {cost}", flush=True)
     return results
@@ -187,16 +189,17 @@ def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: i
     jobs, estimates, skipped = preflight(jobs, max_wall, max_memory, dry_run)
     if dry_run:
         return 0
-    est = dict(zip(jobs, estimates, strict=True))
     workers = workers or os.cpu_count() or 1
     print(f"validate: {len(jobs)} runs on {workers} worker(s)"
           f"{' (quick)' if quick else ''}", flush=True)
     version = foam_version() if have_foam else ""
     multi = [j for j in jobs if j.threads > 1]  # alone, so their threads have the cores
-    single = [j for j in jobs if j.threads == 1]
-    results = run_all(single, digest, version, workers, [est[j] for j in single])
+    single = [k for k, j in enumerate(jobs) if j.threads == 1]
+    results = run_all([jobs[k] for k in single], digest, version, workers,
+                      [estimates[k] for k in single])
     if multi:
-        results += run_all(multi, digest, version, 1, [est[j] for j in multi])
+        many = [k for k, j in enumerate(jobs) if j.threads > 1]
+        results += run_all(multi, digest, version, 1, [estimates[k] for k in many])
     results += skipped
     foam_note = ""
     if not have_foam:
