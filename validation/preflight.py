@@ -52,7 +52,8 @@ def _bench_rates(dim: int, n: float) -> tuple[float, float, str]:
     """(seconds per particle-step, bytes per particle, source) for ``n`` particles."""
     try:
         data = json.loads(BENCH.read_text())
-        runs = [r for r in data["scaling"]["runs"] if r.get("dim", 2) == dim]
+        runs = [r for r in data["scaling"]["runs"]
+                if r.get("dim", 2) == dim and "error" not in r]
         nearest = min(runs, key=lambda r: abs(math.log(r["particles"] / max(n, 1))))
         per = data["scaling"].get("marginal_bytes_per_particle") or BYTES_PER_PARTICLE
         return float(nearest["s_per_particle_step"]), float(per), str(BENCH)

@@ -1,0 +1,50 @@
+"""The pre-flight estimates: particle counts near the real set-up's, steps from the step
+limits, rates from ``make bench`` when it has run, and the refusals."""
+
+import json
+
+import pytest
+
+from validation import preflight
+from validation.case import case_names, get_case
+from validation.params import InputError, build_params
+
+pytestmark = pytest.mark.unit
+
+
+@pytest.mark.parametrize("name", case_names())
+def test_the_particle_estimate_is_near_the_set_up(name):
+    case = get_case(name)
+    params = build_params(case.Params, {})
+    est = preflight.sph_estimate(case, "wcsph", params)
+    real = case.setup(params, "wcsph").particles.n
+    assert 0.6 < est["particles"] / real < 1.6, (est["particles"], real)
+    assert est["steps"] > 10 and est["wall_s"] > 0 and est["memory_bytes"] > 0
+
+
+def test_rates_come_from_the_latest_bench(tmp_path, monkeypatch):
+    bench = tmp_path / "bench.json"
+    bench.write_text(json.dumps({"scaling": {"marginal_bytes_per_particle": 384.0, "runs": [
+        {"dim": 2, "particles": 10_000, "s_per_particle_step": 1.3e-7},
+        {"dim": 2, "particles": 1_000_000, "s_per_particle_step": 2.3e-7},
+        {"dim": 2, "particles": 100_000, "error": "killed"}]}}))
+    monkeypatch.setattr(preflight, "BENCH", bench)
+    assert preflight._bench_rates(2, 20_000) == (1.3e-7, 384.0, str(bench))
+    assert preflight._bench_rates(2, 5e5)[0] == 2.3e-7
+    assert "built-in" in preflight._bench_rates(3, 1e5)[2]  # no 3D row: the defaults
+
+
+def test_refusals():
+    est = {"memory_bytes": 2**30, "wall_s": 100.0}
+    assert preflight.refusal(est) == ""
+    assert "--max-wall 10" in preflight.refusal(est, max_wall=10)
+    assert "--max-memory 0.5" in preflight.refusal(est, max_memory_gb=0.5)
+    huge = {"memory_bytes": 1e15, "wall_s": 1.0}
+    assert "available" in preflight.refusal(huge)
+
+
+def test_a_step_limit_of_zero_is_a_clean_error():
+    case = get_case("poiseuille")
+    params = build_params(case.Params, {"nu": 1e300})
+    with pytest.raises(InputError, match="viscous step limit"):
+        preflight.sph_estimate(case, "wcsph", params)
