@@ -36,31 +36,33 @@ def _check_folder(out: Path) -> None:
         assert (out / "log.csv").read_text().endswith("\n")
 
 
+def _frames(pvd: Path, since: float) -> int:
+    """Snapshots listed in ``pvd`` by a writer that started after ``since`` (0 before)."""
+    try:
+        return len(read_pvd(pvd)) if pvd.stat().st_mtime > since else 0
+    except (OSError, ValueError):
+        return 0
+
+
 def test_sigkill_at_several_points_then_a_rerun_completes(tmp_path):
+    """Killed after 8, 20 and 35 of its 41 snapshots (by progress, not by a timer, so
+    the points do not move with the machine's load), each time into the same folder."""
     out = tmp_path / "run"
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    first = subprocess.run(CMD + [str(out)], env=env, capture_output=True, text=True,
-                           timeout=600)  # a whole run, for its duration and a result
-    assert first.returncode == 0, first.stderr
-    whole = json.loads((out / "result.json").read_text())["wall_s"]
-    (out / "result.json").unlink()
     kills = 0
-    for fraction in (0.25, 0.6, 0.9):
+    for frames in (8, 20, 35):
+        started = time.time()
         proc = subprocess.Popen(CMD + [str(out)], env=env, stdout=subprocess.DEVNULL,
                                 stderr=subprocess.DEVNULL)
-        # past start-up (the new process has written its first snapshot), then a share
-        # of the stepping, while it writes snapshots every 1/40 of the run
-        started = time.time()
-        pvd = out / "snapshots.pvd"
-        while proc.poll() is None and not (pvd.exists() and pvd.stat().st_mtime > started):
-            time.sleep(0.005)
-        time.sleep(fraction * whole)
+        while proc.poll() is None and _frames(out / "snapshots.pvd", started) < frames:
+            time.sleep(0.002)
         if proc.poll() is None:
             proc.send_signal(signal.SIGKILL)
             kills += 1
-        proc.wait(timeout=60)
+        assert proc.wait(timeout=60) in (0, -signal.SIGKILL)
         _check_folder(out)
     assert kills >= 2, "the run finished before it could be killed; make it longer"
+    assert not (out / "result.json").exists(), "a killed run wrote no result"
     rerun = subprocess.run(CMD + [str(out)], env=env, capture_output=True, text=True,
                            timeout=600)
     assert rerun.returncode == 0, rerun.stderr
