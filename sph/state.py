@@ -26,9 +26,9 @@ CORE = (
     "acc",  # (n, dim) accelerations
 )
 SHAPES = ("scalar", "vector", "tensor")
-bad = {k: v for k, v in FIELDS.items() if v not in SHAPES or k in CORE}
-if bad:
-    raise ValueError(f"term FIELDS must be new names with a shape in {SHAPES}; got {bad}")
+_bad = {k: v for k, v in FIELDS.items() if v not in SHAPES or k in CORE}
+if _bad:
+    raise ValueError(f"term FIELDS must be new names with a shape in {SHAPES}; got {_bad}")
 OPTIONAL = {name: FIELDS[name] for name in sorted(FIELDS)}
 State = namedtuple("State", CORE + tuple(OPTIONAL))
 

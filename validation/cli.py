@@ -16,7 +16,6 @@ from validation.case import case_names, get_case
 from validation.params import InputError, build_params, scheme_options, suggest
 
 SOLVERS = ("sph", "interfoam")
-SPH_SCHEMES = ("wcsph", "muller")
 HEALTH = ("max_compression, max_kinetic_energy, escape_margin, wall_tolerance, every, "
           "max_steps")
 
@@ -64,7 +63,9 @@ def _case_arg(p):
 def _scheme_args(p, many: bool):
     p.add_argument("--solver", default="sph", choices=SOLVERS,
                    help="sph (default) or the grid solver interfoam")
-    p.add_argument("--scheme", default="wcsph", choices=SPH_SCHEMES,
+    from sph.schemes import SCHEMES
+
+    p.add_argument("--scheme", default="wcsph", choices=SCHEMES.names(),
                    help="the SPH scheme (default wcsph); see list --schemes")
     p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
                    help="any scheme option (list --schemes shows them), repeatable")

@@ -1,9 +1,9 @@
 """What a run will cost, said before it starts: particles or cells, steps, peak memory and
 wall time, and the refusal of a run that cannot finish.
 
-* Particles: the case is set up at twice the spacing (a quarter of the particles in 2D,
-  an eighth in 3D) and the count scaled by 2^dim; where the geometry is too small for
-  that spacing, at the spacing itself. Cells: the grid solver's own mesh count.
+* Particles: the case is set up at 2 and 3 times the spacing and the count extrapolated
+  with the power of dx fitted between them (:func:`_probe`); where the geometry is too
+  small for that, at the spacing itself. Cells: the grid solver's own mesh count.
 * Steps: t_end over the smallest of the scheme's step limits at the start, with the
   scene's velocity scale U for the flow speed and |g| for the acceleration. A grid run
   steps at its Courant number on U.
@@ -18,13 +18,14 @@ A ``MemoryError`` while the particles are made is a refusal too, with the size a
 from __future__ import annotations
 
 import contextlib
+import functools
 import json
 import math
 import os
 import resource
 from pathlib import Path
 
-from validation.params import InputError, build_params
+from validation.params import InputError, as_dict, build_params
 
 # rough defaults, used when reports/bench.json has no figures: a 2-core x86 machine
 BYTES_PER_PARTICLE = 400.0
@@ -68,6 +69,7 @@ def memory_guard():
     plus ``PROBE_MEMORY`` (at most a quarter of the memory available now): an allocation
     beyond it raises ``MemoryError`` at once, where the kernel would otherwise grant it
     and then kill the process as it fills it."""
+    previous = None
     try:
         status = Path("/proc/self/status").read_text()
         vm = float(next(li for li in status.splitlines() if li.startswith("VmSize:"))
@@ -77,20 +79,21 @@ def memory_guard():
         if hard != resource.RLIM_INFINITY:
             cap = min(cap, hard)
         resource.setrlimit(resource.RLIMIT_AS, (cap, hard))
+        previous = (soft, hard)
     except (OSError, StopIteration, ValueError, OverflowError):
-        yield
-        return
+        pass  # no limit to set here: the probes run unguarded
     try:
         yield
     finally:
-        resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
+        if previous is not None:
+            resource.setrlimit(resource.RLIMIT_AS, previous)
 
 
 def _count(case, params, scheme: str, factor: int):
     """The set-up of ``case`` at ``factor`` times the spacing, or None where the geometry
     is too small for it."""
     try:
-        return case.setup(build_params(type(params), {**_fields(params),
+        return case.setup(build_params(type(params), {**as_dict(params),
                                                       "dx": factor * params.dx}), scheme)
     except InputError:
         return None
@@ -139,12 +142,6 @@ def _coarse_probe(case, params, scheme: str):
                      "the spacing already exceeds it; use a larger dx or a smaller domain")
 
 
-def _fields(params) -> dict:
-    import dataclasses
-
-    return {f.name: getattr(params, f.name) for f in dataclasses.fields(params)}
-
-
 def sph_estimate(case, scheme: str, params, options: dict | None = None) -> dict:
     """The estimate of an SPH run (see the module docstring)."""
     from sph.schemes import make_scheme
@@ -176,11 +173,10 @@ def foam_estimate(case, params, cells: int) -> dict:
     scaled from the committed run of the same case nearest in mesh (the step follows the
     Courant number, so steps grow with the cells across); without one, t_end over the
     largest step the set-up allows, and the built-in rate."""
-    from validation.foam.refs import foam_results
     from validation.foam.runner import foam_module
 
     spec = foam_module(case).foam_spec(params, cells)
-    refs = [r for r in foam_results() if r["case"] == case.NAME and r.get("steps")
+    refs = [r for r in _committed_foam_runs() if r["case"] == case.NAME and r.get("steps")
             and r.get("cells") and r.get("wall_s")]
     if refs:
         ref = min(refs, key=lambda r: abs(r["cells_across"] - cells))
@@ -193,6 +189,15 @@ def foam_estimate(case, params, cells: int) -> dict:
     return {"solver": "interfoam", "cells": spec.n_cells, "steps": steps,
             "memory_bytes": BASE_MEMORY + spec.n_cells * BYTES_PER_CELL,
             "wall_s": START_S + spec.n_cells * steps * rate, "source": source}
+
+
+@functools.cache
+def _committed_foam_runs() -> tuple:
+    """The committed interFoam runs, read once per process (every interFoam job's
+    estimate uses them)."""
+    from validation.foam.refs import foam_results
+
+    return tuple(foam_results())
 
 
 def refusal(estimate: dict, max_wall: float | None = None,
@@ -234,7 +239,5 @@ def measured_over_estimated(result: dict, estimate: dict) -> dict:
 def _peak_rss() -> float:
     """This process's peak resident memory in bytes (a pool worker's covers its earlier
     runs too, so the ratio is an upper bound there)."""
-    import resource
-
     kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     return float(kb) * 1024 if os.uname().sysname == "Linux" else float(kb)

@@ -193,13 +193,16 @@ def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: i
     print(f"validate: {len(jobs)} runs on {workers} worker(s)"
           f"{' (quick)' if quick else ''}", flush=True)
     version = foam_version() if have_foam else ""
-    multi = [j for j in jobs if j.threads > 1]  # alone, so their threads have the cores
-    single = [k for k, j in enumerate(jobs) if j.threads == 1]
-    results = run_all([jobs[k] for k in single], digest, version, workers,
-                      [estimates[k] for k in single])
+
+    def subset(keep):
+        picked = [k for k, j in enumerate(jobs) if keep(j)]
+        return [jobs[k] for k in picked], [estimates[k] for k in picked]
+
+    single, single_est = subset(lambda j: j.threads == 1)
+    multi, multi_est = subset(lambda j: j.threads > 1)  # alone: their threads get the cores
+    results = run_all(single, digest, version, workers, single_est)
     if multi:
-        many = [k for k, j in enumerate(jobs) if j.threads > 1]
-        results += run_all(multi, digest, version, 1, [estimates[k] for k in many])
+        results += run_all(multi, digest, version, 1, multi_est)
     results += skipped
     foam_note = ""
     if not have_foam:

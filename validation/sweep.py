@@ -54,8 +54,10 @@ def run_sweep(case_name: str, solver: str, scheme: str, dx: list, cells: list,
     case = get_case(case_name)
     if solver not in ("sph", "interfoam"):
         raise InputError(f"unknown solver '{solver}'; allowed: sph, interfoam")
-    if solver == "sph" and scheme not in ("wcsph", "muller"):
-        raise InputError(f"unknown scheme '{scheme}'; allowed: wcsph, muller")
+    from sph.schemes import SCHEMES
+
+    if solver == "sph" and scheme not in SCHEMES:
+        raise InputError(f"unknown scheme '{scheme}'; allowed: {', '.join(SCHEMES.names())}")
     sizes = _sizes(solver, dx, cells)
     if solver == "sph":
         for value in sizes:
