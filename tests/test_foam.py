@@ -73,6 +73,27 @@ def test_a_crashing_interfoam_gives_failed_with_the_log_tail(tmp_path, monkeypat
 
 
 @pytest.mark.smoke
+def test_a_failed_companion_run_leaves_its_metrics_nan_with_the_reason(tmp_path, monkeypatch):
+    """The drop at rest runs beside a finished oscillating drop; when it crashes, its two
+    metrics are NaN with the crash in their note, and the main run's metrics stand."""
+    from validation.foam.runner import with_companions
+
+    _fake_tools(tmp_path / "bin", 1)
+    monkeypatch.setenv("PATH", f"{tmp_path / 'bin'}{os.pathsep}{os.environ['PATH']}")
+    case = get_case("droplet_oscillation")
+    finished = {"status": "ok", "metrics": {"period_error": 0.17}, "cells_across": 10,
+                "openfoam": "fake", "nprocs": 1}
+    result = with_companions(case, build_params(case.Params, {}), finished, tmp_path)
+    assert result["metrics"]["period_error"] == 0.17
+    assert all(result["metrics"][k] != result["metrics"][k]  # NaN
+               for k in ("laplace_jump_error", "spurious_speed"))
+    note = result["metric_notes"]["laplace_jump_error"]
+    assert note.startswith("the static run failed: ") and "last lines of log." in note
+    assert result["companions"]["static"]["status"] == "failed"
+    assert (tmp_path / "static" / "Allrun").exists() and (tmp_path / "result.json").exists()
+
+
+@pytest.mark.smoke
 def test_the_suite_goes_on_after_a_failed_interfoam(tmp_path, monkeypatch):
     from validation.plan import Job
     from validation.suite import execute
@@ -103,8 +124,9 @@ def test_missing_interfoam_is_reported_not_crashed(tmp_path, monkeypatch):
 # about 15% of it, asserted before the gate so that a known failure that gets worse fails
 KNOWN = {
     "droplet_oscillation": ("interFoam's period is 17.6% long at 10 cells across R: its "
-                            "curvature from the compressed alpha field is biased",
-                            {"period_error": 0.20}),
+                            "curvature from the compressed alpha field is biased, and the "
+                            "Laplace jump of the drop at rest is 12% low",
+                            {"period_error": 0.20, "laplace_jump_error": 0.14}),
 }
 COARSE = {"hydrostatic_column": 20, "poiseuille": 15, "dam_break": 10,
           "droplet_oscillation": 10}

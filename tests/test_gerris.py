@@ -8,7 +8,7 @@ import stat
 
 import pytest
 
-from validation.case import get_case
+from validation.case import case_names, get_case, optional_part
 from validation.gerris.refs import gerris_results
 from validation.gerris.runner import run_gerris
 from validation.params import build_params
@@ -67,3 +67,65 @@ def test_the_committed_summary_holds_every_level_and_passes_at_the_finest():
     assert finest["level"] == max(LEVELS) and finest["status"] == "ok"
     assert finest["gates"] and all(g["pass"] for g in finest["gates"]), finest["gates"]
     assert all(r["source"].startswith("committed summary") for r in runs)
+
+
+GERRIS_CASES = [n for n in case_names() if optional_part(get_case(n), "gerris") is not None]
+
+
+@pytest.mark.parametrize("name", GERRIS_CASES)
+def test_each_gerris_set_up_renders_with_its_probe_points_inside_its_boxes(name):
+    """The rendered files name as many boxes as they define, and every probe point lies
+    inside the union of those boxes (Gerris would silently skip a point outside)."""
+    import numpy as np
+
+    from validation.gerris.runner import gerris_module, render
+
+    case = get_case(name)
+    part = gerris_module(case)
+    level = min(part.LEVELS)
+    files = dict(render(case, part, build_params(case.Params, {}), level))
+    nx, ny = getattr(part, "BOXES", (1, 1))
+    sims = [text for n, text in files.items() if n.endswith(".gfs")]
+    for gfs in sims:
+        header = next(line for line in gfs.splitlines() if "GfsSimulation" in line)
+        boxes = sum(line.startswith("GfsBox") for line in gfs.splitlines())
+        assert int(header.split()[0]) == boxes == nx * ny
+    side = float(sims[0].split("L = ")[1].split()[0])
+    for n, text in files.items():
+        if n.endswith(".points"):
+            xy = np.loadtxt(text.splitlines(), ndmin=2)[:, :2]
+            assert len(xy) > 0 and any(n.removesuffix(".points") in gfs for gfs in sims)
+            assert (xy[:, 0] > -side / 2).all() and (xy[:, 0] < (nx - 0.5) * side).all()
+            assert (xy[:, 1] > -side / 2).all() and (xy[:, 1] < (ny - 0.5) * side).all()
+
+
+def test_an_output_location_file_is_read_as_one_table_per_time(tmp_path):
+    from validation.gerris.runner import location
+
+    path = tmp_path / "probe"
+    path.write_text("# 1:t 2:x 3:y 4:z 5:P 6:T\n0 0.1 0 0 5 1\n0 0.2 0 0 4 0\n"
+                    "0.5 0.1 0 0 6 1\n0.5 0.2 0 0 3 0.5\n")
+    times, tables = location(path)
+    assert times == [0.0, 0.5]
+    assert tables[1]["P"].tolist() == [6.0, 3.0] and tables[0]["x"].tolist() == [0.1, 0.2]
+
+
+@pytest.mark.skipif(shutil.which("gerris2D") is None, reason="Gerris is not installed")
+def test_poiseuille_in_gerris_converges_at_second_order(tmp_path):
+    """The start-up flow between plates, periodic along x: the steady error against the
+    parabola falls by about 4 per level (a first-order error would fall by 2)."""
+    case = get_case("poiseuille")
+    params = build_params(case.Params, {})
+    coarse, fine = (run_gerris(case, params, level, tmp_path / str(level)) for level in (3, 4))
+    assert coarse["status"] == fine["status"] == "ok", (coarse["reason"], fine["reason"])
+    ratio = coarse["metrics"]["u_l2_steady"] / fine["metrics"]["u_l2_steady"]
+    assert ratio > 3.0, ratio
+    assert fine["metrics"]["v_max_cross"] < 1e-6
+
+
+def test_sweep_gerris_refuses_a_level_outside_the_range_in_one_line(capsys):
+    from validation.cli import main
+
+    assert main(["sweep", "poiseuille", "--solver", "gerris", "--level", "2"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == "error: --level must be integers from 3 to 12, got '2'"

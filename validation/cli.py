@@ -68,7 +68,7 @@ def _case_arg(p):
 
 
 def _scheme_args(p, many: bool):
-    solvers = SOLVERS[:2] if many else SOLVERS
+    solvers = SOLVERS
     p.add_argument("--solver", default="sph", choices=solvers,
                    help=f"sph (default) or a grid solver: {', '.join(solvers[1:])}")
     from sph.schemes import SCHEMES
@@ -82,6 +82,8 @@ def _scheme_args(p, many: bool):
                        help="sph: the particle spacings")
         p.add_argument("--cells", nargs="+", default=[], metavar="N",
                        help="interfoam: the meshes, as cells across the length scale")
+        p.add_argument("--level", nargs="+", default=[], metavar="L", dest="levels",
+                       help="gerris: the refinement levels, 2^L cells across a box")
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -330,7 +332,7 @@ def _dispatch(args, argv) -> int:
 
         options = scheme_options(key_values("--option", args.option))
         return run_sweep(args.case, args.solver, args.scheme, args.dx, args.cells,
-                         options=options, max_wall=_bound("--max-wall", args.max_wall),
+                         args.levels, options=options, max_wall=_bound("--max-wall", args.max_wall),
                          max_memory=_bound("--max-memory", args.max_memory),
                          dry_run=args.dry_run, scheduler=args.scheduler)
     if args.command == "bench":

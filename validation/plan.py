@@ -99,8 +99,12 @@ def gerris_jobs(name: str, quick: bool) -> list:
     if part is None:
         return []
     levels = sorted(part.LEVELS)[:1] if quick else part.LEVELS
-    return [Job(name, "gerris", "gerris", str(run_folder(name, "gerris", level)), level=level,
-                gated=level == max(levels)) for level in levels]
+    return [gerris_job(name, level, gated=level == max(levels)) for level in levels]
+
+
+def gerris_job(case: str, level: int, **kw) -> Job:
+    return Job(case, "gerris", "gerris", str(run_folder(case, "gerris", level)),
+               level=int(level), **kw)
 
 
 def foam_jobs(name: str, quick: bool) -> list:

@@ -199,9 +199,11 @@ def gerris_estimate(case, params, level: int) -> dict:
     committed run of the same case nearest in level (measured: each level costs about 11
     times the one below); without one, the built-in interFoam rate per cell and 100 steps
     per level."""
+    from validation.case import optional_part
     from validation.gerris.refs import gerris_results
 
-    cells = 4**level
+    part = optional_part(case, "gerris")
+    cells = math.prod(getattr(part, "BOXES", (1,))) * 4**level
     refs = [r for r in gerris_results() if r["case"] == case.NAME and r.get("wall_s")]
     if refs:
         ref = min(refs, key=lambda r: abs(r["level"] - level))

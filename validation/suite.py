@@ -114,14 +114,12 @@ def execute(job: Job, digest: str, foam_version: str, estimate: dict | None = No
     if job.solver == "gerris":
         return _execute_gerris(job, case, params)
     if job.solver == "interfoam":
-        from validation.foam.runner import build_case, foam_module, refresh, run_interfoam
+        from validation.foam.runner import reused as foam_reused
+        from validation.foam.runner import run_interfoam
 
-        _, _, key = build_case(foam_module(case), params, job.cells, 1, foam_version)
-        result = cached(job.out, key)
+        result = foam_reused(case, params, job.cells, job.out, foam_version)
         reused = result is not None
-        if reused:
-            result = refresh(case, params, result, Path(job.out))
-        else:
+        if not reused:
             result = run_interfoam(case, params, job.cells, job.out, estimate=estimate)
     else:
         import numba

@@ -1,4 +1,5 @@
-"""``python -m validation sweep CASE --solver sph|interfoam [--scheme S] --dx DX ...``:
+"""``python -m validation sweep CASE --solver sph|interfoam|gerris [--scheme S] --dx DX ...``
+(``--cells N ...`` for interFoam, ``--level L ...`` for Gerris):
 one case at several resolutions, the step ``make validate`` makes for every case,
 exposed on its own. Runs go to the same folders as the suite's and are reused the same
 way; the table gives each run's primary error, cost and the fitted order of convergence.
@@ -11,26 +12,36 @@ import os
 
 from validation.case import get_case
 from validation.params import InputError, build_params
-from validation.plan import foam_job, sph_job
+from validation.plan import foam_job, gerris_job, sph_job
 from validation.report.analysis import across, error, observed_order
 
 
 def sweep_jobs(case_name: str, solver: str, scheme: str, sizes: list,
                options: dict | None = None) -> list:
-    """Jobs for ``sizes``: spacings (SPH) or cells across the length scale (interFoam)."""
+    """Jobs for ``sizes``: spacings (SPH), cells across the length scale (interFoam) or
+    refinement levels (Gerris)."""
     if solver == "interfoam":
         return [foam_job(case_name, c) for c in sizes]
+    if solver == "gerris":
+        return [gerris_job(case_name, level) for level in sizes]
     return [sph_job(case_name, scheme, dx, options) for dx in sizes]
 
 
-def _sizes(solver: str, dx: list, cells: list) -> list:
+def _integers(solver: str, flag: str, texts: list, low: int, high: int | None) -> list:
+    allowed = f"integers >= {low}" if high is None else f"integers from {low} to {high}"
+    if not texts:
+        raise InputError(f"sweep --solver {solver}: give {flag} N [N ...] ({allowed})")
+    bad = [t for t in texts if not t.isdigit() or int(t) < low or (high and int(t) > high)]
+    if bad:
+        raise InputError(f"{flag} must be {allowed}, got {bad[0]!r}")
+    return sorted({int(t) for t in texts})
+
+
+def _sizes(solver: str, dx: list, cells: list, levels: list) -> list:
     if solver == "interfoam":
-        if not cells:
-            raise InputError("sweep --solver interfoam: give --cells N [N ...] (integers >= 4)")
-        bad = [c for c in cells if not c.isdigit() or int(c) < 4]
-        if bad:
-            raise InputError(f"--cells must be integers >= 4, got {bad[0]!r}")
-        return sorted({int(c) for c in cells})
+        return _integers(solver, "--cells", cells, 4, None)
+    if solver == "gerris":
+        return _integers(solver, "--level", levels, 3, 12)
     if not dx:
         raise InputError("sweep --solver sph: give --dx DX [DX ...] (positive numbers)")
     out = []
@@ -46,19 +57,20 @@ def _sizes(solver: str, dx: list, cells: list) -> list:
 
 
 def run_sweep(case_name: str, solver: str, scheme: str, dx: list, cells: list,
-              workers: int = 0, options: dict | None = None, max_wall=None,
-              max_memory=None, dry_run: bool = False, scheduler: str | None = None) -> int:
+              levels: list | None = None, workers: int = 0, options: dict | None = None,
+              max_wall=None, max_memory=None, dry_run: bool = False,
+              scheduler: str | None = None) -> int:
     from validation.foam.runner import foam_version, missing_tools
     from validation.suite import code_digest, preflight, run_all
 
     case = get_case(case_name)
-    if solver not in ("sph", "interfoam"):
-        raise InputError(f"unknown solver '{solver}'; allowed: sph, interfoam")
+    if solver not in ("sph", "interfoam", "gerris"):
+        raise InputError(f"unknown solver '{solver}'; allowed: sph, interfoam, gerris")
     from sph.schemes import SCHEMES
 
     if solver == "sph" and scheme not in SCHEMES:
         raise InputError(f"unknown scheme '{scheme}'; allowed: {', '.join(SCHEMES.names())}")
-    sizes = _sizes(solver, dx, cells)
+    sizes = _sizes(solver, dx, cells, levels or [])
     if solver == "sph":
         for value in sizes:
             build_params(case.Params, {"dx": value})  # a bad dx is a one-line error here

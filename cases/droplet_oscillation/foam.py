@@ -7,11 +7,17 @@ The x semi-axis is that of the equivalent ellipse, 2 sqrt(<(x - x_mean)^2>) weig
 alpha over the cells of each written time, as in the SPH run. (The alpha = 0.5 crossing
 along the x axis gives the same period but is noisy with interface wiggles.) The initial alpha
 is written by ``init_alpha.py`` from the cell centres. The time step is held below the
-capillary limit of Brackbill et al. (1992). A circular drop at rest is not run, so the
-interFoam result has no ``spurious_speed``.
+capillary limit of Brackbill et al. (1992).
+
+The companion run ``static`` is the circular drop at rest (eps = 0) in the same box for
+``STATIC_TIME`` of t_end: its Laplace jump is the mean ``p`` inside r < R/2 minus outside
+r > 3R/2 at the last written time, and its spurious speed the largest |U| over the
+written times, as for SPH and Gerris.
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 import numpy as np
 
@@ -63,10 +69,27 @@ def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
     area = series["area"]["y"]
     out = score(p, series["semi_axis"]["t"], series["semi_axis"]["y"],
                 (area[-1] - area[0]) / area[0], rho_out=spec.air.rho)
-    why = {k: "the interFoam set-up runs no drop at rest"
-           for k in ("laplace_jump_error", "spurious_speed")}
-    return {**out, **dict.fromkeys(why, float("nan")),
-            "_why": {**out.get("_why", {}), **why}}
+    return out
+
+
+COMPANION_METRICS = {"static": ("laplace_jump_error", "spurious_speed")}
+
+
+def foam_companions(p, cells: int) -> dict:
+    """The circular drop at rest, run beside the oscillating one."""
+    from cases.droplet_oscillation import STATIC_TIME
+
+    return {"static": foam_spec(replace(p, eps=0.0, t_end=STATIC_TIME * p.t_end), cells)}
+
+
+def foam_companion_metrics(p, name: str, spec: FoamSpec, case_dir) -> dict:
+    from cases.droplet_oscillation import pressure_jump, static_metrics
+
+    frames = [cell_fields(case_dir, t) for t in written_times(case_dir)[1:]]
+    last = frames[-1]
+    jump = pressure_jump(last["p"], last.area, np.hypot(*last.xy.T), p.R)
+    fastest = max(float(np.linalg.norm(f["U"], axis=1).max()) for f in frames)
+    return static_metrics(p, jump, fastest)
 
 
 GATES = [

@@ -40,16 +40,25 @@ def foam_spec(p, cells: int) -> FoamSpec:
 
 def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
     f = cell_fields(case_dir)
-    alpha, y = f["alpha.water"], f.xy[:, 1]
+    return grid_metrics(p, f.xy[:, 1], f["alpha.water"], f["p"], f["U"], f.area,
+                        spec.hi[0] - spec.lo[0], spec.hi[1], spec.spacing)
+
+
+def grid_metrics(p, y, alpha, pressure, velocity, area, width: float, top: float,
+                 spacing: float) -> dict:
+    """The SPH metrics from the cells of any grid solver: gauge pressure zero at the top of
+    a box of height ``top``, so the exact water pressure adds the air column's weight,
+    rho_air g (top - H); the cells within ``BAND_CELLS`` of the surface are left out."""
     water = alpha > 0.5
-    below = water & (y < p.H - BAND_CELLS * spec.spacing)
-    exact = hydrostatic_pressure(y[below], p.rho0, p.g, p.H) + AIR.rho * p.g * (spec.hi[1] - p.H)
+    below = water & (y < p.H - BAND_CELLS * spacing)
+    exact = hydrostatic_pressure(y[below], p.rho0, p.g, p.H) + AIR.rho * p.g * (top - p.H)
     scale = p.rho0 * p.g * p.H
-    depth = float(np.sum(alpha * f.area) / (spec.hi[0] - spec.lo[0]))
+    depth = float(np.sum(alpha * area) / width)
     return {
-        "pressure_l2": M.rel_l2(f["p"][below], exact, scale),
-        "pressure_linf": M.rel_linf(f["p"][below], exact, scale),
-        "max_speed": float(np.linalg.norm(f["U"][water], axis=1).max() / math.sqrt(p.g * p.H)),
+        "pressure_l2": M.rel_l2(pressure[below], exact, scale),
+        "pressure_linf": M.rel_linf(pressure[below], exact, scale),
+        "max_speed": float(np.linalg.norm(velocity[water], axis=1).max() /
+                           math.sqrt(p.g * p.H)),
         "surface_drift": (depth - p.H) / p.H,
     }
 

@@ -21,12 +21,13 @@ COMMAND = "make openfoam-refs  (python -m validation openfoam-refs)"
 
 def regenerate(nprocs: int = 1, cases=None) -> int:
     """Run every case (or those named in ``cases``) at its meshes (``CELLS`` of its
-    ``foam`` module) and write its summary. Returns 0 when every run finished, 1 otherwise
-    (the summary is still written)."""
+    ``foam`` module), reusing unchanged finished runs, and write its summary. Returns 0
+    when every run finished, 1 otherwise (the summary is still written)."""
     from validation.foam.runner import (
         default_foam_dir,
         foam_version,
         missing_tools,
+        reused,
         run_interfoam,
     )
 
@@ -44,8 +45,9 @@ def regenerate(nprocs: int = 1, cases=None) -> int:
         params = build_params(case.Params, {})
         runs = []
         for cells in foam.CELLS:
-            r = run_interfoam(case, params, cells, default_foam_dir(name, cells, nprocs),
-                              nprocs=nprocs)
+            out = default_foam_dir(name, cells, nprocs)
+            r = (reused(case, params, cells, out, version) if nprocs == 1 else None) or \
+                run_interfoam(case, params, cells, out, nprocs=nprocs)
             print(f"{name:22s} {cells:4d} cells across  {r['status']:7s} {r['wall_s']:7.1f} s")
             bad += r["status"] != "ok"
             runs.append({k: v for k, v in r.items() if k != "reason" or v})

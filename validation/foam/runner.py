@@ -156,7 +156,67 @@ def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv
         result["estimate"] = estimate
         result["estimate_ratio"] = measured_over_estimated(result, estimate)
     write_json(out_dir / "result.json", result)
+    return with_companions(case, params, result, out_dir, timeout)
+
+
+def reused(case, params, cells: int, out_dir, version: str | None = None) -> dict | None:
+    """The finished run in ``out_dir`` when its generated files and OpenFOAM's version are
+    unchanged (read again when only the reading code changed, its companions brought up
+    to date); None otherwise."""
+    from validation.suite import cached
+
+    _, _, key = build_case(foam_module(case), params, cells, 1,
+                           foam_version() if version is None else version)
+    result = cached(out_dir, key)
+    return refresh(case, params, result, Path(out_dir)) if result else None
+
+
+def with_companions(case, params, result: dict, out_dir: Path, timeout=None) -> dict:
+    """``result`` with the metrics of the case's companion runs merged in: the extra
+    interFoam cases that its ``foam_companions(params, cells)`` names ({name: FoamSpec},
+    such as the drop at rest), each run in ``out_dir/<name>`` and read by
+    ``foam_companion_metrics(params, name, spec, case_dir)``. Each companion has its own
+    input key, so that adding or changing one never reruns the main case; an unchanged
+    finished companion is read again, not rerun. A failed companion leaves its metrics
+    (``COMPANION_METRICS[name]``) NaN, with the reason."""
+    foam = foam_module(case)
+    if result.get("status") != "ok" or not hasattr(foam, "foam_companions"):
+        return result
+    version, nprocs = result.get("openfoam", foam_version()), result.get("nprocs", 1)
+    done = dict(result.get("companions", {}))
+    metrics, notes = dict(result["metrics"]), dict(result.get("metric_notes", {}))
+    for name, spec in foam.foam_companions(params, result["cells_across"]).items():
+        spec.foam_api = version
+        files = render_case(spec, nprocs)
+        key, case_dir = case_key(files, version), Path(out_dir) / name
+        previous = done.get(name, {})
+        if previous.get("input_key") == key and previous.get("status") == "ok" and \
+                case_dir.is_dir():
+            status, reason, wall = "ok", "", previous["wall_s"]
+        else:
+            status, reason, *_, wall = _execute(_NoPost, params, spec, files, case_dir,
+                                                nprocs, timeout)
+        if status == "ok":
+            found = foam.foam_companion_metrics(params, name, spec, case_dir)
+            for k in found:
+                notes.pop(k, None)
+        else:
+            found = dict.fromkeys(foam.COMPANION_METRICS[name], float("nan"))
+            notes.update(dict.fromkeys(found, f"the {name} run {status}: {reason}"))
+        metrics.update(found)
+        done[name] = {"input_key": key, "status": status, "reason": reason, "wall_s": wall}
+    result = dict(result, metrics=metrics, metric_notes=notes, companions=done,
+                  gates=check_gates(getattr(foam, "GATES", []), metrics))
+    write_json(Path(out_dir) / "result.json", result)
     return result
+
+
+class _NoPost:
+    """Stands in for the case part when a companion run finishes: its owner reads it."""
+
+    @staticmethod
+    def foam_metrics(*_):
+        return {}
 
 
 def post_key(case) -> str:
@@ -183,7 +243,7 @@ def refresh(case, params, result: dict, out_dir: Path) -> dict:
     case_dir = Path(out_dir) / result.get("case_dir", "case")
     if result.get("status") != "ok" or result.get("post_key") == post_key(case) or \
             not case_dir.is_dir():
-        return result
+        return with_companions(case, params, result, Path(out_dir))
     foam = foam_module(case)
     spec = foam.foam_spec(params, result["cells_across"])
     metrics, series, profiles = post_process(foam, params, spec, case_dir)
@@ -192,7 +252,7 @@ def refresh(case, params, result: dict, out_dir: Path) -> dict:
                   post_key=post_key(case),
                   gates=check_gates(getattr(foam, "GATES", []), metrics))
     write_json(Path(out_dir) / "result.json", result)
-    return result
+    return with_companions(case, params, result, Path(out_dir))
 
 
 def _steps(case_dir: Path) -> int:

@@ -47,14 +47,25 @@ def gerris_version() -> str:
 
 
 def render(case, part, params, level: int) -> list[tuple[str, str]]:
-    """[(file name, text)] of the simulation files of ``case`` at ``level``, from the
-    case part's ``gerris_files(params, level)``: [(template, file name, context)]."""
-    folder = Path(part.__file__).with_name("gerris")
-    env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(folder)),
-                             undefined=jinja2.StrictUndefined, trim_blocks=True,
-                             lstrip_blocks=True)
-    return [(name, env.get_template(template).render(level=level, **context))
-            for template, name, context in part.gerris_files(params, level)]
+    """[(file name, text)] of the files of ``case`` at ``level`` (the ``.gfs`` files and
+    the point lists of their probes), from the case part's ``gerris_files(params,
+    level)``: [(template, file name, context)], a template named in the part's ``gerris/``
+    folder or by its full path (a set-up borrowed from another case)."""
+    out = []
+    for template, name, context in part.gerris_files(params, level):
+        path = Path(template) if Path(template).is_absolute() else \
+            Path(part.__file__).with_name("gerris") / template
+        env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(path.parent)),
+                                 undefined=jinja2.StrictUndefined, trim_blocks=True,
+                                 lstrip_blocks=True)
+        out.append((name, env.get_template(path.name).render(level=level, **context)))
+    return out
+
+
+def points(name: str, xy) -> tuple:
+    """An entry of ``gerris_files``: the list of points ``name`` that an
+    ``OutputLocation`` probe reads (Gerris's coordinates, one "x y 0" per line)."""
+    return str(Path(__file__).with_name("points.j2")), name, {"points": list(xy)}
 
 
 def input_key(files: list, version: str) -> str:
@@ -90,6 +101,18 @@ def stats_max(path: Path) -> dict:
     return {"t": list(t), "y": list(y)}
 
 
+def location(path: Path) -> tuple[list, list]:
+    """An ``OutputLocation`` file as (times, [{column: values along the points}]): one
+    table per output time, its columns named by the file's header (t, x, y, P, U, T...)."""
+    path = Path(path)
+    header = path.read_text().splitlines()[0].lstrip("#").split()
+    names = [h.split(":", 1)[1] for h in header]
+    data = np.loadtxt(path, comments="#", ndmin=2)
+    times = np.unique(data[:, 0])
+    tables = [{n: data[data[:, 0] == t, k] for k, n in enumerate(names)} for t in times]
+    return times.tolist(), tables
+
+
 def read_vtk(path: Path) -> dict:
     """The cell fields of a Gerris VTK file (pyvista), with cell centres and areas."""
     import pyvista as pv
@@ -118,6 +141,7 @@ def _execute(part, params, files: list, case_dir: Path, timeout):
     start = time.perf_counter()
     for name, text in files:
         (case_dir / name).write_text(text)
+    for name in (n for n, _ in files if n.endswith(".gfs")):
         log = case_dir / f"log.{Path(name).stem}"
         try:
             with log.open("w") as fh:

@@ -37,6 +37,13 @@ def comparison_plots(case, runs: list, folder: Path) -> list:
     return part.plots(runs, folder) if part is not None else []
 
 
+def findings(case, runs: list) -> list:
+    """Sentences that the case's ``plots.py`` draws from the runs (``findings(runs)``),
+    such as which grid solver is its trusted reference and why."""
+    part = optional_part(case, "plots")
+    return part.findings(runs) if hasattr(part, "findings") else []
+
+
 def case_page(name: str, runs: list, folder: Path) -> dict:
     case = get_case(name)
     groups = A.by_method(runs)
@@ -58,6 +65,7 @@ def case_page(name: str, runs: list, folder: Path) -> dict:
         "conv_png": P.convergence(runs, case.PRIMARY, folder / f"{name}_convergence.png"),
         "cost_png": P.accuracy_cost(runs, case.PRIMARY, folder / f"{name}_cost.png"),
         "plots": comparison_plots(case, runs, folder),
+        "findings": findings(case, runs),
         "sources": [source_of(t) for t in getattr(case, "REFERENCES", ())],
         "grid_solver": optional_part(case, "foam") is not None,
         "snapshots": snapshot_figure(name, runs, folder),
