@@ -47,7 +47,8 @@ class SchemeConfig:
     hdx: float = option(1.3, "h / dx (for Mueller's kernels h is the support radius)",
                         lower=">0")
     c0_factor: float = option(10.0, "speed of sound over U", lower=">0")
-    eos: str = option("tait", "equation of state", ("tait", "linear"))
+    eos: str = option("tait", "equation of state (clamped: the linear law, p >= 0)",
+                      ("tait", "linear", "clamped"))
     gamma: float = option(7.0, "Tait exponent", lower=">0")
     stiffness: float = option(0.0, "Mueller's k in p = k (rho - rho0); 0 means c0^2",
                               lower=">=0")

@@ -1,7 +1,8 @@
-"""Equations of state, registered by name. Both are p = B ((rho/rho0)^gamma - 1):
+"""Equations of state, registered by name. The first two are p = B ((rho/rho0)^gamma - 1):
 
-* ``tait``   — gamma = 7, B = rho0 c0^2 / gamma (Monaghan 1994; Batchelor 1967);
-* ``linear`` — gamma = 1, B = k rho0, i.e. p = k (rho - rho0) (Müller et al. 2003, eq. 12).
+* ``tait``    — gamma = 7, B = rho0 c0^2 / gamma (Monaghan 1994; Batchelor 1967);
+* ``linear``  — gamma = 1, B = k rho0, i.e. p = k (rho - rho0) (Müller et al. 2003, eq. 12);
+* ``clamped`` — max(0, k (rho - rho0)), the linear law without tension (``clamped.py``).
 """
 
 from sph.registry import Registry
@@ -46,3 +47,10 @@ def tait(b):
 @EOS.add("linear")
 def linear(b):
     _contribute(b, "linear")
+
+
+def _register_all():
+    from sph.eos import clamped  # noqa: F401
+
+
+_register_all()
