@@ -61,7 +61,7 @@ class SchemeConfig:
     alpha: float = option(0.02, "artificial viscosity coefficient", lower=">=0")
     pressure_form: str = option("rho_j", "Mueller's pressure force divides by rho_j (the "
                                 "paper) or by rho_i", ("rho_j", "rho_i"))
-    walls: str = option("adami", "wall treatment", ("adami", "reflect", "none"))
+    walls: str = option("adami", "wall treatment", ("adami", "reflect", "akinci", "none"))
     wall_velocity: str = option("no_slip", "wall condition on the tangential velocity",
                                 ("no_slip", "free_slip"))
     wall_layers: int = option(0, "wall particle layers; 0 covers the kernel support",

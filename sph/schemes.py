@@ -66,6 +66,7 @@ def _common_consts(b: SchemeBuilder, b_tait: float, gamma: float, h: float) -> N
         sigma=cfg.sigma, normal_threshold=cfg.normal_threshold / h,
         free_slip=1.0 if cfg.wall_velocity == "free_slip" else 0.0,
         divide_by_rho_i=1.0 if cfg.pressure_form == "rho_i" else 0.0,
+        mirror_walls=1.0 if cfg.walls == "akinci" else 0.0,
     )
 
 

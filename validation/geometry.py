@@ -2,22 +2,43 @@
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import math
 
 from sph.particles import Particles, wall_layers
 from sph.schemes import SCHEMES
 
+PARTICLE_WALLS = ("adami", "akinci")  # wall treatments made of wall particles
+_CHOSEN = contextvars.ContextVar("scheme_options", default=None)
+
+
+@contextlib.contextmanager
+def chosen_options(options: dict):
+    """Let the set-up that a case builds inside this block see the run's own scheme
+    options (``walls``, ``hdx``), so that a wall treatment chosen by option gets the wall
+    particles it needs."""
+    token = _CHOSEN.set(dict(options or {}))
+    try:
+        yield
+    finally:
+        _CHOSEN.reset(token)
+
+
+def _chosen() -> dict:
+    return _CHOSEN.get() or {}
+
 
 def wall_kind(scheme: str) -> str:
-    return SCHEMES.get(scheme).defaults["walls"]
+    return _chosen().get("walls", SCHEMES.get(scheme).defaults["walls"])
 
 
 def support_layers(scheme: str, hdx: float | None = None) -> int:
-    """Dummy-wall layers that cover a full kernel support (Adami et al. 2012)."""
+    """Wall-particle layers that cover a full kernel support (Adami et al. 2012)."""
     defaults = SCHEMES.get(scheme).defaults
     from sph.kernels import get_kernel
 
-    h = hdx if hdx is not None else defaults["hdx"]
+    h = hdx if hdx is not None else _chosen().get("hdx", defaults["hdx"])
     return max(1, math.ceil(get_kernel(defaults["kernel"]).support * h - 1e-9))
 
 
@@ -30,9 +51,10 @@ def lattice_smoothing(scheme: str, hdx: float) -> dict:
 
 
 def with_walls(fluid: Particles, scheme: str, lo, hi, dx: float, rho0: float, faces) -> Particles:
-    """``fluid`` plus dummy wall particles on ``faces`` when the scheme uses them; the
-    Müller scheme's reflecting walls are the domain faces themselves and need none."""
-    if wall_kind(scheme) != "adami":
+    """``fluid`` plus wall particles on ``faces`` when the scheme's walls are made of them
+    (dummy particles, boundary particles); reflecting walls are the domain faces
+    themselves and need none."""
+    if wall_kind(scheme) not in PARTICLE_WALLS:
         return fluid
     walls = wall_layers(lo, hi, dx, support_layers(scheme), rho0, faces)
     return Particles.concat(fluid, walls)

@@ -1,0 +1,62 @@
+"""Boundary particles of Akinci et al. (2012), "Versatile rigid-fluid coupling for
+incompressible SPH", for summation-density schemes.
+
+Each wall particle b gets the volume of its own layer, V_b = 1 / sum_k W_bk over the
+wall particles k (eq. 4), and contributes Psi_b = rho0 V_b to the fluid's density
+(eq. 6): rho_i = sum_j m_j W_ij + sum_b Psi_b W_ib, so a fluid particle next to a wall
+no longer sees a density deficit. Its pressure force on fluid particle i mirrors i's own
+pressure (eq. 10): a_i = - sum_b Psi_b p_i / rho_i^2 grad W_ib, which the mean-pressure
+term gives when p_b = p_i and rho_b = rho_i (``mirror_walls``). The walls' faces still
+reflect a particle that reaches them, as the plain scheme's do.
+"""
+
+import numpy as np
+from numba import njit, prange
+
+from sph.kernels import get_kernel
+from sph.walls import WALLS
+
+
+@njit(cache=True, parallel=True)
+def wall_volumes(x, nf, cutoff, w, h, norm, dim):
+    """V_b = 1 / sum_k W(|x_b - x_k|) over the wall particles k >= nf (k = b included)."""
+    n = x.shape[0]
+    out = np.zeros(n - nf)
+    for b in prange(nf, n):
+        total = 0.0
+        for k in range(nf, n):
+            r2 = 0.0
+            for d in range(x.shape[1]):
+                dx = x[b, d] - x[k, d]
+                r2 += dx * dx
+            if r2 < cutoff * cutoff:
+                total += w(np.sqrt(r2), h, norm, dim)
+        out[b - nf] = 1.0 / total
+    return out
+
+
+def set_wall_masses(sim, kernel: str, h: float, rho0: float) -> None:
+    """Give the wall particles the mass Psi_b = rho0 V_b and the density rho0."""
+    s, nf = sim.state, sim.nf
+    if s.x.shape[0] == nf:
+        return
+    k = get_kernel(kernel)
+    dim = s.x.shape[1]
+    volumes = wall_volumes(s.x, nf, k.support * h, k.impl.w, h, k.norm(dim, h), dim)
+    s.m[nf:] = rho0 * volumes
+    s.rho[nf:] = rho0
+
+
+@WALLS.add("akinci")
+def contribute(b):
+    cfg = b.cfg
+    if cfg.density != "summation":
+        raise ValueError(f"walls=akinci needs summation density; the {cfg.scheme} scheme "
+                         f"uses density={cfg.density}: use walls=adami (dummy particles) "
+                         "or walls=none")
+    from sph.walls import reflecting
+
+    reflecting.contribute(b)
+    b.parts[-1] = "walls:akinci (boundary particles, reflecting faces)"
+    kernel, h, rho0 = cfg.density_kernel, b.consts["h"], cfg.rho0
+    b.inits.insert(0, lambda sim: set_wall_masses(sim, kernel, h, rho0))

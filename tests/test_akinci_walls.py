@@ -1,0 +1,46 @@
+"""Akinci et al. (2012) boundary particles: the wall volumes against NumPy, and a fluid
+layer on a wall that sees no density deficit with them (0.70 rho0 without, at h = 3 dx)."""
+
+import numpy as np
+import pytest
+from terms.common import pairs, poly6
+
+from sph.kernels import get_kernel
+from sph.walls.akinci import wall_volumes
+from validation.case import get_case
+from validation.params import build_params
+from validation.runner import build_simulation
+
+pytestmark = pytest.mark.unit
+
+
+@pytest.mark.parametrize("dim", (2, 3))
+def test_wall_volumes_match_numpy(dim, rng):
+    nf, nw, h = 20, 80, 0.12
+    x = rng.random((nf + nw, dim)) * 0.5
+    k = get_kernel("poly6")
+    got = wall_volumes(x, nf, h, k.impl.w, h, k.norm(dim, h), dim)
+    _, r, mask = pairs(x[nf:], h, include_self=True)
+    want = 1.0 / np.where(mask, poly6(r, h, dim)[0], 0.0).sum(1)
+    np.testing.assert_allclose(got, want, rtol=1e-12)
+
+
+def _bottom_density(walls: str) -> float:
+    """Mean summation density / rho0 of the hydrostatic column's first fluid row."""
+    case = get_case("hydrostatic_column")
+    params = build_params(case.Params, {"dx": 0.1})
+    sim, _ = build_simulation(case, "muller", params, {"walls": walls, "hdx": 3.0})
+    sim.evaluate()
+    s = sim.state
+    x, rho = s.x[: sim.nf], s.rho[: sim.nf]
+    bottom = x[:, 1] < x[:, 1].min() + 1e-9
+    centre = bottom & (np.abs(x[:, 0] - 0.5) < 0.25)
+    return float(rho[centre].mean() / 1000.0), int(s.x.shape[0] - sim.nf)
+
+
+def test_boundary_particles_fill_the_density_deficit_at_a_wall():
+    plain, walls_plain = _bottom_density("reflect")
+    akinci, walls_akinci = _bottom_density("akinci")
+    assert walls_plain == 0 and walls_akinci > 0
+    assert plain < 0.9  # the deficit of a reflecting wall
+    assert abs(akinci - 1.0) < 0.05 and akinci > plain + 0.1
