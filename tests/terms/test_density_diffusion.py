@@ -22,3 +22,15 @@ def reference(st, c, nf, dim):
 def test_density_diffusion(dim, rng):
     check_term("density_diffusion", reference, rng, dim, scheme="wcsph",
                gravity=(0, -9.81, 0)[:dim], nu=1e-3, U=2.0, diffusion="fourtakas")
+
+
+def test_the_root_series_matches_the_power_on_both_branches():
+    """Against expm1(a log1p(u)), which has no cancellation at small u (the plain power
+    minus one loses about 1e-16 / |u| of its digits)."""
+    from sph.terms.density_diffusion import root_minus_one
+
+    for a in (1 / 7, 1.0 / 3.0, 1.0):
+        for u in np.r_[np.geomspace(1e-9, 0.0099, 30), -np.geomspace(1e-9, 0.0099, 30),
+                       -0.5, 0.02, 0.3]:
+            exact = np.expm1(a * np.log1p(u))
+            assert abs(root_minus_one(u, a) - exact) <= 1e-13 * abs(exact), (a, u)
