@@ -130,11 +130,15 @@ def execute(job: Job, digest: str, foam_version: str, estimate: dict | None = No
         result = cached(job.out, key)
         reused = result is not None
         if not reused:
+            before = numba.get_num_threads()
             numba.set_num_threads(min(job.threads, numba.config.NUMBA_NUM_THREADS))
-            result = run_sph(case, job.scheme, params, job.out, show_progress=False,
-                             extra={"input_key": key}, scheme_overrides=job.scheme_overrides,
-                             max_steps=job.max_steps, estimate=estimate)
-            numba.set_num_threads(1)
+            try:
+                result = run_sph(case, job.scheme, params, job.out, show_progress=False,
+                                 extra={"input_key": key},
+                                 scheme_overrides=job.scheme_overrides,
+                                 max_steps=job.max_steps, estimate=estimate)
+            finally:
+                numba.set_num_threads(before)
     return dict(result, reused=reused, group=job.group, out=str(job.out), gated=job.gated)
 
 
