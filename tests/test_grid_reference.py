@@ -51,3 +51,18 @@ def test_only_a_fresh_run_on_the_finest_mesh_replaces_the_committed_reference(ce
                                                           "height_mean_error"]
     else:
         assert got == committed and "grid_reference" not in out[0]
+
+
+def test_rescoring_keeps_each_grid_solvers_own_gates():
+    """A Gerris run scored again against this validate's interFoam run is checked with
+    Gerris's gates, an interFoam run with interFoam's, as they were before."""
+    from cases.dam_break import foam as foam_part
+    from cases.dam_break import gerris as gerris_part
+
+    gerris = dict(_run("gerris", 1.05), scheme="gerris")
+    foam = _run("interfoam", 1.0, max(CELLS))
+    out = {r["solver"]: r for r in against_grid_runs([gerris, foam])}
+    for solver, part in (("gerris", gerris_part), ("interfoam", foam_part)):
+        assert [g["metric"] for g in out[solver]["gates"]] == [g.metric for g in part.GATES]
+    [gap] = [g for g in out["gerris"]["gates"] if g["metric"] == "front_vs_reference"]
+    assert gap["value"] == pytest.approx(0.05, rel=1e-9) and not gap["pass"]

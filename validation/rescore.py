@@ -26,14 +26,16 @@ def against_grid_runs(results: list) -> list:
                       and "source" not in r), None)
         if fresh is None:
             continue
-        foam_gates = getattr(foam, "GATES", [])
+        grid_gates = {"interfoam": getattr(foam, "GATES", []),
+                      "gerris": getattr(optional_part(case, "gerris"), "GATES", [])}
         for k, r in enumerate(out):
             if r["case"] != name or r.get("group") != "sweep":
                 continue
             r = rescored(case, r, fresh["series"])
-            gates = foam_gates if r["solver"] == "interfoam" else case.GATES
-            out[k] = dict(r, gates=check_gates(gates, r["metrics"], None if
-                                               r["solver"] == "interfoam" else r["scheme"]),
+            grid = r["solver"] in grid_gates
+            gates = grid_gates[r["solver"]] if grid else case.GATES
+            out[k] = dict(r, gates=check_gates(gates, r["metrics"], None if grid
+                                               else r["scheme"]),
                           grid_reference=f"interFoam {fresh['cells_across']} cells across, "
                                          "run by this validate")
     return out
