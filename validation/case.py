@@ -73,9 +73,13 @@ class Gate:
 
 def check_gates(gates, metrics: dict, scheme: str | None = None) -> list:
     """Each gate of ``gates`` that applies to ``scheme`` (all of them when None), checked
-    against ``metrics``; a metric that is missing counts as NaN and fails."""
-    return [g.check(metrics.get(g.metric, math.nan)) for g in gates
-            if scheme is None or scheme in g.schemes]
+    against ``metrics``; a metric that is missing or null (NaN as stored in JSON)
+    counts as NaN and fails."""
+    def value(name):
+        v = metrics.get(name)
+        return math.nan if v is None else v
+
+    return [g.check(value(g.metric)) for g in gates if scheme is None or scheme in g.schemes]
 
 
 @dataclass
