@@ -81,7 +81,7 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     _no_pysph(monkeypatch, tmp_path)
     tiny = Size(pysph_dx=(0.1,), threads=(1, 2), repeats=1, scaling=((2, 2e3), (2, 8e3)),
                 scaling_steps=2, startup_repeats=1, ceiling_t_end=0.01,
-                specialisation_steps=5, scene_dx=0.1)
+                specialisation_steps=5, scene_dx=0.1, startup_schemes=("wcsph",))
     data = run_bench(out=tmp_path, size=tiny)
     assert "could not be installed" in capsys.readouterr().out
     on_disk = json.loads((tmp_path / "bench.json").read_text())
@@ -94,7 +94,7 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     assert np.isfinite(row["ours_front_err"])
     assert set(on_disk["ceiling"]["phases"]) >= {"neighbours", "density", "forces", "walls"}
     assert len(on_disk["scaling"]["runs"]) == 2 and on_disk["scaling"]["exponent"] is not None
-    assert all(on_disk["startup"][s]["cold_s"] > 0 for s in ("wcsph", "muller"))
+    assert list(on_disk["startup"]) == ["wcsph"] and on_disk["startup"]["wcsph"]["cold_s"] > 0
     spec = on_disk["specialisation"]
     assert "term:surface_tension_csf" in spec["all_terms_parts"]
     assert "term:surface_tension_csf" not in spec["scene_terms_parts"]

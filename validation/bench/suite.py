@@ -31,6 +31,7 @@ class Size:
     ceiling_t_end: float
     specialisation_steps: int = 200
     scene_dx: float = scene.PYSPH_DX  # the ceiling's and the specialisation's spacing
+    startup_schemes: tuple = ("wcsph", "muller")  # the schemes whose start-up is timed
 
 
 FULL = Size(pysph_dx=(0.03, 0.015), threads=(1, 2), repeats=3, scaling=scaling.SIZES,
@@ -115,7 +116,7 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
         "ceiling": {k: top[k] for k in ("pairs_per_s_ceiling", "pairs_per_s_step", "ratio",
                                         "phases", "threads")} | {"by_threads": ceil},
         "scaling": scaling.run(size.scaling, size.scaling_steps, log),
-        "startup": startup.run(("wcsph", "muller"), size.startup_repeats, log),
+        "startup": startup.run(size.startup_schemes, size.startup_repeats, log),
         "specialisation": spec,
         "loop_options": loops,
         "interfoam": interfoam_cost(),
