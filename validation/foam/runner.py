@@ -99,12 +99,12 @@ def build_case(foam, params, cells: int, nprocs: int, version: str):
     return spec, files, case_key(files, version)
 
 
-def _execute(foam, params, spec, files, case_dir: Path, nprocs: int, timeout):
-    """Run the generated case; returns (status, reason, metrics, series, profiles, wall)."""
+def _run_case(spec, files, case_dir: Path, nprocs: int, timeout):
+    """Write and run the generated case; returns (status, reason, wall)."""
     missing = missing_tools(nprocs)
     if missing:
         return ("failed", f"OpenFOAM tools not found on PATH: {', '.join(missing)} "
-                "(install with: apt-get install -y openfoam)", {}, {}, {}, 0.0)
+                "(install with: apt-get install -y openfoam)", 0.0)
     write_case(files, case_dir)
     start = time.perf_counter()
     try:
@@ -119,7 +119,15 @@ def _execute(foam, params, spec, files, case_dir: Path, nprocs: int, timeout):
         logs = sorted(case_dir.glob("log.*"), key=lambda p: p.stat().st_mtime)
         last = logs[-1] if logs else case_dir / "log.interFoam"
         return ("failed", f"{why or f'Allrun exited with {failed_rc}'}; last lines of "
-                f"{last.name}:\n{tail(last)}", {}, {}, {}, wall)
+                f"{last.name}:\n{tail(last)}", wall)
+    return "ok", "", wall
+
+
+def _execute(foam, params, spec, files, case_dir: Path, nprocs: int, timeout):
+    """Run the generated case; returns (status, reason, metrics, series, profiles, wall)."""
+    status, reason, wall = _run_case(spec, files, case_dir, nprocs, timeout)
+    if status != "ok":
+        return status, reason, {}, {}, {}, wall
     try:
         metrics, series, profiles = post_process(foam, params, spec, case_dir)
     except Exception as exc:  # a metric that cannot be read is a failed run
@@ -183,40 +191,43 @@ def with_companions(case, params, result: dict, out_dir: Path, timeout=None) -> 
     if result.get("status") != "ok" or not hasattr(foam, "foam_companions"):
         return result
     version, nprocs = result.get("openfoam", foam_version()), result.get("nprocs", 1)
-    done = dict(result.get("companions", {}))
+    done, reader, changed = dict(result.get("companions", {})), post_key(case), False
     metrics, notes = dict(result["metrics"]), dict(result.get("metric_notes", {}))
     for name, spec in foam.foam_companions(params, result["cells_across"]).items():
         spec.foam_api = version
         files = render_case(spec, nprocs)
         key, case_dir = case_key(files, version), Path(out_dir) / name
         previous = done.get(name, {})
+        wanted = foam.COMPANION_METRICS[name]
         if previous.get("input_key") == key and previous.get("status") == "ok" and \
                 case_dir.is_dir():
+            if previous.get("post_key") == reader and all(k in metrics for k in wanted):
+                continue  # unchanged and already read
             status, reason, wall = "ok", "", previous["wall_s"]
         else:
-            status, reason, *_, wall = _execute(_NoPost, params, spec, files, case_dir,
-                                                nprocs, timeout)
+            status, reason, wall = _run_case(spec, files, case_dir, nprocs, timeout)
+        found = {}
         if status == "ok":
-            found = foam.foam_companion_metrics(params, name, spec, case_dir)
+            try:
+                found = foam.foam_companion_metrics(params, name, spec, case_dir)
+            except Exception as exc:  # a metric that cannot be read is a failed run
+                status, reason = "failed", f"metrics: {exc!r}"
+        if status == "ok":
             for k in found:
                 notes.pop(k, None)
         else:
-            found = dict.fromkeys(foam.COMPANION_METRICS[name], float("nan"))
+            found = dict.fromkeys(wanted, float("nan"))
             notes.update(dict.fromkeys(found, f"the {name} run {status}: {reason}"))
         metrics.update(found)
-        done[name] = {"input_key": key, "status": status, "reason": reason, "wall_s": wall}
+        done[name] = {"input_key": key, "post_key": reader, "status": status,
+                      "reason": reason, "wall_s": wall}
+        changed = True
+    if not changed:
+        return result
     result = dict(result, metrics=metrics, metric_notes=notes, companions=done,
                   gates=check_gates(getattr(foam, "GATES", []), metrics))
     write_json(Path(out_dir) / "result.json", result)
     return result
-
-
-class _NoPost:
-    """Stands in for the case part when a companion run finishes: its owner reads it."""
-
-    @staticmethod
-    def foam_metrics(*_):
-        return {}
 
 
 def post_key(case) -> str:
