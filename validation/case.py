@@ -65,6 +65,10 @@ class Gate:
     why: str
     schemes: tuple = ("wcsph",)
 
+    def for_grid_solver(self, note: str = "") -> Gate:
+        """The same limit for a grid solver, its reason saying so."""
+        return Gate(self.metric, self.limit, f"the limit of SPH{note}: {self.why}")
+
     def check(self, value: float) -> dict:
         ok = bool(value == value and value <= self.limit)
         return {"metric": self.metric, "value": value, "limit": self.limit, "pass": ok,

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import math
 
-from validation.case import Gate
 from validation.foam.read import last_crossing, sampled_lines
 from validation.foam.spec import AIR, FoamSpec, Phase
 
@@ -56,8 +55,7 @@ def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
 def _same_as_sph(metric: str):
     from cases.dam_break import GATES
 
-    gate = next(g for g in GATES if g.metric == metric)
-    return Gate(metric, gate.limit, f"the limit of SPH: {gate.why}")
+    return next(g for g in GATES if g.metric == metric).for_grid_solver()
 
 
 GATES = [_same_as_sph("front_speed_error"), _same_as_sph("height_mean_error")]

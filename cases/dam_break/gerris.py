@@ -1,8 +1,9 @@
 """Gerris set-up of the Martin & Moyce dam break: the SPH case's tank (6a x 4a) built of
 3 x 2 square boxes of side 2a, each 2^level cells across (2^level / 2 across a), water
 under air with the interFoam set-up's densities and viscosities, no surface tension.
-Gerris's default boundary condition, symmetry, makes every wall free-slip, as the SPH
-walls are; the top is closed (the air above the surge barely moves before T = 3.3).
+Every wall is no-slip (U = V = 0 on the tank's outer faces), as interFoam's: the two grid
+solvers then solve the same problem; the top is closed (the air above the surge barely
+moves before T = 3.3).
 
 The front is the T = 0.5 crossing along the floor's first cell row and the residual
 height the crossing up the back wall's first column, read from Gerris's own
@@ -20,7 +21,6 @@ from pathlib import Path
 
 import numpy as np
 
-from validation.case import Gate
 from validation.foam.read import last_crossing
 from validation.foam.spec import AIR
 from validation.gerris.runner import location, points
@@ -30,7 +30,6 @@ from .foam import NU_WATER
 LEVELS = (4, 5, 6)  # levels of make validate: 8, 16 and 32 cells across a
 BOX = 2.0  # side of a box, in a
 BOXES = (3, 2)  # boxes along x and y
-HERE = __file__
 
 
 @dataclass(frozen=True)
@@ -44,7 +43,6 @@ class Tank:
     rho: float
     g: float
     t_end: float
-    no_slip: bool = True
 
 
 def tank_files(name: str, title: str, level: int, tank: Tank, probe_event: str,
@@ -52,7 +50,7 @@ def tank_files(name: str, title: str, level: int, tank: Tank, probe_event: str,
     """The tank's ``.gfs`` file and the point lists of its ``OutputLocation`` probes
     ({name: [(x, y)]} in tank coordinates, origin at the tank's lower-left corner), written
     at ``probe_event`` (Gerris's event syntax: "step = 0.01", "start = end")."""
-    folder = Path(HERE).with_name("gerris")
+    folder = Path(__file__).with_name("gerris")
     nx, ny = tank.boxes
     ids = [[1 + i + nx * j for i in range(nx)] for j in range(ny)]
     edges = [(ids[j][i], ids[j][i + 1], "right") for j in range(ny) for i in range(nx - 1)]
@@ -65,8 +63,7 @@ def tank_files(name: str, title: str, level: int, tank: Tank, probe_event: str,
                    side=tank.side, half=half, rho=tank.rho, rho_air=AIR.rho,
                    mu=tank.rho * NU_WATER, mu_air=AIR.rho * AIR.nu, g=tank.g,
                    column=tank.column, t_end=tank.t_end, probe_event=probe_event,
-                   probes=list(probes), edges=edges, outer=outer,
-                   no_slip=tank.no_slip)
+                   probes=list(probes), edges=edges, outer=outer)
     files = [(str(folder / "tank.gfs.j2"), f"{name}.gfs", context)]
     for probe, xy in probes.items():
         shifted = [(x - half, y - half) for x, y in xy]
@@ -109,11 +106,10 @@ def gerris_metrics(p, series: dict, case_dir) -> dict:
     return score_series(p, series)
 
 
-def _same_as_sph(metric: str, extra: str = ""):
+def _same_as_sph(metric: str, note: str = ""):
     from cases.dam_break import GATES
 
-    gate = next(g for g in GATES if g.metric == metric)
-    return Gate(metric, gate.limit, f"the limit of SPH{extra}: {gate.why}")
+    return next(g for g in GATES if g.metric == metric).for_grid_solver(note)
 
 
 GATES = [_same_as_sph("front_speed_error"), _same_as_sph("height_mean_error"),

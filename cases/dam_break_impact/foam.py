@@ -7,7 +7,6 @@ from __future__ import annotations
 import math
 
 from cases.dam_break.foam import tank_spec
-from validation.case import Gate
 from validation.foam.read import series as read_series
 from validation.foam.spec import FoamSpec
 
@@ -36,14 +35,10 @@ def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
     return score_series(p, series)
 
 
-def _same_as_sph(gate):
-    return Gate(gate.metric, gate.limit, f"the limit of SPH: {gate.why}")
-
-
 def _gates():
     from cases.dam_break_impact import GATES as SPH_GATES
 
-    return [_same_as_sph(g) for g in SPH_GATES]
+    return [g.for_grid_solver() for g in SPH_GATES]
 
 
 GATES = _gates()

@@ -1,7 +1,8 @@
 """Gerris set-up of the Lobovsky et al. (2014) dam break: the SPH case's column (0.6 m x
 H) in a closed tank 1.61 m long, built of 5 x 2 square boxes of side 0.322 m (0.644 m
 high, above any run-up before t* = 5.6), each 2^level cells across; water under air,
-free-slip walls (Gerris's default symmetry condition), as the SPH walls.
+no-slip walls, as interFoam's (with free-slip walls the mean load after the run-up was
+0.92 rho g H at 7.5 cells across H, as free-slip SPH's 0.93).
 
 The pressure at P1 is read, as interFoam's, in the wall cell at the sensor's height, by
 an ``OutputLocation`` probe at the interFoam probe interval; a closed box fixes its

@@ -67,9 +67,8 @@ def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
     from cases.droplet_oscillation import score
 
     area = series["area"]["y"]
-    out = score(p, series["semi_axis"]["t"], series["semi_axis"]["y"],
-                (area[-1] - area[0]) / area[0], rho_out=spec.air.rho)
-    return out
+    return score(p, series["semi_axis"]["t"], series["semi_axis"]["y"],
+                 (area[-1] - area[0]) / area[0], rho_out=spec.air.rho)
 
 
 COMPANION_METRICS = {"static": ("laplace_jump_error", "spurious_speed")}

@@ -15,8 +15,9 @@ from __future__ import annotations
 import numpy as np
 
 from cases.droplet_oscillation import STATIC_TIME, pressure_jump, static_metrics
-from validation.case import Gate
 from validation.gerris.runner import read_vtk, scalar_sum, stats_max
+
+from .foam import GATES as FOAM_GATES
 
 LEVELS = (5, 6, 7)  # levels of make validate: 6.4, 12.8 and 25.6 cells across R
 DENSITY_RATIO = 1000.0
@@ -64,8 +65,4 @@ def gerris_metrics(p, series: dict, case_dir) -> dict:
     return {**out, **static_metrics(p, jump, max(series["static_speed"]["y"]))}
 
 
-GATES = [
-    Gate("period_error", 0.05,
-         "the same 5% limit as SPH, against the two-phase period of Lamb (1932): the "
-         "O(eps^2) nonlinear shift is under 1%"),
-]
+GATES = FOAM_GATES  # the two-phase Lamb period, as for interFoam

@@ -13,7 +13,6 @@ from __future__ import annotations
 import numpy as np
 
 from cases.dam_break.gerris import Tank, tank_files
-from validation.case import Gate
 from validation.gerris.runner import location
 
 from .foam import grid_metrics
@@ -56,7 +55,7 @@ def gerris_metrics(p, series: dict, case_dir) -> dict:
 def _gates():
     from cases.hydrostatic_column import GATES as SPH_GATES
 
-    return [Gate(g.metric, g.limit, f"the limit of SPH: {g.why}") for g in SPH_GATES]
+    return [g.for_grid_solver() for g in SPH_GATES]
 
 
 GATES = _gates()
