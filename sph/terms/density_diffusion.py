@@ -10,9 +10,9 @@ dropped and the term is Molteni & Colagrossi's original.
 
 The root (1 + u)^(1/gamma) - 1, with u = -rho0 g . x_ij / B, is taken from its binomial
 series to u^6 when |u| < 0.01 (the remainder is below 1e-13 of the first term), which
-is every pair of a scene whose sound speed is ten times its flow speed; a power is about
-four times as costly as the whole series, and was two thirds of the density pass.
-Larger |u| takes the power itself.
+is every pair of a scene whose sound speed is ten times its flow speed; the power costs
+several times the whole series (on the impact case it would take about two thirds of
+the density pass). Larger |u| takes the power itself.
 """
 
 from numba import njit
