@@ -6,7 +6,14 @@
 * ``muller`` — Müller, Charypar & Gross (2003), as in the seed: poly6 summation density,
   p = k (rho - rho0), mean pressure with the spiky gradient, viscosity-kernel Laplacian,
   colour-field surface tension, reflecting walls, symplectic Euler with the adaptive
-  step of the limits below (a fixed step when the option ``dt`` is set).
+  step of the limits below (a fixed step when the option ``dt`` is set). Its defaults
+  follow one rule, the same for every case: a support radius of 3 dx (about 28
+  neighbours in 2D, pi 3^2, against about 21 in wcsph's Wendland support of 2.6 dx) and
+  k = (3 U)^2, U the scene's velocity scale (sqrt(2 g H) for a collapsing column of
+  height H, so k = 18 g H; sqrt(g H) for a column at rest; sqrt(sigma / (rho R)) for a
+  drop of radius R): a Mach number of 1/3 and density variations of about
+  (U / c)^2 = 11% (Monaghan 1994), a soft fluid that buys the large steps interactive
+  use wants; wcsph's c0 = 10 U keeps them near 1%.
 
 A term the physics does not need is not added: no viscosity when nu = 0, no surface
 tension when sigma = 0, no body force when g = 0.
@@ -23,7 +30,7 @@ from sph.builder import SchemeBuilder, make_config
 from sph.eos import EOS
 from sph.integrators import INTEGRATORS
 from sph.kernels import get_kernel
-from sph.registry import Registry
+from sph.registry import Registry, UnknownName, closest
 from sph.terms import TERMS, curvature_band
 from sph.terms import curvature as curvature_term
 from sph.updates import add_body_force, colour_tension, integrate_density
@@ -36,18 +43,56 @@ WCSPH_DEFAULTS = dict(kernel="wendland_c2", hdx=1.3, eos="tait", gamma=7.0,
                       walls="adami", surface_tension="csf", normal_threshold=0.3,
                       integrator="kdk")
 MULLER_DEFAULTS = dict(kernel="poly6", density_kernel="poly6", pressure_kernel="spiky",
-                       viscosity_kernel="viscosity", hdx=2.0, eos="linear", gamma=1.0,
+                       viscosity_kernel="viscosity", hdx=3.0, c0_factor=3.0, eos="linear",
+                       gamma=1.0,
                        density="summation", viscosity="muller", walls="reflect",
                        surface_tension="colour", integrator="symplectic_euler",
                        normal_threshold=1.0)
+# the fixes graphics implementations apply to Müller's method, each a scheme option
+MULLER_VARIANTS = {
+    "plain": {},
+    "clamped": {"eos": "clamped"},  # p = max(0, k (rho - rho0))
+    "akinci": {"walls": "akinci"},  # Akinci et al. (2012) boundary particles
+    "clamped+akinci": {"eos": "clamped", "walls": "akinci"},
+}
 
 
-def add_scheme(name: str, defaults: dict):
+def add_scheme(name: str, defaults: dict, variants: dict | None = None):
+    """Register a scheme factory with its default options and its named variants (sets
+    of options over the defaults; ``plain`` is the scheme as defined)."""
     def deco(fn):
         fn.defaults = defaults
+        fn.variants = variants or {"plain": {}}
         return SCHEMES.add(name)(fn)
 
     return deco
+
+
+def variant_options(scheme: str, name: str) -> dict:
+    """The options of variant ``name`` of ``scheme``; a one-line error naming the allowed
+    variants otherwise."""
+    variants = SCHEMES.get(scheme).variants
+    if name not in variants:
+        raise UnknownName(f"variant of {scheme} must be one of {', '.join(variants)}; got "
+                          f"{name!r}{closest(name, variants)}")
+    return dict(variants[name])
+
+
+def variant_of(scheme: str, options: dict | None) -> str:
+    """The named variant of ``scheme`` that ``options`` select: the one whose options
+    they contain, the largest such; ``plain`` when they set none of the variants' keys,
+    ``custom`` when they set some in no named way."""
+    variants = SCHEMES.get(scheme).variants
+    options = options or {}
+    keys = {k for v in variants.values() for k in v}
+    chosen = {k: options[k] for k in keys if k in options}
+    for name, opts in variants.items():
+        if opts == chosen:
+            return name
+    defaults = SCHEMES.get(scheme).defaults
+    if all(defaults.get(k) == v for k, v in chosen.items()):
+        return "plain"
+    return "custom"
 
 
 def make_scheme(name: str, *, dim: int, dx: float, **options):
@@ -196,7 +241,7 @@ def _colour_update(b: SchemeBuilder, h: float) -> None:
     b.parts.append("force:colour_tension")
 
 
-@add_scheme("muller", MULLER_DEFAULTS)
+@add_scheme("muller", MULLER_DEFAULTS, MULLER_VARIANTS)
 def muller(cfg):
     """Mueller, Charypar & Gross (2003): poly6 summation density, p = k (rho - rho0), spiky
     mean pressure, viscosity-kernel Laplacian, colour-field tension, reflecting walls."""

@@ -26,16 +26,17 @@ def test_wall_volumes_match_numpy(dim, rng):
 
 
 def _bottom_density(walls: str) -> float:
-    """Mean summation density / rho0 of the hydrostatic column's first fluid row."""
+    """Mean summation density / rho0 of the hydrostatic column's first fluid row, the
+    column started at rho0 everywhere."""
     case = get_case("hydrostatic_column")
-    params = build_params(case.Params, {"dx": 0.1})
+    params = build_params(case.Params, {"dx": 0.1, "start": "uniform"})
     sim, _ = build_simulation(case, "muller", params, {"walls": walls, "hdx": 3.0})
     sim.evaluate()
     s = sim.state
-    x, rho = s.x[: sim.nf], s.rho[: sim.nf]
+    x, rho = s.x[: sim.nf], s.rho[: sim.nf] / 1000.0
     bottom = x[:, 1] < x[:, 1].min() + 1e-9
     centre = bottom & (np.abs(x[:, 0] - 0.5) < 0.25)
-    return float(rho[centre].mean() / 1000.0), int(s.x.shape[0] - sim.nf)
+    return float(rho[centre].mean()), int(s.x.shape[0] - sim.nf)
 
 
 def test_boundary_particles_fill_the_density_deficit_at_a_wall():

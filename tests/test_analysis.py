@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from validation.plan import STABILITY_MAPS
 from validation.report import analysis as A
+from validation.stability import StabilityMap, stability_maps, thinned
 
 pytestmark = pytest.mark.unit
 L = 1e-3  # the Poiseuille channel's gap, its length scale
@@ -93,14 +93,33 @@ def test_thread_differences():
 
 
 def test_stability_limit_curves():
-    cfl = next(m for m in STABILITY_MAPS if m.x[0] == "cfl")
+    maps = stability_maps()
+    cfl = next(m for m in maps if m.x[0] == "cfl")
     x, y, label = cfl.limit_curve()
     assert list(x) == [1.0, 1.0] and "CFL" in label
-    dt_map = next(m for m in STABILITY_MAPS if m.x[0] == "dt")
+    dt_map = next(m for m in maps if m.x[0] == "dt")
     dts, ks, label = dt_map.limit_curve()
     h = dt_map.support()
-    assert np.allclose(ks, (h / dts) ** 2) and "sqrt(k)" in label
+    gh = dt_map.factor("stiffness")
+    assert np.allclose(ks * gh, (h / dts) ** 2) and "sqrt(k)" in label
     assert dts[0] < dt_map.x[1][0] and dts[-1] > dt_map.x[1][-1]
+    hdx_map = next(m for m in maps if m.x[0] == "hdx")
+    assert hdx_map.limit_curve() is None
+
+
+def test_stability_axes_in_scene_units_and_thinned_for_quick():
+    smap = StabilityMap("m", "hydrostatic_column", "muller", ("hdx", (2.0, 3.0)),
+                        ("stiffness", (1.0, 9.0, 81.0)), dx_factor=2.0, max_steps=10,
+                        accuracy=("pressure_l2", 0.03, ""), t_end=0.1,
+                        units={"stiffness": ("k / (g H)", lambda p: p.g * p.H)})
+    p = smap.params()
+    assert smap.options(3.0, 9.0) == {"hdx": 3.0, "stiffness": 9.0 * p.g * p.H}
+    jobs = smap.jobs()
+    assert len(jobs) == 6 and {j.scheme_overrides["stiffness"] for j in jobs} == {
+        v * p.g * p.H for v in (1.0, 9.0, 81.0)}
+    assert thinned(tuple(range(8))) == (0, 2, 5, 7)
+    assert thinned(tuple(range(7))) == (0, 2, 4, 6)
+    assert len(smap.jobs(quick=True)) == 2 * 2
 
 
 @pytest.mark.parametrize("gerris_error, agree", [(0.17, True), (0.004, False)])

@@ -55,35 +55,63 @@ class CaseModule(Protocol):
     def metrics(self, params, sim, setup): ...
 
 
+# metrics every run has, whatever its case
+RUN_METRICS = {
+    "unfinished": "the fraction of t_end a run did not reach: 0 when it ended ok",
+}
+
+
 @dataclass(frozen=True)
 class Gate:
     """An accuracy gate: ``metric <= limit`` for the listed schemes, with where the limit
-    comes from."""
+    comes from. ``variant`` (a named variant of the scheme, ``sph.schemes.variant_of``)
+    restricts it to the runs of that variant; ``every_level`` makes it count at every
+    resolution of the sweep, not only at the gated one."""
 
     metric: str
     limit: float
     why: str
     schemes: tuple = ("wcsph",)
+    variant: str | None = None
+    every_level: bool = False
 
     def for_grid_solver(self, note: str = "") -> Gate:
         """The same limit for a grid solver, its reason saying so."""
         return Gate(self.metric, self.limit, f"the limit of SPH{note}: {self.why}")
 
+    def applies(self, scheme: str | None, variant: str | None) -> bool:
+        """Whether the gate scores a run of ``scheme`` (None: any) in ``variant``."""
+        if scheme is None:
+            return True
+        return scheme in self.schemes and self.variant in (None, variant or "plain")
+
     def check(self, value: float) -> dict:
         ok = bool(value == value and value <= self.limit)
-        return {"metric": self.metric, "value": value, "limit": self.limit, "pass": ok,
-                "why": self.why}
+        out = {"metric": self.metric, "value": value, "limit": self.limit, "pass": ok,
+               "why": self.why}
+        if self.variant:
+            out["variant"] = self.variant
+        if self.every_level:
+            out["every_level"] = True
+        return out
 
 
-def check_gates(gates, metrics: dict, scheme: str | None = None) -> list:
-    """Each gate of ``gates`` that applies to ``scheme`` (all of them when None), checked
-    against ``metrics``; a metric that is missing or null (NaN as stored in JSON)
-    counts as NaN and fails."""
+def check_gates(gates, metrics: dict, scheme: str | None = None,
+                variant: str | None = None) -> list:
+    """Each gate of ``gates`` that applies to ``scheme`` in ``variant`` (all of them when
+    ``scheme`` is None), checked against ``metrics``; a metric that is missing or null
+    (NaN as stored in JSON) counts as NaN and fails."""
     def value(name):
         v = metrics.get(name)
         return math.nan if v is None else v
 
-    return [g.check(value(g.metric)) for g in gates if scheme is None or scheme in g.schemes]
+    return [g.check(value(g.metric)) for g in gates if g.applies(scheme, variant)]
+
+
+def counts(run: dict, gate: dict) -> bool:
+    """Whether ``gate`` (as checked) of ``run`` counts toward the suite's verdict: at the
+    gated resolution, and at every resolution of the sweep for an ``every_level`` gate."""
+    return bool(run.get("gated") or (gate.get("every_level") and run.get("group") == "sweep"))
 
 
 @dataclass
@@ -110,7 +138,8 @@ def check_case(module) -> None:
     if module.NAME != folder:
         raise InputError(f"case {module.__name__}: NAME is {module.NAME!r}, expected "
                          f"its folder's name {folder!r}")
-    unknown = [g.metric for g in module.GATES if g.metric not in module.METRICS]
+    unknown = [g.metric for g in module.GATES
+               if g.metric not in module.METRICS and g.metric not in RUN_METRICS]
     if module.PRIMARY not in module.METRICS or unknown:
         raise InputError(f"case {module.NAME}: PRIMARY and every gate's metric must be in "
                          f"METRICS; not there: {', '.join([module.PRIMARY] + unknown)}")

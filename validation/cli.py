@@ -77,6 +77,9 @@ def _scheme_args(p, many: bool):
                    help="the SPH scheme (default wcsph); see list --schemes")
     p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
                    help="any scheme option (list --schemes shows them), repeatable")
+    p.add_argument("--variant", default="plain",
+                   help="a named variant of the scheme, a set of options under any "
+                        "--option (list --schemes shows them; default plain)")
     if many:
         p.add_argument("--dx", nargs="+", default=[], metavar="DX",
                        help="sph: the particle spacings")
@@ -188,10 +191,21 @@ def cmd_list(schemes: bool) -> int:
     return 0
 
 
+def _options(args) -> dict:
+    """The scheme options of ``--variant`` and ``--option``, the latter winning."""
+    from sph.schemes import variant_options
+
+    try:
+        chosen = variant_options(args.scheme, args.variant)
+    except ValueError as exc:
+        raise InputError(f"--variant: {exc}") from None
+    return {**chosen, **scheme_options(key_values("--option", args.option))}
+
+
 def cmd_run(args, argv) -> int:
     case = get_case(args.case)
     params = build_params(case.Params, _overrides(args))
-    options = scheme_options(key_values("--option", args.option))
+    options = _options(args)
     health = _health(args.health)
     try:
         estimate = _preflight(case, params, args, options)
@@ -330,7 +344,7 @@ def _dispatch(args, argv) -> int:
     if args.command == "sweep":
         from validation.sweep import run_sweep
 
-        options = scheme_options(key_values("--option", args.option))
+        options = _options(args)
         return run_sweep(args.case, args.solver, args.scheme, args.dx, args.cells,
                          args.levels, options=options, max_wall=_bound("--max-wall", args.max_wall),
                          max_memory=_bound("--max-memory", args.max_memory),

@@ -1,6 +1,7 @@
-"""The runs of ``make validate``: every case with both SPH schemes at three or more
-resolutions, in interFoam at three meshes and in Gerris at its levels where the case has
-set-ups for them, and the stability-map grids.
+"""The runs of ``make validate``: every case with both SPH schemes (and each variant of a
+scheme) at three or more resolutions, in interFoam at three meshes and in Gerris at its
+levels where the case has set-ups for them; the stability maps are in
+``validation.stability``.
 
 A :class:`Job` is one run, picklable so the suite can hand it to a worker process; its
 ``out`` folder is where its ``result.json`` lives and is looked up again on a rerun.
@@ -9,9 +10,6 @@ A :class:`Job` is one run, picklable so the suite can hand it to a worker proces
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from pathlib import Path
-
-import numpy as np
 
 from validation.case import case_names, get_case, optional_part
 from validation.result import option_suffix, run_folder
@@ -63,7 +61,8 @@ class Job:
     def label(self) -> str:
         size = {"interfoam": f"{self.cells} cells", "gerris": f"level {self.level}"}.get(
             self.solver, f"dx={self.overrides.get('dx', 0):.4g}")
-        extra = " ".join(f"{k}={v:g}" for k, v in self.scheme_overrides.items())
+        extra = " ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
+                         for k, v in self.scheme_overrides.items())
         if self.threads != 1:
             extra += f" threads={self.threads}"
         return f"{self.case} {self.scheme} {size} {extra}".strip()
@@ -78,16 +77,29 @@ def sph_job(case: str, scheme: str, dx: float, options: dict | None = None, **kw
                scheme_overrides=options, **kw)
 
 
+def variants(name: str, scheme: str) -> dict:
+    """{variant: options} of ``scheme`` that apply to case ``name``: those that set no
+    option the case sets itself (a case without walls chooses ``walls=none``, so wall
+    variants do not apply to it)."""
+    from sph.schemes import SCHEMES as REGISTERED
+
+    case = get_case(name)
+    own = case.setup(case.Params(), scheme).scheme_options
+    return {v: opts for v, opts in REGISTERED.get(scheme).variants.items()
+            if not set(opts) & set(own)}
+
+
 def sweep_jobs(quick: bool, cases=None) -> list:
-    """Every case (or those named in ``cases``) with each scheme at the sweep's
-    spacings, and with interFoam where the case has a set-up for it."""
+    """Every case (or those named in ``cases``) with each scheme and each of its variants
+    at the sweep's spacings, and with the grid solvers where the case has set-ups."""
     jobs = []
     for name in cases or case_names():
         dx0 = get_case(name).Params().dx
         factors, gated = levels(name, quick)
         for scheme in SCHEMES:
-            for f in factors:
-                jobs.append(sph_job(name, scheme, dx0 * f, gated=f == gated))
+            for options in variants(name, scheme).values():
+                jobs += [sph_job(name, scheme, dx0 * f, options, gated=f == gated)
+                         for f in factors]
         jobs += foam_jobs(name, quick) + gerris_jobs(name, quick)
     return jobs
 
@@ -121,87 +133,6 @@ def foam_jobs(name: str, quick: bool) -> list:
 def foam_job(case: str, cells: int, **kw) -> Job:
     return Job(case, "interfoam", "interfoam", str(run_folder(case, "interfoam", cells)),
                cells=int(cells), **kw)
-
-
-@dataclass(frozen=True)
-class StabilityMap:
-    """A grid of short runs of one scheme on a coarse case, over two scheme options."""
-
-    name: str
-    case: str
-    scheme: str
-    x: tuple  # (option, values)
-    y: tuple
-    dx_factor: float
-    t_end: float
-    max_steps: int
-    accuracy: tuple  # (metric, limit, why): "accurate" means metric <= limit
-    title: str = ""
-
-    def params(self):
-        from validation.params import build_params
-
-        case = get_case(self.case)
-        return build_params(case.Params, {"dx": case.Params().dx * self.dx_factor,
-                                          "t_end": self.t_end})
-
-    def support(self) -> float:
-        """The scheme's kernel support radius h at the map's dx."""
-        from sph.schemes import make_scheme
-
-        p = self.params()
-        opts = get_case(self.case).setup(p, self.scheme).scheme_options
-        return make_scheme(self.scheme, dim=2, dx=p.dx, **opts).cutoff
-
-    def limit_curve(self):
-        """(x, y, label) of the theoretical limit over the map."""
-        if self.x[0] == "cfl":
-            y = self.y[1]
-            return ([1.0, 1.0], [y[0] / 2, y[-1] * 2], "acoustic CFL: dt = h / c0")
-        h = self.support()
-        dts = np.geomspace(self.x[1][0] / 2, self.x[1][-1] * 2, 50)
-        return (dts, (h / dts) ** 2, "dt = h / sqrt(k)")
-
-    def jobs(self) -> list:
-        p = self.params()
-        out = []
-        for xv in self.x[1]:
-            for yv in self.y[1]:
-                opts = {self.x[0]: xv, self.y[0]: yv}
-                tag = "-".join(f"{k}{v:.4g}" for k, v in opts.items())
-                folder = Path("runs") / "stability" / self.name / tag
-                out.append(Job(self.case, "sph", self.scheme, str(folder),
-                               overrides={"dx": p.dx, "t_end": p.t_end},
-                               scheme_overrides=opts, group=f"stability:{self.name}",
-                               max_steps=self.max_steps))
-        return out
-
-
-def _geom(lo, hi, n):
-    return tuple(float(v) for v in
-                 (lo * (hi / lo) ** (i / (n - 1)) for i in range(n)))
-
-
-ACCURACY = ("pressure_l2", 0.03,
-            "3% of rho0 g H: three times the full-size gate, since the map's runs are at "
-            "twice the case's dx and stop 0.1 s after the damping ends")
-
-STABILITY_MAPS = (
-    StabilityMap("wcsph_cfl_c0", "hydrostatic_column", "wcsph",
-                 ("cfl", _geom(0.1, 3.2, 8)), ("c0_factor", _geom(2.5, 40.0, 8)),
-                 dx_factor=2.0, t_end=0.6, max_steps=4000, accuracy=ACCURACY,
-                 title="wcsph, hydrostatic column: CFL coefficient against c0 / U"),
-    StabilityMap("muller_dt_k", "hydrostatic_column", "muller",
-                 ("dt", _geom(2.5e-4, 0.02, 8)), ("stiffness", _geom(1.0, 3000.0, 8)),
-                 dx_factor=2.0, t_end=0.6, max_steps=4000, accuracy=ACCURACY,
-                 title="muller, hydrostatic column: fixed dt against stiffness k"),
-)
-
-
-def stability_jobs() -> list:
-    return [j for m in STABILITY_MAPS for j in m.jobs()]
-
-
 
 
 THREAD_CASE, THREAD_COUNTS = "dam_break", (1, 2)

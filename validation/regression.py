@@ -28,10 +28,17 @@ FILE = "regression.json"
 
 
 def regression_jobs(cases=None) -> list:
-    """The gated SPH runs of the quick suite (one per case and scheme)."""
+    """The gated SPH runs of the quick suite (one per case, scheme and variant)."""
     from validation.plan import sweep_jobs
 
     return [j for j in sweep_jobs(True, cases) if j.solver == "sph" and j.gated]
+
+
+def run_key(r: dict) -> str:
+    """The name a run is stored under: its scheme, with ``+<variant>`` for a named variant
+    other than ``plain``."""
+    variant = r.get("variant") or "plain"
+    return r["scheme"] + ("" if variant == "plain" else f"+{variant}")
 
 
 def _tolerance(value, strict) -> float | None:
@@ -63,7 +70,7 @@ def update(cases=None) -> int:
     results = run_all(jobs + strict_jobs, digest, "", workers)
     base, strict = results[: len(jobs)], results[len(jobs):]
     for name in cases or case_names():
-        entries = {r["scheme"]: _entry(r, s) for r, s in zip(base, strict, strict=True)
+        entries = {run_key(r): _entry(r, s) for r, s in zip(base, strict, strict=True)
                    if r["case"] == name}
         write_json(CASES_DIR / name / FILE, {
             "about": "metrics of the quick suite's gated SPH runs; tolerance = "
@@ -89,7 +96,7 @@ def drift(name: str, results: list) -> list[str]:
     out = []
     for scheme, want in data["runs"].items():
         got = next((r for r in results if r["case"] == name and r["solver"] == "sph"
-                    and r["scheme"] == scheme and math.isclose(r["params"]["dx"], want["dx"])),
+                    and run_key(r) == scheme and math.isclose(r["params"]["dx"], want["dx"])),
                    None)
         if got is None:
             out.append(f"{name} {scheme}: no run at dx = {want['dx']:g} in the results")

@@ -35,7 +35,7 @@ def against_grid_runs(results: list) -> list:
             grid = r["solver"] in grid_gates
             gates = grid_gates[r["solver"]] if grid else case.GATES
             out[k] = dict(r, gates=check_gates(gates, r["metrics"], None if grid
-                                               else r["scheme"]),
+                                               else r["scheme"], r.get("variant")),
                           grid_reference=f"interFoam {fresh['cells_across']} cells across, "
                                          "run by this validate")
     return out

@@ -15,9 +15,10 @@ from sph import SnapshotWriter
 from sph.eos import start_at_pressure
 from sph.output import write_log
 from sph.registry import UnknownName
-from sph.schemes import SCHEMES, make_scheme
+from sph.schemes import SCHEMES, make_scheme, variant_of
 from sph.simulation import LOG_COLUMNS, Health, Simulation
 from validation.case import check_gates
+from validation.diagnosis import diagnose
 from validation.geometry import chosen_options
 from validation.params import InputError
 from validation.preflight import measured_over_estimated
@@ -93,6 +94,14 @@ def score_run(case, params, sim, setup, status: str, reason: str, out_dir: Path)
     return metrics, profiles, status, reason
 
 
+def unfinished(status: str, t_reached: float, t_end: float) -> float:
+    """The fraction of ``t_end`` a run did not reach (``RUN_METRICS``): 0 when it ended
+    ``ok``, and never 0 when it did not."""
+    if status == "ok":
+        return 0.0
+    return max(1.0 - t_reached / t_end, 1e-12) if t_end > 0 else 1.0
+
+
 def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progress=True,
             extra: dict | None = None, scheme_overrides: dict | None = None,
             max_steps: int = 0, health: Health | None = None, estimate: dict | None = None):
@@ -114,14 +123,17 @@ def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progr
     write_log(out_dir / "log.csv", res.log, LOG_COLUMNS)
     metrics, profiles, status, reason = score_run(case, params, sim, setup, res.status,
                                                   res.reason, out_dir)
+    metrics["unfinished"] = unfinished(status, res.t, params.t_end)
+    variant = variant_of(scheme_name, scheme_overrides)
     result = envelope(
         case, "sph", scheme_name, params, status, reason, metrics,
-        check_gates(case.GATES, metrics, scheme_name), argv,
+        check_gates(case.GATES, metrics, scheme_name, variant), argv, variant=variant,
         scheme_parts=sim.scheme.describe(), scheme_overrides=dict(scheme_overrides or {}),
         particles=int(sim.state.x.shape[0]), fluid_particles=int(sim.nf), steps=res.steps,
         t_end=params.t_end, t_reached=res.t, wall_s=res.wall_s,
         series=probe_series(setup.probes), profiles=profiles,
-        dt_limiter_counts=res.limiter_counts, dt_over_limits=res.dt_over_limits,
+        diagnosis=diagnose(sim, res.log), dt_limiter_counts=res.limiter_counts,
+        dt_over_limits=res.dt_over_limits,
         health=dataclasses.asdict(health), phase_s=sim.phase_times(), notes=setup.notes,
         snapshots="snapshots.pvd", **(extra or {}))
     if estimate:

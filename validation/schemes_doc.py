@@ -24,6 +24,10 @@ def describe_schemes() -> str:
         lines.append("  defaults that differ from the option defaults: "
                      + ", ".join(f"{k}={_value(v)}" for k, v in sorted(factory.defaults.items())
                                  if opts.get(k, (None,))[0] != v))
+        if len(factory.variants) > 1:
+            lines.append("  variants (--variant NAME): " + "; ".join(
+                f"{v} ({', '.join(f'{k}={o}' for k, o in kv.items()) or 'as defined'})"
+                for v, kv in factory.variants.items()))
     lines.append("options (--option KEY=VALUE):")
     for key, (default, meta) in sorted(opts.items()):
         allowed = meta.get("choices")

@@ -20,10 +20,11 @@ from dataclasses import replace
 from pathlib import Path
 
 from sph.loops import cache_dir
-from validation.case import get_case
+from validation.case import counts, get_case
 from validation.params import as_dict, build_params
-from validation.plan import Job, stability_jobs, sweep_jobs, thread_jobs
+from validation.plan import Job, sweep_jobs, thread_jobs
 from validation.result import write_json
+from validation.stability import stability_jobs
 
 ROOT = Path(__file__).resolve().parents[1]
 FINISHED = ("ok", "diverged", "failed", "over_budget")
@@ -246,7 +247,7 @@ def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: i
     jobs = [j for j in sweep_jobs(quick, cases) if (have_foam or j.solver != "interfoam")
             and (have_gerris or j.solver != "gerris")]
     if stability:
-        jobs += stability_jobs()
+        jobs += stability_jobs(quick)
     jobs += thread_jobs()
     jobs = [j for j in jobs if cases is None or j.case in cases]
     jobs, estimates, skipped = preflight(jobs, max_wall, max_memory, dry_run)
@@ -288,10 +289,10 @@ def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: i
 def finish(results: list, digest: str, quick: bool, report_dir: Path, foam_note: str) -> int:
     from validation.report import write_report
 
-    gated = [r for r in results if r.get("gated")]
-    failed = [(r, g) for r in gated for g in r["gates"] if not g["pass"]]
+    counted = [(r, g) for r in results for g in r.get("gates", []) if counts(r, g)]
+    failed = [(r, g) for r, g in counted if not g["pass"]]
     summary = {"code": digest, "quick": quick, "runs": len(results),
-               "gates": sum(len(r["gates"]) for r in gated),
+               "gates": len(counted),
                "gates_failed": len(failed), "interfoam_source": foam_note or "runs",
                "command": " ".join(sys.argv)}
     write_json(Path(report_dir) / "results.json", {"runs": results, "summary": summary})

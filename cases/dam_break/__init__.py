@@ -94,6 +94,18 @@ GATES = [
     Gate("height_mean_error", 0.05,
          "5% mean error of the residual height against Martin & Moyce (1952), about the "
          "spread of their table; interFoam meets it with 1.7% at 20 cells"),
+    # Müller's method, graphics-grade, in the variant it needs to run at every resolution
+    Gate("unfinished", 0.0,
+         "a graphics method is judged first on finishing the scene: Müller's method at its "
+         "default rule (support 3 dx, k = (3 U)^2 = 18 g H) must reach the end at every "
+         "resolution; with the linear law the deficit of summation density at the free "
+         "surface is a tension that pairs particles up, so the clamped law "
+         "p = max(0, k (rho - rho0)) of graphics implementations is the variant gated",
+         schemes=("muller",), variant="clamped", every_level=True),
+    Gate("front_speed_error", 0.10,
+         "10% of Martin & Moyce's front speed, graphics-grade: k = 18 g H lets the density "
+         "vary by about (U / c)^2 = 11%, ten times wcsph's, whose engineering gate is 5%",
+         schemes=("muller",), variant="clamped"),
 ]
 
 

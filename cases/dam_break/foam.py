@@ -55,7 +55,7 @@ def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
 def _same_as_sph(metric: str):
     from cases.dam_break import GATES
 
-    return next(g for g in GATES if g.metric == metric).for_grid_solver()
+    return next(g for g in GATES if g.metric == metric and "wcsph" in g.schemes).for_grid_solver()
 
 
 GATES = [_same_as_sph("front_speed_error"), _same_as_sph("height_mean_error")]

@@ -109,7 +109,8 @@ def gerris_metrics(p, series: dict, case_dir) -> dict:
 def _same_as_sph(metric: str, note: str = ""):
     from cases.dam_break import GATES
 
-    return next(g for g in GATES if g.metric == metric).for_grid_solver(note)
+    gate = next(g for g in GATES if g.metric == metric and "wcsph" in g.schemes)
+    return gate.for_grid_solver(note)
 
 
 GATES = [_same_as_sph("front_speed_error"), _same_as_sph("height_mean_error"),

@@ -68,6 +68,15 @@ GATES = [
          "10% of the mean pressure at P1 over 3.5 <= t* <= 5.5 (Lobovsky et al. 2014): the "
          "quasi-static load of the run-up, nearly hydrostatic, which a method that moves "
          "the right amount of water against the wall gets right"),
+    Gate("unfinished", 0.0,
+         "Müller's method at its default rule (support 3 dx, k = (3 U)^2 = 18 g H) must "
+         "finish the scene at every resolution; the surge meets the far wall at about "
+         "2 sqrt(g H), a Mach number near 1/2; a reflecting wall stops particles but "
+         "pushes no pressure back, so the surge piles up in the far wall's floor corner "
+         "until it is compressed by half, and the linear law's tension at the surface "
+         "pairs particles up before that; the variant gated has Akinci et al. (2012) wall "
+         "particles and the clamped law",
+         schemes=("muller",), variant="clamped+akinci", every_level=True),
 ]
 
 

@@ -38,7 +38,7 @@ def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
 def _gates():
     from cases.dam_break_impact import GATES as SPH_GATES
 
-    return [g.for_grid_solver() for g in SPH_GATES]
+    return [g.for_grid_solver() for g in SPH_GATES if "wcsph" in g.schemes]
 
 
 GATES = _gates()

@@ -55,7 +55,7 @@ def gerris_metrics(p, series: dict, case_dir) -> dict:
 def _gates():
     from cases.hydrostatic_column import GATES as SPH_GATES
 
-    return [g.for_grid_solver() for g in SPH_GATES]
+    return [g.for_grid_solver() for g in SPH_GATES if "wcsph" in g.schemes]
 
 
 GATES = _gates()

@@ -12,12 +12,13 @@ from pathlib import Path
 import jinja2
 import numpy as np
 
-from validation.case import case_names, get_case, optional_part
-from validation.plan import STABILITY_MAPS
+from validation.case import case_names, counts, get_case, optional_part
+from validation.diagnosis import sentence
 from validation.references import source_of
 from validation.report import analysis as A
 from validation.report import plots as P
 from validation.report.snapshots import snapshot_figure
+from validation.stability import stability_maps
 
 TEMPLATES = Path(__file__).with_name("templates")
 
@@ -27,7 +28,7 @@ def _env():
                              autoescape=jinja2.select_autoescape(["html"]))
     env.filters["num"] = lambda v: "—" if v is None or (isinstance(v, float) and
                                                           not math.isfinite(v)) else f"{v:.4g}"
-    env.globals.update(method=A.method, across=A.across)
+    env.globals.update(method=A.method, across=A.across, counts=counts)
     return env
 
 
@@ -66,6 +67,8 @@ def case_page(name: str, runs: list, folder: Path) -> dict:
         "cost_png": P.accuracy_cost(runs, case.PRIMARY, folder / f"{name}_cost.png"),
         "plots": comparison_plots(case, runs, folder),
         "findings": findings(case, runs),
+        "stopped": [(A.method(r), A.across(r), sentence(r)) for r in runs
+                    if r["solver"] == "sph" and r["status"] != "ok"],
         "sources": [source_of(t) for t in getattr(case, "REFERENCES", ())],
         "grid_solver": optional_part(case, "foam") is not None,
         "snapshots": snapshot_figure(name, runs, folder),
@@ -74,23 +77,28 @@ def case_page(name: str, runs: list, folder: Path) -> dict:
     }
 
 
-def stability_pages(results: list, folder: Path) -> list:
+def stability_pages(results: list, folder: Path, quick: bool = False) -> list:
+    """Each map with runs in ``results``: its figure and its count of each class; a
+    missing run counts as unstable."""
     out = []
-    for smap in STABILITY_MAPS:
+    for smap in stability_maps():
         runs = {(tuple(sorted(r["scheme_overrides"].items()))): r for r in results
                 if r.get("group") == f"stability:{smap.name}"}
         if not runs:
             continue
-        grid = np.full((len(smap.x[1]), len(smap.y[1])), 2)
-        counts = dict.fromkeys(A.CLASSES, 0)
-        for i, xv in enumerate(smap.x[1]):
-            for j, yv in enumerate(smap.y[1]):
-                r = runs.get(tuple(sorted({smap.x[0]: xv, smap.y[0]: yv}.items())))
+        xs, ys = smap.axes(quick)
+        grid = np.full((len(xs), len(ys)), 2)
+        found = dict.fromkeys(A.CLASSES, 0)
+        for i, xv in enumerate(xs):
+            for j, yv in enumerate(ys):
+                r = runs.get(tuple(sorted(smap.options(xv, yv).items())))
                 cls = A.classify(r, *smap.accuracy[:2]) if r else "unstable"
                 grid[i, j] = A.CLASSES.index(cls)
-                counts[cls] += 1
-        png = P.stability_map(smap, grid, smap.limit_curve(), folder / f"stability_{smap.name}.png")
-        out.append({"map": smap, "png": png, "counts": counts})
+                found[cls] += 1
+        png = P.stability_map(smap, (xs, ys), grid, smap.limit_curve(),
+                              folder / f"stability_{smap.name}.png")
+        out.append({"map": smap, "png": png, "counts": found,
+                    "absent": [c for c in A.CLASSES[:3] if not found[c]]})
     return out
 
 
@@ -113,7 +121,9 @@ def write_report(results: list, summary: dict, folder: Path) -> Path:
     prov = next((r["provenance"] for r in results if "provenance" in r), {})
     index = folder / "index.html"
     index.write_text(env.get_template("index.html.j2").render(
-        pages=pages, runs=sweep, summary=summary, stability=stability_pages(results, folder),
+        pages=pages, runs=sweep, summary=summary,
+        stability=stability_pages(results, folder, summary.get("quick", False)),
         threads=A.thread_differences(results), cross=A.cross_check(sweep),
+        variants=A.variants_table(results, folder),
         provenance=prov))
     return index

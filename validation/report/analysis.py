@@ -4,6 +4,7 @@ of convergence, Pareto fronts of error against cost, and the stability classes."
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -14,7 +15,12 @@ CLASSES = ("stable, accurate", "stable, inaccurate", "unstable", "too slow")
 
 
 def method(r: dict) -> str:
-    return r["solver"] if r["solver"] in GRID_SOLVERS else f"sph-{r['scheme']}"
+    """A run's method: the grid solver, or ``sph-<scheme>`` with ``+<variant>`` for a
+    named variant of the scheme other than ``plain``."""
+    if r["solver"] in GRID_SOLVERS:
+        return r["solver"]
+    variant = r.get("variant") or "plain"
+    return f"sph-{r['scheme']}" + ("" if variant == "plain" else f"+{variant}")
 
 
 def across(r: dict) -> float:
@@ -200,3 +206,41 @@ def cross_check(results: list) -> list:
                          "difference": diff, "limit": gate.limit,
                          "agree": bool(ok and diff <= gate.limit)})
     return rows
+
+
+def variants_table(results: list, folder) -> list:
+    """For each scheme with named variants: {scheme, cases, rows}, a row per variant with,
+    for each case, its gated run's main error, status and a link to its result (None
+    where the variant does not apply to the case)."""
+    import os
+
+    from sph.schemes import SCHEMES
+    from validation.case import case_names
+    from validation.plan import variants
+
+    out = []
+    sweep = [r for r in results if r.get("group") == "sweep" and r.get("gated")
+             and r["solver"] == "sph"]
+    for scheme in SCHEMES.names():
+        named = SCHEMES.get(scheme).variants
+        cases = [n for n in case_names() if any(r["case"] == n for r in sweep)]
+        if len(named) < 2 or not cases:
+            continue
+        rows = []
+        for v in named:
+            cells = []
+            for name in cases:
+                r = next((r for r in sweep if r["case"] == name and r["scheme"] == scheme
+                          and (r.get("variant") or "plain") == v), None)
+                if r is None:
+                    applies = v in variants(name, scheme)
+                    cells.append({"note": "not run" if applies else "does not apply"})
+                    continue
+                link = os.path.relpath(Path(r["out"]) / "result.json", folder) \
+                    if r.get("out") else ""
+                cells.append({"error": error(r), "status": r["status"], "link": link,
+                              "metric": get_case(name).PRIMARY,
+                              "unfinished": r.get("metrics", {}).get("unfinished")})
+            rows.append({"variant": v, "options": named[v], "cells": cells})
+        out.append({"scheme": scheme, "cases": cases, "rows": rows})
+    return out

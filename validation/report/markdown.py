@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from validation.case import case_names, get_case
+from validation.case import case_names, counts, get_case
 from validation.report import analysis as A
 
 
@@ -19,9 +19,7 @@ def _gates(runs: list) -> list[str]:
     lines = ["| case | method | across | metric | value | limit | result |",
              "| --- | --- | --- | --- | --- | --- | --- |"]
     for r in runs:
-        if not r.get("gated"):
-            continue
-        for g in r["gates"]:
+        for g in (g for g in r["gates"] if counts(r, g)):
             lines.append(f"| {r['case']} | {A.method(r)} | {_num(A.across(r))} | "
                          f"{g['metric']} | {_num(g['value'])} | {_num(g['limit'])} | "
                          f"{'pass' if g['pass'] else 'FAIL'} |")

@@ -80,9 +80,10 @@ def series_plot(runs: list, name: str, ref, xlabel: str, ylabel: str, path,
     return _save(fig, path)
 
 
-def stability_map(smap, grid: np.ndarray, limit_curve, path) -> str:
-    """``grid[i, j]`` = class index of run (x_i, y_j); the limit drawn as a line."""
-    xs, ys = np.asarray(smap.x[1]), np.asarray(smap.y[1])
+def stability_map(smap, axes: tuple, grid: np.ndarray, limit_curve, path) -> str:
+    """``grid[i, j]`` = class index of run (x_i, y_j) of ``axes`` = (xs, ys); the limit
+    drawn as a line."""
+    xs, ys = np.asarray(axes[0]), np.asarray(axes[1])
     fig, ax = plt.subplots(figsize=(5.6, 4.2))
     ax.pcolormesh(_edges(xs), _edges(ys), grid.T, cmap=ListedColormap(CLASS_COLOURS),
                   vmin=-0.5, vmax=len(CLASSES) - 0.5, shading="flat")
@@ -93,8 +94,8 @@ def stability_map(smap, grid: np.ndarray, limit_curve, path) -> str:
     ax.set_yscale("log")
     ax.set_xlim(_edges(xs)[0], _edges(xs)[-1])
     ax.set_ylim(_edges(ys)[0], _edges(ys)[-1])
-    ax.set_xlabel(smap.x[0])
-    ax.set_ylabel(smap.y[0])
+    ax.set_xlabel(smap.label(smap.x[0]))
+    ax.set_ylabel(smap.label(smap.y[0]))
     handles = [plt.Rectangle((0, 0), 1, 1, color=c) for c in CLASS_COLOURS]
     ax.legend(handles + ax.get_legend_handles_labels()[0],
               list(CLASSES) + ax.get_legend_handles_labels()[1], fontsize=7,

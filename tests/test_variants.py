@@ -1,0 +1,117 @@
+"""Named scheme variants, the gates that name one, the fraction of t_end a run missed, and
+the numbers that say why a run diverged."""
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from sph.schemes import variant_of, variant_options
+from validation.case import Gate, check_gates, counts
+from validation.diagnosis import closest_pair, diagnose, sentence
+from validation.plan import sweep_jobs, variants
+from validation.report.analysis import method, variants_table
+from validation.runner import unfinished
+
+pytestmark = pytest.mark.unit
+
+
+@pytest.mark.parametrize("options, name", [
+    ({}, "plain"), ({"eos": "clamped"}, "clamped"), ({"walls": "akinci"}, "akinci"),
+    ({"eos": "clamped", "walls": "akinci", "hdx": 4.0}, "clamped+akinci"),
+    ({"eos": "linear", "walls": "reflect"}, "plain"), ({"eos": "tait"}, "custom"),
+])
+def test_a_run_names_the_variant_its_options_select(options, name):
+    assert variant_of("muller", options) == name
+
+
+def test_an_unknown_variant_is_a_one_line_error_naming_the_allowed_ones():
+    assert variant_options("muller", "clamped") == {"eos": "clamped"}
+    with pytest.raises(ValueError, match="one of plain, clamped, akinci, clamped.akinci; "
+                                         "got 'clampd' .did you mean 'clamped'"):
+        variant_options("muller", "clampd")
+    with pytest.raises(ValueError, match="variant of wcsph must be one of plain"):
+        variant_options("wcsph", "clamped")
+
+
+def test_a_gate_naming_a_variant_scores_only_that_variant():
+    gate = Gate("unfinished", 0.0, "why", schemes=("muller",), variant="clamped",
+                every_level=True)
+    plain = Gate("front_speed_error", 0.1, "why", schemes=("muller",))
+    assert [g["metric"] for g in check_gates([gate, plain], {"unfinished": 0.0},
+                                             "muller", "clamped")] == ["unfinished",
+                                                                        "front_speed_error"]
+    assert [g["metric"] for g in check_gates([gate, plain], {}, "muller", None)] == [
+        "front_speed_error"]
+    assert check_gates([gate], {"unfinished": 0.0}, "wcsph", "clamped") == []
+    [checked] = check_gates([gate], {"unfinished": 0.3}, "muller", "clamped")
+    assert not checked["pass"] and checked["every_level"] and checked["variant"] == "clamped"
+    coarse = {"gated": False, "group": "sweep"}
+    assert counts(coarse, checked) and not counts(coarse, {"pass": True})
+    assert not counts({"gated": False, "group": "stability:m"}, checked)
+    assert counts({"gated": True, "group": "sweep"}, {"pass": True})
+
+
+def test_unfinished_is_zero_only_for_a_run_that_ended_ok():
+    assert unfinished("ok", 1.0, 1.0) == 0.0
+    assert unfinished("diverged", 0.25, 1.0) == pytest.approx(0.75)
+    assert unfinished("interrupted", 1.0, 1.0) > 0.0
+    assert unfinished("failed", 0.0, 0.0) == 1.0
+
+
+def test_variants_that_set_what_a_case_sets_itself_do_not_apply():
+    assert set(variants("dam_break", "muller")) == {"plain", "clamped", "akinci",
+                                                    "clamped+akinci"}
+    assert set(variants("droplet_oscillation", "muller")) == {"plain", "clamped"}
+    assert set(variants("dam_break", "wcsph")) == {"plain"}
+    jobs = [j for j in sweep_jobs(True, ["dam_break"]) if j.scheme == "muller"]
+    assert len(jobs) == 4 * 3 and len({j.out for j in jobs}) == len(jobs)
+    assert sum(j.gated for j in jobs) == 4
+
+
+def test_closest_pair_matches_brute_force(rng):
+    x = rng.random((200, 2))
+    d = np.linalg.norm(x[:, None] - x[None], axis=-1) + np.eye(len(x)) * 9
+    assert closest_pair(x) == pytest.approx(d.min(), rel=1e-12)
+    assert closest_pair(x[:1]) == math.inf
+
+
+def _sim(eos: str):
+    cfg = SimpleNamespace(U=2.0, rho0=1000.0, dx=0.1, eos=eos)
+    x = np.array([[0.0, 0.0], [0.05, 0.0], [1.0, 1.0], [9.0, 9.0]])  # the last is a wall
+    state = SimpleNamespace(m=np.array([1.0, 1.0, 2.0, 50.0]), x=x)
+    scheme = SimpleNamespace(cfg=cfg, consts={"b_tait": 9.0 * 4.0 * 1000.0})
+    return SimpleNamespace(scheme=scheme, state=state, nf=3)
+
+
+def test_the_diagnosis_measures_the_mechanisms_of_a_divergence():
+    log = [(1, 0.1, 0.1, "cfl", 2.0, 0.2), (2, 0.2, 0.1, "cfl", 12.0, 0.6)]
+    d = diagnose(_sim("linear"), log)
+    assert d["density_deviation_start"] == 0.2
+    assert d["tension_start"] == pytest.approx(9.0 * 0.2)  # k rho0 0.2 / (rho0 U^2)
+    assert d["kinetic_energy_peak"] == pytest.approx(12.0 / (0.5 * 4.0 * 4.0))
+    assert d["closest_pair"] == pytest.approx(0.5)
+    assert diagnose(_sim("clamped"), log)["tension_start"] == 0.0
+    text = sentence({"t_reached": 0.2, "t_end": 1.0, "steps": 2, "reason": "compression",
+                     "diagnosis": d})
+    assert "compression" in text and "20%" in text and "0.5 dx" in text and "1.5 times" in text
+
+
+def test_the_variants_table_links_each_gated_run(tmp_path, monkeypatch):
+    def run(case, variant, status="ok", value=0.05):
+        return {"case": case, "solver": "sph", "scheme": "muller", "variant": variant,
+                "group": "sweep", "gated": True, "status": status, "out": f"runs/{variant}",
+                "metrics": {"front_speed_error": value, "front_vs_reference": value,
+                            "unfinished": 0.0 if status == "ok" else 0.5}}
+
+    runs = [run("dam_break", "plain", "diverged"), run("dam_break", "clamped")]
+    assert method(runs[1]) == "sph-muller+clamped" and method(runs[0]) == "sph-muller"
+    monkeypatch.chdir(tmp_path)
+    [table] = variants_table(runs, "reports")
+    assert table["scheme"] == "muller" and table["cases"] == ["dam_break"]
+    rows = {r["variant"]: r["cells"][0] for r in table["rows"]}
+    assert rows["clamped"]["link"] == "../runs/clamped/result.json"
+    assert rows["clamped"]["error"] == 0.05 and rows["clamped"]["status"] == "ok"
+    assert math.isnan(rows["plain"]["error"]) and rows["plain"]["status"] == "diverged"
+    assert rows["akinci"] == {"note": "not run"}
