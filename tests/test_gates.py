@@ -64,3 +64,24 @@ def test_wcsph_hydrostatic_column_from_uniform_density_settles(tmp_path):
     [gate] = [g for g in case.GATES if g.metric == "pressure_l2"]
     assert result["metrics"]["pressure_l2_damped"] <= gate.limit, result["metrics"]
     assert result["metrics"]["pressure_l2"] <= gate.limit, result["metrics"]
+
+
+MULLER_GATED = sorted({(n, g.variant or "plain") for n in case_names()
+                       for g in get_case(n).GATES if "muller" in g.schemes})
+
+
+@pytest.mark.parametrize("name, variant", MULLER_GATED)
+def test_muller_gates_in_the_variant_they_name(name, variant, tmp_path):
+    """Müller's graphics-grade gates, run in the variant each names, at the gate
+    resolution."""
+    from sph.schemes import variant_options
+
+    case = get_case(name)
+    params = build_params(case.Params, {})
+    result = run_sph(case, "muller", params, tmp_path, show_progress=False,
+                     scheme_overrides=variant_options("muller", variant))
+    assert result["variant"] == variant
+    gates = [g for g in result["gates"] if g.get("variant", "plain") == variant]
+    assert gates, "every pair here has a gate"
+    failed = [g for g in gates if not g["pass"]]
+    assert not failed, (result["status"], result["reason"], failed)

@@ -66,3 +66,16 @@ def test_rescoring_keeps_each_grid_solvers_own_gates():
         assert [g["metric"] for g in out[solver]["gates"]] == [g.metric for g in part.GATES]
     [gap] = [g for g in out["gerris"]["gates"] if g["metric"] == "front_vs_reference"]
     assert gap["value"] == pytest.approx(0.05, rel=1e-9) and not gap["pass"]
+
+
+def test_rescoring_keeps_the_metrics_every_run_has_and_the_variant_gates():
+    """A Müller run in the clamped variant, scored again against this validate's
+    interFoam run, keeps its ``unfinished`` (which series scoring does not compute) and
+    is checked with the gates that name its variant."""
+    sph = dict(_run("sph", 1.02), scheme="muller", variant="clamped",
+               metrics={"unfinished": 0.0})
+    foam = _run("interfoam", 1.0, max(CELLS))
+    [out] = [r for r in against_grid_runs([sph, foam]) if r["solver"] == "sph"]
+    assert out["metrics"]["unfinished"] == 0.0 and "front_speed_error" in out["metrics"]
+    gates = {g["metric"]: g for g in out["gates"]}
+    assert set(gates) == {"unfinished", "front_speed_error"} and gates["unfinished"]["pass"]

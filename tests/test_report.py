@@ -49,6 +49,9 @@ def test_every_page_image_and_link_exists(quick_report):
     index = (reports / "index.html").read_text()
     assert "Stability maps" in index and "stability_wcsph_cfl_c0.png" in index
     assert "Thread counts" in index
+    assert "Scheme variants" in index and "clamped+akinci" in index
+    assert re.search(r'href="\.\./runs/dam_break/sph-muller-[^"]*-eosclamped/result.json"',
+                     index)
 
 
 def test_thread_runs_used_the_thread_counts_they_compare(quick_report):

@@ -115,3 +115,24 @@ def test_the_variants_table_links_each_gated_run(tmp_path, monkeypatch):
     assert rows["clamped"]["error"] == 0.05 and rows["clamped"]["status"] == "ok"
     assert math.isnan(rows["plain"]["error"]) and rows["plain"]["status"] == "diverged"
     assert rows["akinci"] == {"note": "not run"}
+
+
+def test_the_readme_block_is_rewritten_between_its_markers_only(tmp_path, monkeypatch):
+    from validation.report.markdown import BEGIN, END, write_markdown
+
+    monkeypatch.chdir(tmp_path)
+    runs = [{"case": "dam_break", "solver": "sph", "scheme": "muller", "variant": "clamped",
+             "group": "sweep", "gated": True, "status": "ok", "out": "runs/c",
+             "params": {"a": 1.0, "dx": 0.04},
+             "metrics": {"front_vs_reference": 0.07, "unfinished": 0.0},
+             "gates": [{"metric": "unfinished", "value": 0.0, "limit": 0.0, "pass": True,
+                        "every_level": True, "variant": "clamped"}]}]
+    data = {"runs": runs, "summary": {"code": "abc", "quick": False, "runs": 1}}
+    readme = tmp_path / "README.md"
+    readme.write_text(f"intro\n{BEGIN}\nstale 0.5\n{END}\noutro\n")
+    write_markdown(data, tmp_path / "results.md", readme)
+    text = readme.read_text()
+    assert text.startswith(f"intro\n{BEGIN}\n") and text.endswith(f"{END}\noutro\n")
+    assert "stale" not in text and "front_vs_reference 0.07" in text
+    assert "sph-muller+clamped: `unfinished` met at 1 of 1 resolutions (25 across)" in text
+    assert "## Scheme variants" in (tmp_path / "results.md").read_text()

@@ -124,6 +124,9 @@ def _parser() -> argparse.ArgumentParser:
     rep = sub.add_parser("report", help="rewrite the report from reports/results.json")
     rep.add_argument("--markdown", metavar="FILE",
                      help="also write the measured tables as Markdown to FILE")
+    rep.add_argument("--readme", metavar="FILE",
+                     help="with --markdown: also rewrite the measured block of the scheme "
+                          "variants in FILE (between its markers)")
     sw = sub.add_parser("sweep", help="one case at several resolutions, with the order "
                         "of convergence")
     _case_arg(sw)
@@ -295,7 +298,8 @@ def _run_gerris(case, params, args, argv):
     return run_gerris(case, params, level, out, argv=argv), out
 
 
-def cmd_report(folder: Path = Path("reports"), markdown: str | None = None) -> int:
+def cmd_report(folder: Path = Path("reports"), markdown: str | None = None,
+               readme: str | None = None) -> int:
     """The report from an existing results.json, without running anything."""
     import json
 
@@ -310,7 +314,7 @@ def cmd_report(folder: Path = Path("reports"), markdown: str | None = None) -> i
     if markdown:
         from validation.report.markdown import write_markdown
 
-        print(f"wrote {write_markdown(data, Path(markdown))}")
+        print(f"wrote {write_markdown(data, Path(markdown), Path(readme) if readme else None)}")
     return 0
 
 
@@ -340,7 +344,7 @@ def _dispatch(args, argv) -> int:
                         max_memory=_bound("--max-memory", args.max_memory),
                         dry_run=args.dry_run, scheduler=args.scheduler)
     if args.command == "report":
-        return cmd_report(markdown=args.markdown)
+        return cmd_report(markdown=args.markdown, readme=args.readme)
     if args.command == "sweep":
         from validation.sweep import run_sweep
 

@@ -77,10 +77,9 @@ def case_page(name: str, runs: list, folder: Path) -> dict:
     }
 
 
-def stability_pages(results: list, folder: Path, quick: bool = False) -> list:
-    """Each map with runs in ``results``: its figure and its count of each class; a
-    missing run counts as unstable."""
-    out = []
+def _classified(results: list, quick: bool):
+    """(map, (xs, ys), grid of class indices, {class: count}) of each map with runs in
+    ``results``; a missing run counts as unstable."""
     for smap in stability_maps():
         runs = {(tuple(sorted(r["scheme_overrides"].items()))): r for r in results
                 if r.get("group") == f"stability:{smap.name}"}
@@ -95,7 +94,19 @@ def stability_pages(results: list, folder: Path, quick: bool = False) -> list:
                 cls = A.classify(r, *smap.accuracy[:2]) if r else "unstable"
                 grid[i, j] = A.CLASSES.index(cls)
                 found[cls] += 1
-        png = P.stability_map(smap, (xs, ys), grid, smap.limit_curve(),
+        yield smap, (xs, ys), grid, found
+
+
+def stability_counts(results: list, quick: bool = False) -> list:
+    """(name, title, {class: count}) of each map with runs in ``results``."""
+    return [(m.name, m.title, found) for m, _, _, found in _classified(results, quick)]
+
+
+def stability_pages(results: list, folder: Path, quick: bool = False) -> list:
+    """Each map with runs in ``results``: its figure and its count of each class."""
+    out = []
+    for smap, axes, grid, found in _classified(results, quick):
+        png = P.stability_map(smap, axes, grid, smap.limit_curve(),
                               folder / f"stability_{smap.name}.png")
         out.append({"map": smap, "png": png, "counts": found,
                     "absent": [c for c in A.CLASSES[:3] if not found[c]]})

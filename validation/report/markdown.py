@@ -58,6 +58,63 @@ def _case(name: str, runs: list) -> list[str]:
     return lines + [""]
 
 
+def _variants(runs: list) -> list[str]:
+    """Each scheme's variants table: a row per variant, a column per case, each cell the
+    case's main error at its gate resolution and the run's status."""
+    lines = []
+    for t in A.variants_table(runs, Path("reports")):
+        lines += [f"Scheme `{t['scheme']}`, at each case's gate resolution (main error, "
+                  "status):", "",
+                  "| variant | " + " | ".join(t["cases"]) + " |",
+                  "| --- | " + " | ".join("---" for _ in t["cases"]) + " |"]
+        for row in t["rows"]:
+            cells = []
+            for c in row["cells"]:
+                if "note" in c:
+                    cells.append(c["note"])
+                elif c["status"] == "ok":
+                    cells.append(f"{c['metric']} {_num(c['error'])}")
+                else:
+                    reached = 1 - (c.get("unfinished") or 1.0)
+                    cells.append(f"{c['status']} at {100 * reached:.0f}% of t_end")
+            lines.append(f"| {row['variant']} | " + " | ".join(cells) + " |")
+        lines.append("")
+    return lines
+
+
+def _every_level(runs: list) -> list[str]:
+    """One line per gate that counts at every resolution: how many runs met it."""
+    seen: dict = {}
+    for r in runs:
+        for g in r.get("gates", []):
+            if g.get("every_level"):
+                key = (r["case"], A.method(r), g["metric"])
+                seen.setdefault(key, []).append((A.across(r), g["pass"]))
+    return [f"- {case}, {m}: `{metric}` met at {sum(ok for _, ok in v)} of {len(v)} "
+            f"resolutions ({', '.join(f'{n:.3g}' for n, _ in sorted(v))} across)"
+            for (case, m, metric), v in sorted(seen.items())]
+
+
+def _maps(data: dict) -> list[str]:
+    from validation.report import stability_counts
+
+    lines = []
+    for _, title, found in stability_counts(data["runs"], data["summary"].get("quick")):
+        lines.append(f"- {title}: " + ", ".join(f"{k} {v}" for k, v in found.items()))
+    return lines
+
+
+def variants_block(data: dict) -> str:
+    """The measured part of the README's section on scheme variants."""
+    sweep = [r for r in data["runs"] if r.get("group") == "sweep"]
+    s = data["summary"]
+    return "\n".join([
+        f"Measured by `make validate` (code {s.get('code', '?')}, "
+        f"{'quick' if s.get('quick') else 'full'} suite):", "", *_variants(sweep),
+        "Gates that count at every resolution:", "", *_every_level(sweep), "",
+        "Stability maps (runs in each class):", "", *_maps(data)])
+
+
 def markdown(data: dict) -> str:
     """The gate table and each case's metrics and observed orders, from ``data``."""
     sweep = [r for r in data["runs"] if r.get("group") == "sweep"]
@@ -68,7 +125,8 @@ def markdown(data: dict) -> str:
            f"{s.get('runs', len(data['runs']))} runs; interFoam: {s.get('interfoam_source')}).",
            "", "## Gates", "", *_gates(sweep), "", "## The two grid solvers against each other",
            "", "Each at its finest mesh; they agree when a gated metric differs by no more "
-           "than the gate's limit.", "", *_cross(sweep), "", "## Cases", ""]
+           "than the gate's limit.", "", *_cross(sweep), "", "## Scheme variants", "",
+           variants_block(data), "", "## Cases", ""]
     for name in case_names():
         runs = [r for r in sweep if r["case"] == name]
         if runs:
@@ -76,7 +134,18 @@ def markdown(data: dict) -> str:
     return "\n".join(out) + "\n"
 
 
-def write_markdown(data: dict, path: Path) -> Path:
+BEGIN, END = "<!-- measured variants: begin -->", "<!-- measured variants: end -->"
+
+
+def write_markdown(data: dict, path: Path, readme: Path | None = None) -> Path:
+    """``path`` from ``data``; the block between ``BEGIN`` and ``END`` in ``readme`` (when
+    it has them) is rewritten with :func:`variants_block`."""
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(markdown(data))
+    if readme is not None and readme.exists():
+        text = readme.read_text()
+        if BEGIN in text and END in text:
+            head, rest = text.split(BEGIN, 1)
+            readme.write_text(f"{head}{BEGIN}\n{variants_block(data)}\n{END}"
+                              f"{rest.split(END, 1)[1]}")
     return path
