@@ -86,9 +86,14 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     assert "could not be installed" in capsys.readouterr().out
     on_disk = json.loads((tmp_path / "bench.json").read_text())
     assert on_disk["pysph_note"].startswith("PySPH could not be installed")
-    for key in ("machine", "versions", "pysph", "ceiling", "scaling", "startup",
+    for key in ("machine", "versions", "pysph", "ceiling", "roofline", "scaling", "startup",
                 "specialisation", "loop_options"):
         assert key in on_disk, key
+    roof = on_disk["roofline"]
+    assert set(roof["step_multiple"]) == {"1", "2"} and all(
+        m > 1 for m in roof["step_multiple"].values())  # no step beats its machine's bound
+    assert set(roof["phases"]["2"]) >= {"density", "forces", "walls", "neighbours"}
+    assert "roofline_multiple" in data["verdicts"]
     row = on_disk["pysph"][0]
     assert row["pysph_s"] is None and row["speedup"] is None and row["ours_s"] > 0
     assert np.isfinite(row["ours_front_err"])
@@ -100,8 +105,32 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     assert "term:surface_tension_csf" not in spec["scene_terms_parts"]
     assert not data["verdicts"]["pysph_speedup dx=0.1"]["met"]
     html = (tmp_path / "bench.html").read_text()
-    for section in ("Side by side with PySPH", "ceiling", "Scaling", "Start-up",
-                    "costs nothing", "interFoam"):
+    for section in ("Side by side with PySPH", "roofline", "hand-written loops", "Scaling",
+                    "Start-up", "costs nothing", "interFoam"):
         assert section in html
-    for img in ("bench_front.png", "bench_scaling.png", "bench_phases.png"):
+    for img in ("bench_front.png", "bench_scaling.png", "bench_phases.png",
+                "bench_roofline.png"):
         assert (tmp_path / img).stat().st_size > 1000
+
+
+def test_roofline_counts_and_bounds():
+    """Each phase's work is its counts times its pairs and particles, and its bound the
+    larger of its memory and its compute time; the triad computes a = b + s c."""
+    from validation.bench import roofline
+
+    work = roofline.phase_work(fluid_pairs=100, wall_pairs=10, nf=20, nw=5)
+    bp, bi, fp, fi, _, _ = roofline.COUNTS["forces"]
+    assert work["forces"] == {"bytes": bp * 100 + bi * 20, "flops": fp * 100 + fi * 20}
+    bp, bi, fp, fi, _, _ = roofline.COUNTS["walls"]
+    assert work["walls"] == {"bytes": bp * 10 + bi * 5, "flops": fp * 10 + fi * 5}
+    assert work["neighbours"]["bytes"] == roofline.COUNTS["neighbours"][1] * 25
+    out = roofline.bounds({"a": {"bytes": 100.0, "flops": 10.0}, "b": {"bytes": 1.0,
+                                                                     "flops": 100.0}},
+                          {"a": 2.0}, bw=10.0, rate=10.0)
+    assert out["a"]["bound_s"] == 10.0 and out["a"]["limited_by"] == "memory"
+    assert out["a"]["multiple"] == 0.2
+    assert out["b"]["bound_s"] == 10.0 and out["b"]["limited_by"] == "compute"
+    assert out["b"]["time_s"] == 0.0
+    a, b, c = np.empty(8), np.arange(8.0), np.ones(8)
+    roofline.triad(a, b, c, 2.0)
+    np.testing.assert_array_equal(a, b + 2.0)

@@ -197,14 +197,20 @@ def count_pairs(x, start, order, cc, nc, lo, hi, rc2, fluid_sources):
     return total
 
 
-def pairs_per_step(sim) -> int:
-    """Pairs the dam-break step's three passes visit: fluid-all twice, wall-fluid once."""
+def pair_counts(sim) -> tuple[int, int]:
+    """(fluid-all pairs, wall-fluid pairs) of ``sim``'s current state."""
     s, c, nf = sim.state, sim.cells, sim.nf
     n = len(s.x)
     rc2 = sim.scheme.cutoff**2
     c.build(s.x)
     fluid = count_pairs(s.x, c.start, c.order, c.cc, c.nc, 0, nf, rc2, n)
     wall = count_pairs(s.x, c.start, c.order, c.cc, c.nc, nf, n, rc2, nf)
+    return int(fluid), int(wall)
+
+
+def pairs_per_step(sim) -> int:
+    """Pairs the dam-break step's three passes visit: fluid-all twice, wall-fluid once."""
+    fluid, wall = pair_counts(sim)
     return 2 * fluid + wall
 
 
@@ -295,10 +301,12 @@ def measure(dx: float, threads: int, t_end: float, repeats: int = 3) -> dict:
     step_s, res, sim = runs[len(runs) // 2]
     ceil_s = time_ceiling(sim, recorded=True)
     scan_s = time_ceiling(sim, recorded=False)
-    pairs = pairs_per_step(sim)
+    fluid, wall = pair_counts(sim)
+    pairs = 2 * fluid + wall
     n = sim.state.x.shape[0]
     return {
-        "threads": threads, "particles": n, "steps": res.steps, "pairs_per_step": pairs,
+        "threads": threads, "particles": n, "fluid_particles": int(sim.nf),
+        "fluid_pairs": fluid, "wall_pairs": wall, "steps": res.steps, "pairs_per_step": pairs,
         "step_s": step_s, "ceiling_s": ceil_s, "ceiling_scan_s": scan_s,
         "pairs_per_s_step": pairs / step_s, "pairs_per_s_ceiling": pairs / ceil_s,
         "particle_steps_per_s_step": n / step_s, "particle_steps_per_s_ceiling": n / ceil_s,

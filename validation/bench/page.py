@@ -71,12 +71,40 @@ def phases_plot(ceiling: dict, folder: Path) -> str:
     return _save(fig, folder / "bench_phases.png")
 
 
+def roofline_plot(roof: dict, folder: Path) -> str:
+    """The roofline min(F, I B) of each thread count against arithmetic intensity I
+    (flops per byte), with each phase at its measured flop rate."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    intensity = np.geomspace(1e-2, 1e2, 200)
+    for k, (t, phases) in enumerate(roof["phases"].items()):
+        bw, rate = roof["bandwidth_bytes_per_s"][t], roof["flops_per_s"][t]
+        ax.plot(intensity, np.minimum(rate, intensity * bw) / 1e9, "-", color=colours[k],
+                label=f"roofline, {t} thread(s)")
+        for name, ph in phases.items():
+            if ph["bytes"] <= 0 or ph["flops"] <= 0 or ph["time_s"] <= 0:
+                continue
+            ax.plot(ph["flops"] / ph["bytes"], ph["flops"] / ph["time_s"] / 1e9, "o",
+                    color=colours[k], ms=4)
+            if k == 0:
+                ax.annotate(name, (ph["flops"] / ph["bytes"], ph["flops"] / ph["time_s"] / 1e9),
+                            fontsize=7, xytext=(3, 3), textcoords="offset points")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("arithmetic intensity (flops per byte)")
+    ax.set_ylabel("GFLOP/s")
+    ax.legend(fontsize=7)
+    ax.grid(True, alpha=0.3)
+    return _save(fig, folder / "bench_roofline.png")
+
+
 def write_page(data: dict, folder: Path) -> Path:
     folder = Path(folder)
     page = {
         "front_png": front_plot(data["pysph"], folder) if data["pysph"] else None,
         "scaling_png": scaling_plot(data["scaling"], folder),
         "phases_png": phases_plot(data["ceiling"], folder),
+        "roofline_png": roofline_plot(data["roofline"], folder) if "roofline" in data else None,
     }
     env = _env()
     env.globals["bench_page"] = True

@@ -1,4 +1,4 @@
-"""``make bench``: its six parts, run side by side in one call, written to
+"""``make bench``: its seven parts, run side by side in one call, written to
 ``reports/bench.json`` and ``reports/bench.html``.
 
 Every figure is a median over ``repeats`` runs after a warm-up; every ratio comes from
@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numba
 
-from validation.bench import ceiling, pysph_side, scaling, scene, specialisation, startup
+from validation.bench import ceiling, pysph_side, roofline, scaling, scene, specialisation, startup
 from validation.provenance import cpu_model, package_versions
 from validation.result import write_json
 
@@ -44,6 +44,9 @@ TARGETS = {
     "pysph_speedup": (3.0, "the same end time at least 3x faster than PySPH at "
                            "2 threads, with a front error no worse"),
     "ceiling_ratio": (2.0, "the full step within 2x of the hand-written loops"),
+    "roofline_multiple": (3.0, "the full step within 3x of its roofline bound at the most "
+                               "threads, max(bytes / bandwidth, flops / flop rate) summed "
+                               "over its phases"),
     "scaling_exponent": (1.05, "cost grows no faster than N^1.05"),
     "warm_s": (3.0, "a warm start under 3 s"),
     "cold_s": (30.0, "a cold compile under 30 s"),
@@ -100,6 +103,7 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
     for c in ceil:
         log(f"bench: ceiling, {c['threads']} thread(s): step/ceiling = {c['ratio']:.2f}")
     top = max(ceil, key=lambda c: c["threads"])
+    roof = roofline.run(scene.simulation(size.scene_dx), ceil, size.repeats, log)
     spec = specialisation.run(size.scene_dx, size.specialisation_steps, size.repeats,
                               max(size.threads))
     log(f"bench: all terms / scene terms per step = {spec['ratio']:.2f}")
@@ -115,6 +119,7 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
         "pysph_note": note,
         "ceiling": {k: top[k] for k in ("pairs_per_s_ceiling", "pairs_per_s_step", "ratio",
                                         "phases", "threads")} | {"by_threads": ceil},
+        "roofline": roof,
         "scaling": scaling.run(size.scaling, size.scaling_steps, log),
         "startup": startup.run(size.startup_schemes, size.startup_repeats, log),
         "specialisation": spec,
@@ -143,6 +148,10 @@ def verdicts(d: dict) -> dict:
                                                  "front_no_worse": no_worse}
     out["ceiling_ratio"] = {"value": d["ceiling"]["ratio"],
                             "met": d["ceiling"]["ratio"] <= TARGETS["ceiling_ratio"][0]}
+    roof = d["roofline"]["step_multiple"]
+    most = max(roof, key=int)
+    out["roofline_multiple"] = {"value": roof[most], "threads": int(most),
+                                "met": roof[most] <= TARGETS["roofline_multiple"][0]}
     exp = d["scaling"]["exponent"]
     out["scaling_exponent"] = {"value": exp,
                                "met": exp is not None and exp <= TARGETS["scaling_exponent"][0]}

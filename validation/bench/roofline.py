@@ -1,0 +1,173 @@
+"""A ceiling from the machine: the roofline bound of each phase of the wcsph step
+(Williams, Waterman & Patterson 2009), t >= max(bytes / B, flops / F).
+
+* B, the sustained memory bandwidth: the STREAM triad a_i = b_i + s c_i (McCalpin 1995)
+  over arrays far larger than the caches, 24 bytes per element, in Numba at each thread
+  count.
+* F, the attainable floating-point rate of a pair loop: the scene's own neighbour record,
+  each pair gathering x_j and v_j, then a fixed chain of multiply-adds on them, in
+  double precision as the step computes.
+* Each phase's bytes and flops per pair and per particle (``COUNTS``), counted from the
+  formulas its code evaluates. The bytes are the least a phase must move: every
+  particle's arrays read and written once, and the neighbour record's 4-byte index per
+  pair; a neighbour's own data is assumed to come from cache.
+
+A phase's multiple is its measured time over its bound; the step's is the step's time
+over the sum of the phases' bounds (a phase without counts, such as the probes, has a
+bound of zero and so adds to the multiple).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numba
+import numpy as np
+from numba import njit, prange
+
+STREAM_N = 1 << 24  # 16 Mi doubles, 128 MiB per array: far beyond any cache here
+CHAIN = 16  # multiply-adds per accumulator and pair in the flop kernel
+LANES = 4  # independent accumulators, so the chain is not one dependency
+FLOPS_PER_PAIR = 5 + 2 * CHAIN * LANES  # distance (2 sub, 2 mul, 1 add) and the chains
+# phase: (bytes per pair, bytes per particle, flops per pair, flops per particle, the
+# pairs it visits, the particles it updates); "fluid" pairs have fluid targets and every
+# source, "wall" pairs wall targets and fluid sources (``ceiling.pair_counts``)
+COUNTS = {
+    # cell build of every particle: read x (16), write cell coordinates (16), linear
+    # index and order (16)
+    "neighbours": (0, 48, 0, 6, None, "all"),
+    # continuity, recording: write the index (4); read x, v, m (40), write drho (8);
+    # per pair: x_ij (2), r^2 (3), sqrt (1), u (2), x_ij . v_ij (5), m c u^3 xv (5)
+    "density": (4, 48, 18, 2, "fluid", "fluid"),
+    # Tait EOS: read rho, write p; a division, a power (counted as 10), two more
+    "eos": (0, 16, 0, 13, None, "fluid"),
+    # Adami wall sums over fluid sources: read x, write p, rho, vt per wall particle;
+    # per pair: distance (5), sqrt (1), W (6), sums of W, W p, W rho r.g (8)
+    "walls": (0, 56, 20, 10, "wall", "wall"),
+    # pressure gradient and Monaghan viscosity over the record: read the index (4); read
+    # x, v, m, rho, p (56), write acc (16); per pair: distance (5), sqrt (1), F (4),
+    # x_ij . v_ij (5), p_i / rho_i^2 + p_j / rho_j^2 (4), viscosity (9), two sums (8)
+    "forces": (4, 72, 36, 2, "fluid", "fluid"),
+    # gravity: read and write acc
+    "post": (0, 32, 0, 2, None, "fluid"),
+    # the kicks and the drift: read v, acc, x twice over, write v, x
+    "integration": (0, 112, 0, 12, None, "fluid"),
+    # health reduction: read v, acc, m, rho
+    "checks": (0, 48, 0, 16, None, "fluid"),
+}
+
+
+@njit(cache=True, parallel=True)
+def triad(a, b, c, s):
+    for i in prange(a.shape[0]):
+        a[i] = b[i] + s * c[i]
+
+
+def bandwidth(threads: int, n: int = STREAM_N, repeats: int = 5) -> float:
+    """Sustained bytes per second of the triad on ``threads`` threads (median)."""
+    numba.set_num_threads(threads)
+    b = np.random.default_rng(1).random(n)
+    c = np.random.default_rng(2).random(n)
+    a = np.empty(n)
+    triad(a, b, c, 3.0)
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        triad(a, b, c, 3.0)
+        times.append(time.perf_counter() - t0)
+    return 24.0 * n / float(np.median(times))
+
+
+@njit(cache=True, parallel=True, fastmath=True)
+def pair_chain(x, v, nbr, cnt, nf, out):
+    """For every recorded pair: x_ij, r^2, then ``LANES`` chains of ``CHAIN`` multiply-adds
+    seeded by the pair's data; ``out`` keeps the sums so nothing is optimised away."""
+    for i in prange(nf):
+        total = 0.0
+        for k in range(cnt[i]):
+            j = nbr[i, k]
+            d0 = x[i, 0] - x[j, 0]
+            d1 = x[i, 1] - x[j, 1]
+            r2 = d0 * d0 + d1 * d1
+            a0 = v[j, 0]
+            a1 = v[j, 1]
+            a2 = r2
+            a3 = d0
+            for _ in range(CHAIN):
+                a0 = a0 * 0.999 + r2
+                a1 = a1 * 0.999 + d0
+                a2 = a2 * 0.999 + d1
+                a3 = a3 * 0.999 + r2
+            total += a0 + a1 + a2 + a3
+        out[i] = total
+
+
+def flop_rate(sim, threads: int, repeats: int = 5) -> float:
+    """Attainable flops per second of :func:`pair_chain` over ``sim``'s neighbour record
+    on ``threads`` threads (median); the record is the one its last evaluation made."""
+    numba.set_num_threads(threads)
+    s, c, nf = sim.state, sim.cells, sim.nf
+    sim.evaluate()  # records the fluid's neighbours
+    out = np.empty(nf)
+    pair_chain(s.x, s.v, c.nbr, c.cnt, nf, out)
+    pairs = int(c.cnt[:nf].sum())
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        pair_chain(s.x, s.v, c.nbr, c.cnt, nf, out)
+        times.append(time.perf_counter() - t0)
+    return FLOPS_PER_PAIR * pairs / float(np.median(times))
+
+
+def phase_work(fluid_pairs: int, wall_pairs: int, nf: int, nw: int) -> dict:
+    """{phase: {"bytes", "flops"}} of one step of the scene."""
+    pairs = {"fluid": fluid_pairs, "wall": wall_pairs, None: 0}
+    particles = {"fluid": nf, "wall": nw, "all": nf + nw}
+    out = {}
+    for name, (bp, bi, fp, fi, pk, tk) in COUNTS.items():
+        out[name] = {"bytes": bp * pairs[pk] + bi * particles[tk],
+                     "flops": fp * pairs[pk] + fi * particles[tk]}
+    return out
+
+
+def bounds(work: dict, times: dict, bw: float, rate: float) -> dict:
+    """Each phase's bound max(bytes / B, flops / F), its measured seconds per step and
+    their ratio, the multiple."""
+    out = {}
+    for name, w in work.items():
+        bound = max(w["bytes"] / bw, w["flops"] / rate)
+        t = times.get(name, 0.0)
+        out[name] = {**w, "bound_s": bound, "time_s": t,
+                     "multiple": t / bound if bound > 0 else None,
+                     "limited_by": "memory" if w["bytes"] / bw >= w["flops"] / rate
+                     else "compute"}
+    return out
+
+
+def run(sim, ceilings: list, repeats: int, log=print) -> dict:
+    """The roofline part of ``make bench``: B and F at each thread count of
+    ``ceilings`` (``ceiling.measure`` results, whose phase times and pair counts it
+    uses), each phase's bound and multiple, and the step's (``step_multiple``)."""
+    out = {"bandwidth_bytes_per_s": {}, "flops_per_s": {}, "phases": {}, "step_multiple": {},
+           "step_bound_s": {}, "stream_elements": STREAM_N, "flops_per_pair_kernel":
+           FLOPS_PER_PAIR, "counts": {k: dict(zip(("bytes_per_pair", "bytes_per_particle",
+                                                    "flops_per_pair", "flops_per_particle",
+                                                    "pairs", "particles"), v, strict=True))
+                                      for k, v in COUNTS.items()}}
+    for c in ceilings:
+        t = str(c["threads"])
+        bw = bandwidth(c["threads"], repeats=repeats)
+        rate = flop_rate(sim, c["threads"], repeats=repeats)
+        work = phase_work(c["fluid_pairs"], c["wall_pairs"], c["fluid_particles"],
+                          c["particles"] - c["fluid_particles"])
+        times = {k: v / c["steps"] for k, v in c["phases"].items()}
+        phases = bounds(work, times, bw, rate)
+        bound = sum(p["bound_s"] for p in phases.values())
+        out["bandwidth_bytes_per_s"][t] = bw
+        out["flops_per_s"][t] = rate
+        out["phases"][t] = phases
+        out["step_bound_s"][t] = bound
+        out["step_multiple"][t] = c["step_s"] / bound
+        log(f"bench: roofline, {t} thread(s): B = {bw / 1e9:.2f} GB/s, "
+            f"F = {rate / 1e9:.2f} GFLOP/s, step = {out['step_multiple'][t]:.2f} x bound")
+    return out
