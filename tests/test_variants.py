@@ -1,6 +1,7 @@
 """Named scheme variants, the gates that name one, the fraction of t_end a run missed, and
 the numbers that say why a run diverged."""
 
+import json
 import math
 from types import SimpleNamespace
 
@@ -136,3 +137,23 @@ def test_the_readme_block_is_rewritten_between_its_markers_only(tmp_path, monkey
     assert "stale" not in text and "front_vs_reference 0.07" in text
     assert "sph-muller+clamped: `unfinished` met at 1 of 1 resolutions (25 across)" in text
     assert "## Scheme variants" in (tmp_path / "results.md").read_text()
+
+
+def test_the_speed_block_comes_from_bench_json(tmp_path):
+    from validation.report.markdown import SPEED, write_markdown
+
+    bench = {"quick": False, "machine": {"cpu": "cpu-x", "cores": 2},
+             "targets": {"roofline_multiple": {"limit": 3.0, "bound": "<="}},
+             "verdicts": {"roofline_multiple": {"value": 6.62, "met": False}},
+             "roofline": {"step_multiple": {"2": 6.62}, "bandwidth_bytes_per_s": {"2": 18.5e9},
+                          "flops_per_s": {"2": 10.9e9}}}
+    (tmp_path / "bench.json").write_text(json.dumps(bench))
+    readme = tmp_path / "README.md"
+    readme.write_text(f"a\n{SPEED[0]}\nold\n{SPEED[1]}\nb\n")
+    data = {"runs": [], "summary": {"code": "c", "quick": True}}
+    write_markdown(data, tmp_path / "r.md", readme, tmp_path / "bench.json")
+    text = readme.read_text()
+    assert "old" not in text and text.endswith(f"{SPEED[1]}\nb\n")
+    assert "| roofline_multiple | 6.62 | <= 3 | no |" in text
+    assert "| 2 | 18.5 | 10.9 | 6.62 |" in text
+    assert "cpu-x, 2 cores" in text

@@ -135,17 +135,54 @@ def markdown(data: dict) -> str:
 
 
 BEGIN, END = "<!-- measured variants: begin -->", "<!-- measured variants: end -->"
+SPEED = ("<!-- measured speed: begin -->", "<!-- measured speed: end -->")
 
 
-def write_markdown(data: dict, path: Path, readme: Path | None = None) -> Path:
-    """``path`` from ``data``; the block between ``BEGIN`` and ``END`` in ``readme`` (when
-    it has them) is rewritten with :func:`variants_block`."""
+def speed_block(bench: dict) -> str:
+    """The measured part of the README's speed section, from ``reports/bench.json``:
+    every target with its figure, and the roofline's bandwidth, flop rate and step
+    multiple at each thread count."""
+    m = bench.get("machine", {})
+    lines = [f"Measured by `make bench`{' (quick: a pipeline check)' if bench.get('quick') else ''}"
+             f" on {m.get('cpu', '?')}, {m.get('cores', '?')} cores:", "",
+             "| target | measured | limit | met |", "| --- | --- | --- | --- |"]
+    for name, v in bench.get("verdicts", {}).items():
+        target = bench.get("targets", {}).get(name.split(" ")[0], {})
+        limit = f"{target.get('bound', '')} {_num(target.get('limit'))}" if target else "—"
+        lines.append(f"| {name} | {_num(v.get('value'))} | {limit} | "
+                     f"{'yes' if v.get('met') else 'no'} |")
+    roof = bench.get("roofline")
+    if roof:
+        lines += ["", "| threads | bandwidth (GB/s) | flop rate (GFLOP/s) | step / roofline "
+                  "bound |", "| --- | --- | --- | --- |"]
+        for t, mult in roof["step_multiple"].items():
+            lines.append(f"| {t} | {_num(roof['bandwidth_bytes_per_s'][t] / 1e9)} | "
+                         f"{_num(roof['flops_per_s'][t] / 1e9)} | {_num(mult)} |")
+    return "\n".join(lines)
+
+
+def replace_block(text: str, markers: tuple, body: str) -> str:
+    """``text`` with what lies between the two ``markers`` replaced by ``body``
+    (unchanged when it lacks them)."""
+    begin, end = markers
+    if begin not in text or end not in text:
+        return text
+    head, rest = text.split(begin, 1)
+    return f"{head}{begin}\n{body}\n{end}{rest.split(end, 1)[1]}"
+
+
+def write_markdown(data: dict, path: Path, readme: Path | None = None,
+                   bench_file: Path = Path("reports") / "bench.json") -> Path:
+    """``path`` from ``data``; in ``readme`` (when given and it has the markers) the
+    variants block is rewritten with :func:`variants_block` and, when ``bench_file``
+    (the last ``make bench``) exists, the speed block with :func:`speed_block`."""
+    import json
+
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(markdown(data))
     if readme is not None and readme.exists():
-        text = readme.read_text()
-        if BEGIN in text and END in text:
-            head, rest = text.split(BEGIN, 1)
-            readme.write_text(f"{head}{BEGIN}\n{variants_block(data)}\n{END}"
-                              f"{rest.split(END, 1)[1]}")
+        text = replace_block(readme.read_text(), (BEGIN, END), variants_block(data))
+        if Path(bench_file).exists():
+            text = replace_block(text, SPEED, speed_block(json.loads(Path(bench_file).read_text())))
+        readme.write_text(text)
     return path
