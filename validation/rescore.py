@@ -31,7 +31,7 @@ def against_grid_runs(results: list) -> list:
         for k, r in enumerate(out):
             if r["case"] != name or r.get("group") != "sweep":
                 continue
-            r = keep_run_metrics(rescored(case, r, fresh["series"]), r)
+            r = rescored(case, r, fresh["series"])
             grid = r["solver"] in grid_gates
             gates = grid_gates[r["solver"]] if grid else case.GATES
             out[k] = dict(r, gates=check_gates(gates, r["metrics"], None if grid
@@ -40,12 +40,3 @@ def against_grid_runs(results: list) -> list:
                                          "run by this validate")
     return out
 
-
-def keep_run_metrics(new: dict, old: dict) -> dict:
-    """``new`` (a run rescored from its series) with the metrics every run has
-    (``RUN_METRICS``, such as ``unfinished``) taken from ``old``, which the case's
-    series scoring does not compute."""
-    from validation.case import RUN_METRICS
-
-    kept = {k: old["metrics"][k] for k in RUN_METRICS if k in old.get("metrics", {})}
-    return dict(new, metrics={**new.get("metrics", {}), **kept}) if kept else new

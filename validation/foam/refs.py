@@ -11,7 +11,7 @@ import json
 import math
 from pathlib import Path
 
-from validation.case import case_names, get_case, optional_part
+from validation.case import RUN_METRICS, case_names, get_case, optional_part
 from validation.params import build_params
 from validation.result import write_json
 
@@ -102,7 +102,8 @@ def grid_series(case: str) -> dict | None:
 def rescored(case, run: dict, grid: dict | None = None) -> dict:
     """``run`` with its metrics computed again from its stored probe series by the case's
     ``score_series`` (as the case defines them now; ``grid`` is the grid reference's
-    series), unchanged when the case scores fields rather than series."""
+    series), unchanged when the case scores fields rather than series. The metrics every
+    run has (``RUN_METRICS``, such as ``unfinished``) are kept: series do not give them."""
     score = getattr(case, "score_series", None)
     if score is None or run.get("status") != "ok" or not run.get("series"):
         return run
@@ -110,4 +111,5 @@ def rescored(case, run: dict, grid: dict | None = None) -> dict:
     params = build_params(case.Params, {k: v for k, v in run["params"].items() if k in names})
     metrics = dict(score(params, run["series"], grid))
     notes = metrics.pop("_why", {})
+    metrics.update({k: run["metrics"][k] for k in RUN_METRICS if k in run.get("metrics", {})})
     return dict(run, metrics=metrics, metric_notes=notes)
