@@ -79,9 +79,9 @@ def variant_options(scheme: str, name: str) -> dict:
 
 
 def variant_of(scheme: str, options: dict | None) -> str:
-    """The named variant of ``scheme`` that ``options`` select: the one whose options
-    they contain, the largest such; ``plain`` when they set none of the variants' keys,
-    ``custom`` when they set some in no named way."""
+    """The named variant of ``scheme`` that ``options`` select: the one whose options are
+    exactly those of ``options`` among the keys any variant sets; ``plain`` when those
+    keys are absent or at the scheme's defaults, ``custom`` otherwise."""
     variants = SCHEMES.get(scheme).variants
     options = options or {}
     keys = {k for v in variants.values() for k in v}

@@ -106,9 +106,9 @@ def stability_pages(results: list, folder: Path, quick: bool = False) -> list:
     """Each map with runs in ``results``: its figure and its count of each class."""
     out = []
     for smap, axes, grid, found in _classified(results, quick):
-        png = P.stability_map(smap, axes, grid, smap.limit_curve(),
-                              folder / f"stability_{smap.name}.png")
-        out.append({"map": smap, "png": png, "counts": found,
+        limit = smap.limit_curve()
+        png = P.stability_map(smap, axes, grid, limit, folder / f"stability_{smap.name}.png")
+        out.append({"map": smap, "png": png, "counts": found, "has_limit": limit is not None,
                     "absent": [c for c in A.CLASSES[:3] if not found[c]]})
     return out
 
