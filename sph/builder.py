@@ -22,7 +22,8 @@ TARGETS = {"walls": ("wall", "fluid")}
 
 def option(default, doc: str, choices=None, lower: str = ""):
     """A scheme option: its default, a one-line meaning, the allowed values (``choices``:
-    a tuple, or "kernel" for the registered kernels) and a bound (``lower``: ">0" or ">=0")."""
+    a tuple, or "kernel" for the registered kernels) and a bound (``lower``: ">0", ">=0"
+    or "(0,1]")."""
     return field(default=default, metadata={"doc": doc, "choices": choices, "lower": lower})
 
 
@@ -64,6 +65,8 @@ class SchemeConfig:
     walls: str = option("adami", "wall treatment", ("adami", "reflect", "akinci", "none"))
     wall_velocity: str = option("no_slip", "wall condition on the tangential velocity",
                                 ("no_slip", "free_slip"))
+    wall_volume: str = option("akinci", "volume of a boundary particle: Akinci et al. "
+                              "(2012), eq. 4, or its lattice cell's", ("akinci", "lattice"))
     wall_layers: int = option(0, "wall particle layers; 0 covers the kernel support",
                               lower=">=0")
     restitution: float = option(0.0, "normal restitution of reflecting walls", lower=">=0")
@@ -73,12 +76,24 @@ class SchemeConfig:
                                   ("csf", "colour", "none"))
     normal_threshold: float = option(0.1, "|n| h that marks an interface particle",
                                      lower=">=0")
-    integrator: str = option("kdk", "time integrator", ("kdk", "symplectic_euler"))
+    integrator: str = option("kdk", "time integrator", ("kdk", "symplectic_euler", "dfsph"))
+    pressure_filter: str = option("none", "implicit solvers: a Shepard filter of the "
+                                  "stiffness before each warm start", ("none", "shepard"))
     dt: float = option(0.0, "fixed step; 0 means adaptive", lower=">=0")
     cfl: float = option(0.25, "acoustic CFL coefficient", lower=">0")
     visc_coef: float = option(0.125, "viscous step coefficient", lower=">0")
     force_coef: float = option(0.25, "force step coefficient", lower=">0")
     cap_coef: float = option(0.25, "capillary step coefficient", lower=">0")
+    density_tolerance: float = option(1e-4, "implicit solvers: mean density error "
+                                      "(rho* - rho0) / rho0 to iterate to", lower="(0,1]")
+    divergence_tolerance: float = option(1e-3, "implicit solvers: mean density change "
+                                         "dt |D rho / Dt| / rho0 to iterate to",
+                                         lower="(0,1]")
+    max_iterations: int = option(100, "implicit solvers: iteration cap per step",
+                                 lower=">0")
+    unconverged_fraction: float = option(0.1, "implicit solvers: share of steps that may "
+                                         "end at the cap before the run is diverged",
+                                         lower="(0,1]")
     fastmath: bool = option(True, "LLVM fast-math without nnan/ninf in the pair loops")
     neighbour_record: bool = option(True, "one cell scan per evaluation for the fluid "
                                     "passes")
@@ -129,6 +144,8 @@ def _check_value(key: str, value, meta) -> None:
     if lower and isinstance(value, int | float):
         if not math.isfinite(value):
             raise ValueError(f"{key} must be a finite number, got {value!r}")
+        if lower == "(0,1]" and not 0 < value <= 1:
+            raise ValueError(f"{key} must lie in (0, 1], got {value!r}")
         if (lower == ">0" and not value > 0) or (lower == ">=0" and not value >= 0):
             raise ValueError(f"{key} must be {lower[:-1]} {lower[-1]}, got {value!r}")
 
@@ -169,10 +186,25 @@ class SchemeBuilder:
     parts: list = field(default_factory=list)
     fields: set = field(default_factory=set)
     integrator: object = None
+    solver_terms: dict = field(default_factory=dict)
+    log_columns: tuple = ()
 
     def add_term(self, phase: str, term) -> None:
         self.terms[phase].append(term)
         self.fields |= {name for _, name in term.slots}
+        if not any(p.endswith(term.name) for p in self.parts):
+            self.parts.append(f"term:{term.name}")
+
+    def add_solver_term(self, name: str, term, finisher: tuple | None = None,
+                        include_self: bool = False) -> None:
+        """Put ``term`` in the solver pass ``name``: a neighbour pass over the fluid that
+        no evaluation runs, which the integrator calls itself (``sim.solve(name)``), as
+        often as its iteration needs; ``finisher`` and ``include_self`` as for a phase."""
+        terms, fin, own = self.solver_terms.get(name, ([], None, False))
+        self.solver_terms[name] = (terms + [term], finisher or fin, include_self or own)
+        self.fields |= {slot for _, slot in term.slots}
+        if finisher:
+            self.fields |= set(finisher.outputs)
         if not any(p.endswith(term.name) for p in self.parts):
             self.parts.append(f"term:{term.name}")
 
@@ -209,6 +241,12 @@ class SchemeBuilder:
                     if isinstance(value, bool | int | float):
                         self.consts[name] = float(value)
 
+    def _solver_passes(self) -> list:
+        return [(name, Pass(name=f"solver_{name}", terms=tuple(terms), finisher=fin,
+                            include_self=own, fastmath=self.cfg.fastmath,
+                            record=self.cfg.neighbour_record))
+                for name, (terms, fin, own) in self.solver_terms.items()]
+
     def build(self, cutoff: float, h_eff: float) -> Scheme:
         passes = []
         for phase in PHASES:
@@ -226,7 +264,8 @@ class SchemeBuilder:
                 )
                 passes.append((phase, p))
         self.consts["cutoff"] = cutoff
-        self._bind_options(passes)
+        solvers = self._solver_passes()
+        self._bind_options(passes + solvers)
         return Scheme(
             cfg=self.cfg,
             parts=list(self.parts),
@@ -240,6 +279,8 @@ class SchemeBuilder:
             integrator=self.integrator,
             cutoff=cutoff,
             h_eff=h_eff,
+            solver_passes=solvers,
+            log_columns=tuple(self.log_columns),
         )
 
 
@@ -259,6 +300,8 @@ class Scheme:
     integrator: object
     cutoff: float
     h_eff: float
+    solver_passes: list = field(default_factory=list)
+    log_columns: tuple = ()  # the integrator's own per-step figures, after LOG_COLUMNS
 
     @property
     def name(self) -> str:
@@ -277,6 +320,10 @@ class Scheme:
             if fns:
                 out[phase] = fns
         return out
+
+    def solver_stages(self, dim: int) -> dict:
+        """The compiled solver passes, by name: ``stage(state, cells, nf)``."""
+        return {name: CompiledPass(p, dim, self.consts) for name, p in self.solver_passes}
 
     def describe(self) -> dict:
         c = self.cfg

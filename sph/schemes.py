@@ -102,7 +102,7 @@ def make_scheme(name: str, *, dim: int, dx: float, **options):
     return factory(cfg)
 
 
-def _common_consts(b: SchemeBuilder, b_tait: float, gamma: float, h: float) -> None:
+def common_consts(b: SchemeBuilder, b_tait: float, gamma: float, h: float) -> None:
     cfg = b.cfg
     g = tuple(cfg.gravity) + (0.0,) * (3 - cfg.dim)
     b.consts.update(
@@ -149,7 +149,7 @@ def _colour_pass(b: SchemeBuilder) -> None:
     b.include_self("interface")
 
 
-def _gravity(b: SchemeBuilder) -> None:
+def gravity(b: SchemeBuilder) -> None:
     import numpy as np
 
     g = np.array(b.cfg.gravity, dtype=float)
@@ -176,7 +176,7 @@ def _dt_limits(b: SchemeBuilder, c: float, h: float, viscous: bool) -> None:
         b.dt_limits.append(("capillary", lambda vmax, amax: cap))
 
 
-def _viscosity(b: SchemeBuilder) -> bool:
+def viscosity(b: SchemeBuilder) -> bool:
     cfg = b.cfg
     if cfg.viscosity == "artificial":
         b.consts.update(alpha=cfg.alpha, c0=cfg.c0)
@@ -197,7 +197,7 @@ def wcsph(cfg):
                   viscosity_kernel=cfg.kernel)
     b = SchemeBuilder(cfg)
     h, c0 = cfg.h, cfg.c0
-    _common_consts(b, cfg.rho0 * c0 * c0 / cfg.gamma, cfg.gamma, h)
+    common_consts(b, cfg.rho0 * c0 * c0 / cfg.gamma, cfg.gamma, h)
     b.add_kernel_consts(cfg.kernel, h)
     if cfg.density == "continuity":
         _continuity(b, cfg)
@@ -209,25 +209,42 @@ def wcsph(cfg):
         _summation(b)
     EOS.get(cfg.eos)(b)
     WALLS.get(cfg.walls)(b)
-    if cfg.sigma > 0 and cfg.surface_tension != "none":
-        _colour_pass(b)
-        if cfg.surface_tension == "csf":
-            b.add_term("curvature", TERMS.get("curvature")(cfg))
-            b.finisher("curvature", curvature_term.finisher(cfg))
-            b.add_term("band", TERMS.get("curvature_band")(cfg))
-            b.include_self("band")
-            b.finisher("band", curvature_band.finisher(cfg))
-            b.add_term("forces", TERMS.get("surface_tension_csf")(cfg))
-        else:
-            _colour_update(b, h)
+    surface_tension(b, h)
     b.add_term("forces", TERMS.get("pressure_gradient")(cfg))
-    viscous = _viscosity(b)
-    _gravity(b)
-    b.integrator = INTEGRATORS.get(cfg.integrator)()
-    b.parts.append(f"integrator:{cfg.integrator}")
+    viscous = viscosity(b)
+    gravity(b)
+    _integrator(b)
     _dt_limits(b, c0, h, viscous)
     support = get_kernel(cfg.kernel).support * h
     return b.build(cutoff=support, h_eff=h)
+
+
+def _integrator(b: SchemeBuilder) -> None:
+    name = b.cfg.integrator
+    if name == "dfsph":
+        raise ValueError(f"integrator dfsph is the dfsph scheme's own; {b.cfg.scheme} "
+                         "allows kdk or symplectic_euler")
+    b.integrator = INTEGRATORS.get(name)()
+    b.parts.append(f"integrator:{name}")
+
+
+def surface_tension(b: SchemeBuilder, h: float) -> None:
+    """Surface tension where sigma > 0: CSF from the colour-field normals, their
+    divergence and its free-surface band (Brackbill et al. 1992; Morris 2000), or
+    Müller's colour-field force."""
+    cfg = b.cfg
+    if not (cfg.sigma > 0 and cfg.surface_tension != "none"):
+        return
+    _colour_pass(b)
+    if cfg.surface_tension != "csf":
+        _colour_update(b, h)
+        return
+    b.add_term("curvature", TERMS.get("curvature")(cfg))
+    b.finisher("curvature", curvature_term.finisher(cfg))
+    b.add_term("band", TERMS.get("curvature_band")(cfg))
+    b.include_self("band")
+    b.finisher("band", curvature_band.finisher(cfg))
+    b.add_term("forces", TERMS.get("surface_tension_csf")(cfg))
 
 
 def _colour_update(b: SchemeBuilder, h: float) -> None:
@@ -248,7 +265,7 @@ def muller(cfg):
     b = SchemeBuilder(cfg)
     h = cfg.h  # support radius, as in Müller et al. (2003)
     k = cfg.stiffness if cfg.stiffness > 0 else cfg.c0**2
-    _common_consts(b, k * cfg.rho0, 1.0, h)
+    common_consts(b, k * cfg.rho0, 1.0, h)
     for name in {cfg.density_kernel, cfg.pressure_kernel, cfg.viscosity_kernel}:
         b.add_kernel_consts(name, h)
     if cfg.density == "summation":
@@ -261,9 +278,15 @@ def muller(cfg):
         _colour_pass(b)
         _colour_update(b, h)
     b.add_term("forces", TERMS.get("mean_pressure")(cfg))
-    viscous = _viscosity(b)
-    _gravity(b)
-    b.integrator = INTEGRATORS.get(cfg.integrator)()
-    b.parts.append(f"integrator:{cfg.integrator}")
+    viscous = viscosity(b)
+    gravity(b)
+    _integrator(b)
     _dt_limits(b, math.sqrt(k), 0.5 * h, viscous)
     return b.build(cutoff=h, h_eff=0.5 * h)
+
+
+def _register_more() -> None:
+    from sph import scheme_dfsph  # noqa: F401
+
+
+_register_more()

@@ -102,6 +102,9 @@ class Simulation:
         pad = float(np.max(np.abs(particles.x - np.clip(particles.x, domain.lo, domain.hi))))
         self.cells = CellList.for_domain(domain, scheme.cutoff, pad + scheme.cutoff)
         self._stages = scheme.stages(domain.dim)
+        self._solvers = scheme.solver_stages(domain.dim)
+        self.step_info: dict[str, float] = {}  # the integrator's figures of the last step
+        self.failure = ""  # set by an integrator whose solver failed too often: diverged
         self._constraints = scheme.constraints
         self.t = 0.0
         self.dt = 0.0
@@ -129,6 +132,12 @@ class Simulation:
                 stage(self)
             t0, t1 = t1, clock()
             tm[phase] = tm.get(phase, 0.0) + t1 - t0
+
+    def solve(self, name: str) -> None:
+        """Run the scheme's solver pass ``name`` once at the current state."""
+        t0 = time.perf_counter()
+        self._solvers[name](self.state, self.cells, self.nf)
+        self._add_time(f"solver_{name}", t0)
 
     def reorder(self) -> None:
         """Permute every per-particle array into cell order (a stable counting sort, so
@@ -207,6 +216,8 @@ class Simulation:
         compression or kinetic energy beyond the bounds, particles that left the domain
         or passed a wall (every ``health.every`` steps), a stop request, the step budget."""
         h = self.health
+        if self.failure:
+            return "diverged", self.failure
         if not finite:
             return "diverged", "non-finite velocity, acceleration or density"
         if comp > h.max_compression:
@@ -281,7 +292,8 @@ class Simulation:
                     worst[name] = max(worst.get(name, 0.0), dt / lim)
             self._advance(dt, limiter, callbacks, writer, pending)
             counts[limiter] = counts.get(limiter, 0) + 1
-            log.append((self.step_count, self.t, dt, limiter, ke, dev))
+            log.append((self.step_count, self.t, dt, limiter, ke, dev)
+                       + tuple(self.step_info.get(c, 0) for c in self.scheme.log_columns))
             if progress is not None:
                 progress(self)
         if writer is not None and (status != "ok" or not writer.written_at(self.t)):

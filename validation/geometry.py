@@ -38,6 +38,10 @@ def support_layers(scheme: str, hdx: float | None = None) -> int:
     defaults = SCHEMES.get(scheme).defaults
     from sph.kernels import get_kernel
 
+    layers = int(_chosen().get("wall_layers", defaults.get("wall_layers", 0)))
+    if layers > 0:
+        return layers
+
     h = hdx if hdx is not None else _chosen().get("hdx", defaults["hdx"])
     return max(1, math.ceil(get_kernel(defaults["kernel"]).support * h - 1e-9))
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import math
 import dataclasses
 import signal
 import threading
@@ -102,6 +103,18 @@ def unfinished(status: str, t_reached: float, t_end: float) -> float:
     return max(1.0 - t_reached / t_end, 1e-12) if t_end > 0 else 1.0
 
 
+def solver_stats(log: list, columns: tuple) -> dict:
+    """{column: {"mean", "max"}} over the steps of the run log, for each of the scheme's
+    own per-step columns (``Scheme.log_columns``, e.g. a solver's iterations)."""
+    out = {}
+    first = len(LOG_COLUMNS)
+    for k, name in enumerate(columns):
+        values = np.array([row[first + k] for row in log], dtype=float)
+        out[name] = ({"mean": float(values.mean()), "max": float(values.max())}
+                     if values.size else {"mean": math.nan, "max": math.nan})
+    return out
+
+
 def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progress=True,
             extra: dict | None = None, scheme_overrides: dict | None = None,
             max_steps: int = 0, health: Health | None = None, estimate: dict | None = None):
@@ -120,7 +133,7 @@ def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progr
                       progress=bar)
     if bar:
         bar.close()
-    write_log(out_dir / "log.csv", res.log, LOG_COLUMNS)
+    write_log(out_dir / "log.csv", res.log, LOG_COLUMNS + sim.scheme.log_columns)
     metrics, profiles, status, reason = score_run(case, params, sim, setup, res.status,
                                                   res.reason, out_dir)
     metrics["unfinished"] = unfinished(status, res.t, params.t_end)
@@ -134,6 +147,7 @@ def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progr
         series=probe_series(setup.probes), profiles=profiles,
         diagnosis=diagnose(sim, res.log), dt_limiter_counts=res.limiter_counts,
         dt_over_limits=res.dt_over_limits,
+        solver_iterations=solver_stats(res.log, sim.scheme.log_columns),
         health=dataclasses.asdict(health), phase_s=sim.phase_times(), notes=setup.notes,
         snapshots="snapshots.pvd", **(extra or {}))
     if estimate:

@@ -13,7 +13,10 @@ EOS = Registry("equation of state")
 
 def density_for(p, consts: dict):
     """The density whose pressure is ``p``: rho = rho0 (1 + p / B)^(1 / gamma), the
-    inverse of either law, with the constants of a built scheme (``scheme.consts``)."""
+    inverse of either law, with the constants of a built scheme (``scheme.consts``); an
+    incompressible scheme (B = 0) holds rho0 at every pressure."""
+    if consts["b_tait"] == 0.0:
+        return consts["rho0"] + 0.0 * p
     return consts["rho0"] * (1.0 + p / consts["b_tait"]) ** (1.0 / consts["gamma"])
 
 

@@ -7,7 +7,7 @@ INTEGRATORS = Registry("integrator")
 
 
 def _register_all():
-    from sph.integrators import kdk, symplectic_euler  # noqa: F401
+    from sph.integrators import dfsph, kdk, symplectic_euler  # noqa: F401
 
 
 _register_all()

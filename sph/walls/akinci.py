@@ -35,14 +35,23 @@ def wall_volumes(x, nf, cutoff, w, h, norm, dim):
     return out
 
 
-def set_wall_masses(sim, kernel: str, h: float, rho0: float) -> None:
-    """Give the wall particles the mass Psi_b = rho0 V_b and the density rho0."""
+def set_wall_masses(sim, kernel: str, h: float, rho0: float, rule: str = "akinci") -> None:
+    """Give the wall particles the mass Psi_b = rho0 V_b and the density rho0: V_b from
+    eq. 4 (``rule = "akinci"``), or the volume of their lattice cell dx^d over the
+    lattice's kernel sum (``"lattice"``), the volume a fluid particle of the same lattice
+    has, for walls sampled on the fluid's lattice."""
     s, nf = sim.state, sim.nf
     if s.x.shape[0] == nf:
         return
     k = get_kernel(kernel)
     dim = s.x.shape[1]
-    volumes = wall_volumes(s.x, nf, k.support * h, k.impl.w, h, k.norm(dim, h), dim)
+    if rule == "lattice":
+        from sph.scheme_dfsph import lattice_sum
+
+        dx = sim.scheme.cfg.dx
+        volumes = dx**dim / lattice_sum(kernel, h, dx, dim)
+    else:
+        volumes = wall_volumes(s.x, nf, k.support * h, k.impl.w, h, k.norm(dim, h), dim)
     s.m[nf:] = rho0 * volumes
     s.rho[nf:] = rho0
 
@@ -59,4 +68,5 @@ def contribute(b):
     reflecting.contribute(b)
     b.parts[-1] = "walls:akinci (boundary particles, reflecting faces)"
     kernel, h, rho0 = cfg.density_kernel, b.consts["h"], cfg.rho0
-    b.inits.insert(0, lambda sim: set_wall_masses(sim, kernel, h, rho0))
+    rule = cfg.wall_volume
+    b.inits.insert(0, lambda sim: set_wall_masses(sim, kernel, h, rho0, rule))

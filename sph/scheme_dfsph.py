@@ -1,0 +1,122 @@
+"""``dfsph`` — divergence-free SPH (Bender & Koschier 2015, "Divergence-free smoothed
+particle hydrodynamics", SCA; 2017, IEEE TVCG 23(3)), built from registered parts:
+
+* summation density with the factor alpha_i (``dfsph_factor``), cubic spline kernel at
+  h = dx (support 2 dx), the set-up of SPlisHSPlasH (Bender et al.);
+* boundary particles with Akinci et al. (2012) volumes (``walls:akinci``), shared with
+  Müller's variants;
+* a divergence-free and a constant-density solver, each a Jacobi iteration to its
+  tolerance (``density_tolerance``, default 0.01% of rho0 as in SPlisHSPlasH;
+  ``divergence_tolerance``, 0.1%) over two solver passes, D rho / Dt (``continuity``) and
+  the stiffness's acceleration (``dfsph_pressure``); see :mod:`sph.integrators.dfsph`;
+* Morris laminar viscosity, or artificial viscosity, chosen per case; CSF surface tension
+  where sigma > 0; gravity;
+* an adaptive step dt = cfl h / max(v_max, U) with cfl in (0, 1] (0.4 by default, on the
+  flow speed, not on a speed of sound: there is none), capped by the viscous, force and
+  capillary limits of the other schemes.
+
+The pressure written for output is p_i = kappa_i rho_i, kappa_i the density solver's
+total stiffness.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from sph.builder import SchemeBuilder
+from sph.integrators import INTEGRATORS
+from sph.kernels import get_kernel
+from sph.schemes import add_scheme, common_consts, gravity, surface_tension, viscosity
+from sph.terms import TERMS, dfsph_factor, shepard_stiffness
+from sph.walls import WALLS
+
+DFSPH_DEFAULTS = dict(kernel="cubic_spline", hdx=1.0, density="summation",
+                      viscosity="laminar", walls="akinci", surface_tension="csf",
+                      normal_threshold=0.3, integrator="dfsph", cfl=0.4)
+LOG_COLUMNS = ("density_iterations", "divergence_iterations")
+
+
+def lattice_sum(kernel: str, h: float, dx: float, dim: int) -> float:
+    """dx^d sum_k W(|k dx|) over the square lattice: the summed density of a particle
+    inside a lattice of spacing dx, over rho dx^d (not exactly 1 for a finite support)."""
+    k = get_kernel(kernel)
+    n = int(math.ceil(k.support * h / dx))
+    axis = np.arange(-n, n + 1) * dx
+    grid = np.stack(np.meshgrid(*([axis] * dim), indexing="ij"), -1).reshape(-1, dim)
+    r = np.sqrt((grid**2).sum(1))
+    norm = k.norm(dim, h)
+    return float(dx**dim * sum(k.impl.w(float(q), h, norm, dim) for q in r))
+
+
+def calibrate_lattice(sim) -> None:
+    """Scale the fluid masses by the lattice sum (:func:`lattice_sum`), so that a particle
+    inside the start lattice has its initial density under summation: an incompressible
+    solver holds every particle at rho0, so the masses must give rho0 at the lattice the
+    case set up. (The largest ratio of summed to given density, which the compressible
+    schemes use, is set by the denser particles beside a wall and let the column settle
+    5% low.)"""
+    cfg, nf = sim.scheme.cfg, sim.nf
+    factor = lattice_sum(cfg.kernel, cfg.h, cfg.dx, cfg.dim)
+    sim.state.m[:nf] /= factor
+    sim.cells.build(sim.state.x)
+    sim.stage_of("density")(sim)
+
+
+def warm_from_pressure(sim) -> None:
+    """Start the density solver from the initial pressure: kappa = p / rho."""
+    s, nf = sim.state, sim.nf
+    s.kappa_d[:nf] = np.maximum(s.p[:nf], 0.0) / s.rho[:nf]
+
+
+def _dt_limits(b: SchemeBuilder, h: float, viscous: bool) -> None:
+    cfg = b.cfg
+    U = cfg.U
+    b.dt_limits.append(("cfl", lambda vmax, amax: cfg.cfl * h / max(vmax, U)))
+    if viscous and cfg.nu > 0:
+        b.dt_limits.append(("viscous", lambda vmax, amax: cfg.visc_coef * h * h / cfg.nu))
+    b.dt_limits.append(
+        ("force", lambda vmax, amax: cfg.force_coef * math.sqrt(h / amax) if amax > 0 else math.inf)
+    )
+    if cfg.sigma > 0:
+        cap = cfg.cap_coef * math.sqrt(cfg.rho0 * h**3 / (2 * math.pi * cfg.sigma))
+        b.dt_limits.append(("capillary", lambda vmax, amax: cap))
+
+
+@add_scheme("dfsph", DFSPH_DEFAULTS)
+def dfsph(cfg):
+    """Divergence-free SPH: summation density and alpha, Akinci boundary particles, a
+    divergence-free and a constant-density Jacobi solver, CSF, step on the flow speed."""
+    if not 0 < cfg.cfl <= 1:
+        raise ValueError(f"cfl must lie in (0, 1] for dfsph, got {cfg.cfl!r}")
+    if cfg.integrator != "dfsph":
+        raise ValueError(f"integrator must be dfsph for dfsph, got {cfg.integrator!r}")
+    if cfg.density != "summation":
+        raise ValueError(f"density must be summation for dfsph, got {cfg.density!r}")
+    cfg = replace(cfg, density_kernel=cfg.kernel, pressure_kernel=cfg.kernel,
+                  viscosity_kernel=cfg.kernel)
+    b = SchemeBuilder(cfg)
+    h = cfg.h
+    common_consts(b, 0.0, 1.0, h)
+    b.add_kernel_consts(cfg.kernel, h)
+    b.add_term("density", TERMS.get("dfsph_factor")(cfg))
+    b.include_self("density")
+    b.finisher("density", dfsph_factor.finisher(cfg))
+    b.inits += [calibrate_lattice, warm_from_pressure]
+    WALLS.get(cfg.walls)(b)
+    surface_tension(b, h)
+    viscous = viscosity(b)
+    gravity(b)
+    b.add_solver_term("drho", TERMS.get("continuity")(cfg))
+    b.add_solver_term("pressure", TERMS.get("dfsph_pressure")(cfg))
+    if cfg.pressure_filter == "shepard":
+        b.add_solver_term("filter", TERMS.get("shepard_stiffness")(cfg),
+                          shepard_stiffness.finisher(cfg), include_self=True)
+    b.fields |= {"kappa", "kappa_d", "kappa_v"}
+    b.integrator = INTEGRATORS.get(cfg.integrator)(cfg)
+    b.parts.append(f"integrator:{cfg.integrator}")
+    b.log_columns = LOG_COLUMNS
+    _dt_limits(b, h, viscous)
+    return b.build(cutoff=get_kernel(cfg.kernel).support * h, h_eff=h)
