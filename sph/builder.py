@@ -79,6 +79,8 @@ class SchemeConfig:
     visc_coef: float = option(0.125, "viscous step coefficient", lower=">0")
     force_coef: float = option(0.25, "force step coefficient", lower=">0")
     cap_coef: float = option(0.25, "capillary step coefficient", lower=">0")
+    fused_pass: bool = option(False, "continuity density: sum the density rate in the "
+                              "force pass, from the pressure of the density before it")
     fastmath: bool = option(True, "LLVM fast-math without nnan/ninf in the pair loops")
     neighbour_record: bool = option(True, "one cell scan per evaluation for the fluid "
                                     "passes")

@@ -33,7 +33,13 @@ from sph.kernels import get_kernel
 from sph.registry import Registry, UnknownName, closest
 from sph.terms import TERMS, curvature_band
 from sph.terms import curvature as curvature_term
-from sph.updates import add_body_force, colour_tension, integrate_density
+from sph.updates import (
+    add_body_force,
+    colour_tension,
+    correct_density,
+    integrate_density,
+    predict_density,
+)
 from sph.walls import WALLS
 
 SCHEMES = Registry("scheme")
@@ -121,14 +127,38 @@ def _summation(b: SchemeBuilder) -> None:
     b.inits.append(calibrate_mass)
 
 
-def _continuity(b: SchemeBuilder, cfg) -> None:
-    """Continuity density: the density pass sums drho, then rho advances by the step's dt."""
-    b.add_term("density", TERMS.get("continuity")(cfg))
+def _continuity(b: SchemeBuilder, cfg, phase: str = "density") -> None:
+    """Continuity density: the pass of ``phase`` sums drho, then rho advances by the
+    step's dt (in ``density`` right after it; after the fused pass, in ``post``)."""
+    b.add_term(phase, TERMS.get("continuity")(cfg))
+    if phase != "density":
+        _predicted_density(b)
+        return
 
     def advance(sim):
         integrate_density(sim.state.rho, sim.state.drho, sim.nf, sim.dt)
 
     b.add_update("density", advance)
+
+
+def _predicted_density(b: SchemeBuilder) -> None:
+    """For the fused pass, which sums drho and the forces in one traversal: before the EOS
+    the density is predicted with the last rate, rho* = rho^n + dt drho^(n-1), so that the
+    pressure of the pass is within O(dt^2) of the one of the new density; after the pass it
+    is corrected to rho^(n+1) = rho^n + dt drho^n."""
+    b.fields.add("drho_prev")
+
+    def predict(sim):
+        s = sim.state
+        predict_density(s.rho, s.drho, s.drho_prev, sim.nf, sim.dt)
+
+    def correct(sim):
+        s = sim.state
+        correct_density(s.rho, s.drho, s.drho_prev, sim.nf, sim.dt)
+
+    b.add_update("eos", predict)
+    b.add_update("post", correct)
+    b.parts.append("update:predicted_density")
 
 
 def calibrate_mass(sim) -> None:
@@ -200,11 +230,12 @@ def wcsph(cfg):
     _common_consts(b, cfg.rho0 * c0 * c0 / cfg.gamma, cfg.gamma, h)
     b.add_kernel_consts(cfg.kernel, h)
     if cfg.density == "continuity":
-        _continuity(b, cfg)
+        phase = "forces" if cfg.fused_pass else "density"
+        _continuity(b, cfg, phase)
         if cfg.diffusion != "none" and cfg.delta > 0:
             b.consts["delta_coef"] = cfg.delta * h * c0
             b.consts["hydrostatic"] = 1.0 if cfg.diffusion == "fourtakas" else 0.0
-            b.add_term("density", TERMS.get("density_diffusion")(cfg))
+            b.add_term(phase, TERMS.get("density_diffusion")(cfg))
     else:
         _summation(b)
     EOS.get(cfg.eos)(b)

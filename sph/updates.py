@@ -69,6 +69,21 @@ def integrate_density(rho, drho, nf, dt):
 
 
 @njit(cache=True, parallel=True)
+def predict_density(rho, drho, drho_prev, nf, dt):
+    """rho += dt drho (the last rate), which is kept in drho_prev."""
+    for i in prange(nf):
+        rho[i] += dt * drho[i]
+        drho_prev[i] = drho[i]
+
+
+@njit(cache=True, parallel=True)
+def correct_density(rho, drho, drho_prev, nf, dt):
+    """rho += dt (drho - drho_prev): the predicted density becomes rho^n + dt drho."""
+    for i in prange(nf):
+        rho[i] += dt * (drho[i] - drho_prev[i])
+
+
+@njit(cache=True, parallel=True)
 def reflect(x, v, nf, lo, hi, periodic, restitution, offset):
     """Reflecting walls on the box faces (the seed's solid objects): a particle closer to a
     face than ``offset`` is put back at that distance and the normal component of its

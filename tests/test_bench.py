@@ -81,7 +81,8 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     _no_pysph(monkeypatch, tmp_path)
     tiny = Size(pysph_dx=(0.1,), threads=(1, 2), repeats=1, scaling=((2, 2e3), (2, 8e3)),
                 scaling_steps=2, startup_repeats=1, ceiling_t_end=0.01,
-                specialisation_steps=5, scene_dx=0.1, startup_schemes=("wcsph",))
+                specialisation_steps=5, scene_dx=0.1, startup_schemes=("wcsph",),
+                fused_coarsen=3.0)
     data = run_bench(out=tmp_path, size=tiny)
     assert "could not be installed" in capsys.readouterr().out
     on_disk = json.loads((tmp_path / "bench.json").read_text())
@@ -104,9 +105,15 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     assert "term:surface_tension_csf" in spec["all_terms_parts"]
     assert "term:surface_tension_csf" not in spec["scene_terms_parts"]
     assert not data["verdicts"]["pysph_speedup dx=0.1"]["met"]
+    fusion = on_disk["fused_pass"]
+    assert [r["threads"] for r in fusion["speed"]] == [1, 2]
+    assert all(r["fused"]["s_per_step"] > 0 and r["speedup"] > 0 for r in fusion["speed"])
+    for name, row in fusion["accuracy"].items():  # the O(dt^2) prediction keeps them close
+        assert row["fused"]["status"] == row["two_passes"]["status"] == "ok", name
+        assert all(d < 0.05 for d in row["relative_difference"].values()), (name, row)
     html = (tmp_path / "bench.html").read_text()
     for section in ("Side by side with PySPH", "roofline", "hand-written loops", "Scaling",
-                    "Start-up", "costs nothing", "interFoam"):
+                    "Start-up", "costs nothing", "One fused pass", "interFoam"):
         assert section in html
     for img in ("bench_front.png", "bench_scaling.png", "bench_phases.png",
                 "bench_roofline.png"):

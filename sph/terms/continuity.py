@@ -8,7 +8,8 @@ from numba import njit
 from sph.loops import SCALAR, Term
 from sph.terms import TERMS
 
-FIELDS = {"drho": "scalar"}  # the density rate, integrated by the scheme's update
+# the density rate, integrated by the scheme's update, and the last one (fused pass)
+FIELDS = {"drho": "scalar", "drho_prev": "scalar"}
 
 @njit(cache=True, inline="always")
 def pair(i, j, r, xv, w, f, lap, s):

@@ -1,4 +1,4 @@
-"""``make bench``: its seven parts, run side by side in one call, written to
+"""``make bench``: its eight parts, run side by side in one call, written to
 ``reports/bench.json`` and ``reports/bench.html``.
 
 Every figure is a median over ``repeats`` runs after a warm-up; every ratio comes from
@@ -15,7 +15,16 @@ from pathlib import Path
 
 import numba
 
-from validation.bench import ceiling, pysph_side, roofline, scaling, scene, specialisation, startup
+from validation.bench import (
+    ceiling,
+    fused,
+    pysph_side,
+    roofline,
+    scaling,
+    scene,
+    specialisation,
+    startup,
+)
 from validation.provenance import cpu_model, package_versions
 from validation.result import write_json
 
@@ -32,6 +41,7 @@ class Size:
     specialisation_steps: int = 200
     scene_dx: float = scene.PYSPH_DX  # the ceiling's and the specialisation's spacing
     startup_schemes: tuple = ("wcsph", "muller")  # the schemes whose start-up is timed
+    fused_coarsen: float = 1.0  # the fused pass's cases at this many times their dx
 
 
 FULL = Size(pysph_dx=(0.03, 0.015), threads=(1, 2), repeats=3, scaling=scaling.SIZES,
@@ -109,6 +119,7 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
     log(f"bench: all terms / scene terms per step = {spec['ratio']:.2f}")
     loops = specialisation.loop_options(size.scene_dx, size.repeats, max(size.threads))
     log(f"bench: plain loops / default loops per step = {loops['speedup']:.2f}")
+    fusion = fused.run(size.scene_dx, size.threads, size.repeats, log, size.fused_coarsen)
     data = {
         "quick": quick,
         "machine": machine(),
@@ -124,6 +135,7 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
         "startup": startup.run(size.startup_schemes, size.startup_repeats, log),
         "specialisation": spec,
         "loop_options": loops,
+        "fused_pass": fusion,
         "interfoam": interfoam_cost(),
         "targets": {k: {"limit": v, "bound": ">=" if k == "pysph_speedup" else "<=",
                         "why": why} for k, (v, why) in TARGETS.items()},

@@ -158,6 +158,17 @@ def speed_block(bench: dict) -> str:
         for t, mult in roof["step_multiple"].items():
             lines.append(f"| {t} | {_num(roof['bandwidth_bytes_per_s'][t] / 1e9)} | "
                          f"{_num(roof['flops_per_s'][t] / 1e9)} | {_num(mult)} |")
+    fusion = bench.get("fused_pass")
+    if fusion:
+        lines += ["", "| fused pass, threads | two passes (s per step) | fused (s per step) | "
+                  "speed-up |", "| --- | --- | --- | --- |"]
+        for r in fusion["speed"]:
+            lines.append(f"| {r['threads']} | {_num(r['two_passes']['s_per_step'])} | "
+                         f"{_num(r['fused']['s_per_step'])} | {_num(r['speedup'])} |")
+        diffs = [f"{name} {m} {_num(d)}" for name, row in fusion["accuracy"].items()
+                 for m, d in row["relative_difference"].items()]
+        lines += ["", "Relative change of the gated metrics with the fused pass: "
+                  + "; ".join(diffs) + "."]
     return "\n".join(lines)
 
 
