@@ -94,6 +94,8 @@ class SchemeConfig:
     unconverged_fraction: float = option(0.1, "implicit solvers: share of steps that may "
                                          "end at the cap before the run is diverged",
                                          lower="(0,1]")
+    fused_pass: bool = option(False, "continuity density: sum the density rate in the "
+                              "force pass, from the pressure of the density before it")
     fastmath: bool = option(True, "LLVM fast-math without nnan/ninf in the pair loops")
     neighbour_record: bool = option(True, "one cell scan per evaluation for the fluid "
                                     "passes")
