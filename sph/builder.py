@@ -77,8 +77,6 @@ class SchemeConfig:
     normal_threshold: float = option(0.1, "|n| h that marks an interface particle",
                                      lower=">=0")
     integrator: str = option("kdk", "time integrator", ("kdk", "symplectic_euler", "dfsph"))
-    pressure_filter: str = option("none", "implicit solvers: a Shepard filter of the "
-                                  "stiffness before each warm start", ("none", "shepard"))
     dt: float = option(0.0, "fixed step; 0 means adaptive", lower=">=0")
     cfl: float = option(0.25, "acoustic CFL coefficient", lower=">0")
     visc_coef: float = option(0.125, "viscous step coefficient", lower=">0")

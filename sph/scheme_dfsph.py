@@ -3,8 +3,13 @@ particle hydrodynamics", SCA; 2017, IEEE TVCG 23(3)), built from registered part
 
 * summation density with the factor alpha_i (``dfsph_factor``), cubic spline kernel at
   h = dx (support 2 dx), the set-up of SPlisHSPlasH (Bender et al.);
-* boundary particles with Akinci et al. (2012) volumes (``walls:akinci``), shared with
-  Müller's variants;
+* boundary particles of Akinci et al. (2012) (``walls:akinci``, shared with Müller's
+  variants), their force eq. 10, with the volume of their lattice cell by default
+  (``wall_volume=lattice``): the walls here are two layers on the fluid's own lattice,
+  where eq. 4's volume 1 / sum_k W_bk (``wall_volume=akinci``) over-weights the layer
+  next to the fluid. With it the fluid beside a flat wall starts 3% above rho0, which
+  an incompressible solver removes in one step as a push off the wall; on the dam break
+  at a/25 the residual-height error was 13% against 1.9%;
 * a divergence-free and a constant-density solver, each a Jacobi iteration to its
   tolerance (``density_tolerance``, default 0.01% of rho0 as in SPlisHSPlasH;
   ``divergence_tolerance``, 0.1%) over two solver passes, D rho / Dt (``continuity``) and
@@ -30,12 +35,13 @@ from sph.builder import SchemeBuilder
 from sph.integrators import INTEGRATORS
 from sph.kernels import get_kernel
 from sph.schemes import add_scheme, common_consts, gravity, surface_tension, viscosity
-from sph.terms import TERMS, dfsph_factor, shepard_stiffness
+from sph.terms import TERMS, dfsph_factor
 from sph.walls import WALLS
 
 DFSPH_DEFAULTS = dict(kernel="cubic_spline", hdx=1.0, density="summation",
                       viscosity="laminar", walls="akinci", surface_tension="csf",
-                      normal_threshold=0.3, integrator="dfsph", cfl=0.4)
+                      normal_threshold=0.3, integrator="dfsph", cfl=0.4,
+                      wall_volume="lattice")
 LOG_COLUMNS = ("density_iterations", "divergence_iterations")
 
 
@@ -108,12 +114,11 @@ def dfsph(cfg):
     WALLS.get(cfg.walls)(b)
     surface_tension(b, h)
     viscous = viscosity(b)
+    if not b.terms["forces"]:  # no pass writes the acceleration afresh: zero it first
+        b.add_update("forces", lambda sim: sim.state.acc.fill(0.0))
     gravity(b)
     b.add_solver_term("drho", TERMS.get("continuity")(cfg))
     b.add_solver_term("pressure", TERMS.get("dfsph_pressure")(cfg))
-    if cfg.pressure_filter == "shepard":
-        b.add_solver_term("filter", TERMS.get("shepard_stiffness")(cfg),
-                          shepard_stiffness.finisher(cfg), include_self=True)
     b.fields |= {"kappa", "kappa_d", "kappa_v"}
     b.integrator = INTEGRATORS.get(cfg.integrator)(cfg)
     b.parts.append(f"integrator:{cfg.integrator}")

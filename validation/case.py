@@ -71,7 +71,7 @@ class Gate:
     metric: str
     limit: float
     why: str
-    schemes: tuple = ("wcsph",)
+    schemes: tuple = ("wcsph", "dfsph")  # engineering gates: both engineering schemes
     variant: str | None = None
     every_level: bool = False
 

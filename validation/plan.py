@@ -1,4 +1,4 @@
-"""The runs of ``make validate``: every case with both SPH schemes (and each variant of a
+"""The runs of ``make validate``: every case with each SPH scheme (and each variant of a
 scheme) at three or more resolutions, in interFoam at three meshes and in Gerris at its
 levels where the case has set-ups for them; the stability maps are in
 ``validation.stability``.
@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from validation.case import case_names, get_case, optional_part
 from validation.result import option_suffix, run_folder
 
-SCHEMES = ("wcsph", "muller")
+SCHEMES = ("wcsph", "muller", "dfsph")
 # dx = case default x factor: three doublings' worth of resolution (a factor of 4) in a
 # full run; QUICK is the CI size, over a factor of 1.67. A case may set its own SWEEP and
 # SWEEP_QUICK (the impact case stops at its default, which already resolves the sensor).

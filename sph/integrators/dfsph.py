@@ -9,16 +9,22 @@
 4. x^{n+1} = x^n + dt v^{n+1}, then evaluate rho, alpha and a_nonpressure there.
 
 Each iteration is one pass for D rho / Dt = sum_j m_j v_ij . grad W_ij (``drho``) and one
-for the acceleration of the stiffness increment (``pressure``), a Jacobi step
-kappa_i += e_i alpha_i / dt^2 with e_i = max(rho_i + dt D rho_i / Dt - rho0, 0) (step 3)
-or max(dt D rho_i / Dt, 0) (step 1): only compression is corrected, so a free surface
-pulls on nothing. The error is the mean of e_i / rho0 over the fluid; each solver makes
-at least ``MIN_ITERATIONS``. Each starts from half its stiffness of the previous step,
-where the particle is predicted to compress, and from 0 elsewhere (the warm start of
-Bender & Koschier 2017, sec. 4.3, as SPlisHSPlasH applies it). kappa = p / rho is
-the pressure itself, independent of dt. A solver that ends at ``max_iterations`` above
-its tolerance counts as unconverged; when more than ``unconverged_fraction`` of the
-steps (after the first 100) are, the run ends ``diverged``.
+for the acceleration of the stiffness increment (``pressure``), with
+kappa += omega e_i alpha_i / dt^2, e_i the predicted density error (step 3) or
+dt D rho_i / Dt (step 1). The solvers are projected Jacobi iterations: each total
+stiffness stays >= 0, so a free surface pulls on nothing, while an over-pressured
+particle's total may fall again (its residual counts until it reaches 0). Jacobi converges
+only for omega < 2 / lambda_max of the diagonally scaled system; on the 2D lattice at
+h = dx (cubic spline) lambda_max = 2.22 by power iteration, so omega = 1 (SPlisHSPlasH's
+choice) diverges there, and omega = 0.5 converges. The same system barely sees a
+particle-scale pattern of stiffness (Rayleigh quotient 0.012 for a checkerboard, 0.06
+for stripes): the iteration neither makes nor damps such a pattern, which is why the
+pressure of a column at rest scatters from particle to particle. Each solver starts
+from its total of the previous step (a warm start in full: kappa = p / rho is the
+pressure itself, so it is the answer of the last step).
+A solver that ends at ``max_iterations`` above its tolerance counts as unconverged;
+when more than ``unconverged_fraction`` of the steps (after the first 200) are, the run
+ends ``diverged``.
 """
 
 import numpy as np
@@ -27,37 +33,33 @@ from numba import njit, prange
 from sph.integrators import INTEGRATORS
 from sph.updates import drift, kick
 
-WARM = 0.5  # share of the last step's stiffness a solver starts from
-MIN_ITERATIONS = 2
-GRACE_STEPS = 100  # steps before the unconverged share is judged (a start-up transient)
+RELAXATION = 0.5  # omega above
+GRACE_STEPS = 200  # steps before the unconverged share is judged: the start from the
+# set-up state (on the column at rest, 16 of the first 58 steps end at the cap, none after)
 
 
 @njit(cache=True, parallel=True)
-def warm_start(rho, drho, kappa, total, nf, rho0, dt, with_rho):
-    """kappa_i = total_i = WARM total_i where the particle is predicted to compress, else 0."""
+def residual(rho, drho, total, nf, rho0, dt, with_rho):
+    """Mean over the fluid of |e_i| / rho0, e_i = with_rho (rho_i - rho0) + dt drho_i,
+    where the constraint is active: e_i > 0, or a total stiffness > 0 to give back."""
+    acc = 0.0
     for i in prange(nf):
         e = with_rho * (rho[i] - rho0) + dt * drho[i]
-        total[i] = WARM * total[i] if e > 0.0 else 0.0
-        kappa[i] = total[i]
+        if e > 0.0 or total[i] > 0.0:
+            acc += abs(e)
+    return acc / (max(nf, 1) * rho0)
 
 
 @njit(cache=True, parallel=True)
-def residual(rho, drho, nf, rho0, dt, with_rho):
-    """The mean over the fluid of e_i / rho0, e_i = max(with_rho (rho_i - rho0) + dt drho_i, 0)."""
-    err = 0.0
+def increment(rho, drho, alpha, kappa, total, nf, rho0, dt, with_rho, omega):
+    """kappa_i = the projected increment max(total_i + omega e_i alpha_i / dt^2, 0) - total_i,
+    added into total_i."""
+    inv = omega / (dt * dt)
     for i in prange(nf):
-        err += max(with_rho * (rho[i] - rho0) + dt * drho[i], 0.0)
-    return err / (max(nf, 1) * rho0)
-
-
-@njit(cache=True, parallel=True)
-def increment(rho, drho, alpha, kappa, total, nf, rho0, dt, with_rho):
-    """kappa_i = e_i alpha_i / dt^2 (e_i as in :func:`residual`), added into total_i."""
-    inv = 1.0 / (dt * dt)
-    for i in prange(nf):
-        e = max(with_rho * (rho[i] - rho0) + dt * drho[i], 0.0)
-        kappa[i] = inv * e * alpha[i]
-        total[i] += kappa[i]
+        e = with_rho * (rho[i] - rho0) + dt * drho[i]
+        new = max(total[i] + inv * e * alpha[i], 0.0)
+        kappa[i] = new - total[i]
+        total[i] = new
 
 
 @njit(cache=True, parallel=True)
@@ -82,17 +84,18 @@ class DivergenceFree:
         """Warm start, then Jacobi steps until the error is below ``tol``: (iterations,
         converged)."""
         s, nf, rho0 = sim.state, sim.nf, self.cfg.rho0
-        sim.solve("drho")
-        warm_start(s.rho, s.drho, s.kappa, total, nf, rho0, dt, with_rho)
+        s.kappa[:nf] = total[:nf]
         if np.any(total[:nf]):
             self._apply(sim, dt)
+        for it in range(self.cap + 1):
             sim.solve("drho")
-        for it in range(1, self.cap + 1):
-            increment(s.rho, s.drho, s.alpha, s.kappa, total, nf, rho0, dt, with_rho)
-            self._apply(sim, dt)
-            sim.solve("drho")
-            if it >= MIN_ITERATIONS and residual(s.rho, s.drho, nf, rho0, dt, with_rho) <= tol:
+            if residual(s.rho, s.drho, total, nf, rho0, dt, with_rho) <= tol:
                 return it, True
+            if it == self.cap:
+                return it, False
+            increment(s.rho, s.drho, s.alpha, s.kappa, total, nf, rho0, dt, with_rho,
+                      RELAXATION)
+            self._apply(sim, dt)
         return self.cap, False
 
     def step(self, sim, dt):

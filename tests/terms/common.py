@@ -25,6 +25,20 @@ def wendland_c2(r, h, dim):
     return s * u**4 * (2 * q + 1), -5 * s * u**3 / h**2
 
 
+def cubic_spline(r, h, dim):
+    """Monaghan & Lattanzio (1985): W and F = (dW/dr) / r, support 2h."""
+    s = 10 / (7 * math.pi * h**2) if dim == 2 else 1 / (math.pi * h**3)
+    q = r / h
+    inner, outer = q < 1, (q >= 1) & (q < 2)
+    w = np.where(inner, s * (1 - 1.5 * q**2 + 0.75 * q**3),
+                 np.where(outer, s * 0.25 * np.clip(2 - q, 0, None) ** 3, 0.0))
+    dw = np.where(inner, s / h * (-3 * q + 2.25 * q**2),
+                  np.where(outer, -0.75 * s / h * np.clip(2 - q, 0, None) ** 2, 0.0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f = np.where(r > 0, dw / r, -3 * s / h**2)
+    return w, f
+
+
 def poly6(r, h, dim):
     c = 4 / (math.pi * h**8) if dim == 2 else 315 / (64 * math.pi * h**9)
     d = np.clip(h * h - r * r, 0, None)
