@@ -85,3 +85,38 @@ def test_muller_gates_in_the_variant_they_name(name, variant, tmp_path):
     assert gates, "every pair here has a gate"
     failed = [g for g in gates if not g["pass"]]
     assert not failed, (result["status"], result["reason"], failed)
+
+
+# dfsph meets the engineering gates on the dam break; on these two it is known to fail
+DFSPH_KNOWN = {
+    "hydrostatic_column": ("the pressure of the column at rest scatters from particle to "
+                           "particle and grows too steep with depth: pressure_l2 0.23 at "
+                           "H/30; the constant-density system barely sees a particle-scale "
+                           "pattern of stiffness", {"pressure_l2": 0.27}),
+    "poiseuille": ("u_l2_steady 0.065: the viscous term takes the velocity of the Akinci "
+                   "boundary particles as it is (at rest), not extrapolated to the wall "
+                   "face as for Adami's dummy particles", {"u_l2_steady": 0.075}),
+}
+# the impact and the drop take 30 s and more with dfsph: make validate scores them
+DFSPH_CASES = [
+    pytest.param(name, marks=pytest.mark.xfail(reason=DFSPH_KNOWN[name][0], strict=True,
+                                               raises=AssertionError))
+    if name in DFSPH_KNOWN else name
+    for name in ("hydrostatic_column", "poiseuille", "dam_break")
+]
+
+
+@pytest.mark.parametrize("name", DFSPH_CASES)
+def test_dfsph_meets_the_engineering_gates(name, tmp_path):
+    case = get_case(name)
+    params = build_params(case.Params, {})
+    result = run_sph(case, "dfsph", params, tmp_path, show_progress=False)
+    bounds = DFSPH_KNOWN.get(name, ("", {}))[1]
+    worse = {m: result["metrics"].get(m) for m, b in bounds.items()
+             if not result["metrics"].get(m, float("inf")) <= b}
+    if result["status"] != "ok" or worse:
+        raise RuntimeError(f"{name}: {result['status']} {result['reason']}; beyond the "
+                           f"bound of a known failure: {worse}")
+    assert result["gates"], "every case here gates dfsph"
+    failed = [g for g in result["gates"] if not g["pass"]]
+    assert not failed, failed

@@ -107,3 +107,24 @@ def test_report_command_rewrites_the_pages_from_results_json(quick_report):
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     assert index.exists() and "Stability maps" in index.read_text()
+
+
+def test_time_to_accuracy_takes_each_methods_cheapest_run_within_the_gate():
+    from validation.report.analysis import time_to_accuracy
+
+    def run(scheme, dx, err, wall, status="ok"):
+        return {"case": "hydrostatic_column", "solver": "sph", "scheme": scheme,
+                "params": {"H": 1.0, "dx": dx}, "status": status, "wall_s": wall,
+                "metrics": {"pressure_l2": err}, "group": "sweep"}
+
+    sweep = [run("wcsph", 1 / 15, 0.02, 1.0), run("wcsph", 1 / 30, 0.008, 5.0),
+             run("wcsph", 1 / 60, 0.004, 40.0), run("dfsph", 1 / 15, 0.5, 0.5),
+             run("dfsph", 1 / 30, 0.009, 3.0, status="diverged"),
+             run("dfsph", 1 / 60, 0.2, 9.0)]
+    [t] = time_to_accuracy(sweep)
+    assert t["metric"] == "pressure_l2" and t["limit"] == 0.01
+    rows = {r["method"]: r for r in t["rows"]}
+    assert rows["sph-wcsph"]["wall_s"] == 5.0 and round(rows["sph-wcsph"]["across"]) == 30
+    # a diverged run does not count, however small its error
+    assert rows["sph-dfsph"]["wall_s"] is None and rows["sph-dfsph"]["best_error"] == 0.2
+    assert t["fastest"] == "sph-wcsph"

@@ -82,7 +82,7 @@ class StabilityMap:
     def limit_curve(self):
         """(x, y, label) of the theoretical limit over the map, in axis units; None when
         the two options have none (h / dx against k)."""
-        if self.x[0] == "cfl":
+        if self.x[0] == "cfl" and self.y[0] == "c0_factor":
             y = self.y[1]
             return ([1.0, 1.0], [y[0] / 2, y[-1] * 2], "acoustic CFL: dt = h / c0")
         if self.x[0] != "dt" or self.y[0] != "stiffness":

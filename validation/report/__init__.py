@@ -136,5 +136,6 @@ def write_report(results: list, summary: dict, folder: Path) -> Path:
         stability=stability_pages(results, folder, summary.get("quick", False)),
         threads=A.thread_differences(results), cross=A.cross_check(sweep),
         variants=A.variants_table(results, folder),
+        time_to_accuracy=A.time_to_accuracy(sweep),
         provenance=prov))
     return index

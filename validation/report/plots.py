@@ -11,7 +11,8 @@ from matplotlib.colors import ListedColormap  # noqa: E402
 
 from validation.report.analysis import CLASSES, across, by_method, error, pareto  # noqa: E402
 
-COLOURS = {"sph-wcsph": "tab:blue", "sph-muller": "tab:orange", "interfoam": "tab:green",
+COLOURS = {"sph-wcsph": "tab:blue", "sph-muller": "tab:orange", "sph-dfsph": "tab:red",
+           "interfoam": "tab:green",
            "gerris": "tab:purple"}
 CLASS_COLOURS = ("#4caf50", "#ffc107", "#e53935", "#9e9e9e")
 

@@ -57,7 +57,8 @@ def snapshot_figure(name: str, runs: list, folder: Path) -> dict | None:
 
     if not getattr(get_case(name), "FREE_SURFACE", False):
         return None
-    sph = [(m, _finest(runs, m, _has_snapshots)) for m in ("sph-wcsph", "sph-muller")]
+    sph = [(m, _finest(runs, m, _has_snapshots)) for m in ("sph-wcsph", "sph-muller",
+                                                            "sph-dfsph")]
     sph = [(m, r) for m, r in sph if r is not None]
     if not sph:
         return None
