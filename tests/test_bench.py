@@ -105,6 +105,11 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     assert "term:surface_tension_csf" in spec["all_terms_parts"]
     assert "term:surface_tension_csf" not in spec["scene_terms_parts"]
     assert not data["verdicts"]["pysph_speedup dx=0.1"]["met"]
+    splish = on_disk["splishsplash"]
+    assert splish["note"] and [r["threads"] for r in splish["rows"]] == [1, 2]
+    assert all(r["ours"]["run_s"] > 0 and r["speedup"] is None for r in splish["rows"])
+    assert all(r["ours"]["mean_iterations"] >= 0 for r in splish["rows"])
+    assert not data["verdicts"]["splishsplash_speedup"]["met"]
     fusion = on_disk["fused_pass"]
     assert [r["threads"] for r in fusion["speed"]] == [1, 2]
     assert all(r["fused"]["s_per_step"] > 0 and r["speedup"] > 0 for r in fusion["speed"])

@@ -64,7 +64,7 @@ def test_the_guide_case_runs_through_list_run_validate_and_the_report(copy):
     assert val.returncode == 0, val.stdout[-3000:] + val.stderr[-3000:]
     data = json.loads((copy / "reports" / "results.json").read_text())
     assert {(r["case"], r["scheme"]) for r in data["runs"]} == {
-        ("shear_wave", "wcsph"), ("shear_wave", "muller")}
+        ("shear_wave", "wcsph"), ("shear_wave", "muller"), ("shear_wave", "dfsph")}
     page = (copy / "reports" / "shear_wave.html").read_text()
     assert "no grid-solver set-up" in page and "decay_rate_error" in page
     assert 'href="shear_wave.html"' in (copy / "reports" / "index.html").read_text()

@@ -65,9 +65,10 @@ def test_thread_runs_used_the_thread_counts_they_compare(quick_report):
     runs = json.loads((work / "reports" / "results.json").read_text())["runs"]
     used = sorted((r["scheme"], r["provenance"]["threads"]) for r in runs
                   if r.get("group") == "threads")
-    assert used == [("muller", 1), ("muller", 2), ("wcsph", 1), ("wcsph", 2)]
+    assert used == [("dfsph", 1), ("dfsph", 2), ("muller", 1), ("muller", 2), ("wcsph", 1),
+                    ("wcsph", 2)]
     index = (work / "reports" / "index.html").read_text()
-    assert index.count("bitwise identical") == 2 and "not compared" not in index
+    assert index.count("bitwise identical") == 3 and "not compared" not in index
 
 
 def test_pages_load_in_headless_chromium(quick_report):

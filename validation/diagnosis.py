@@ -49,6 +49,11 @@ def diagnose(sim, log: list) -> dict:
     }
 
 
+def _g(value, fmt: str) -> str:
+    """``value`` in ``fmt``; "not finite" for a value a run's state left as NaN (null)."""
+    return "not finite" if value is None or not math.isfinite(value) else format(value, fmt)
+
+
 def sentence(r: dict) -> str:
     """One line for a run that did not reach its end time: where it stopped, why, and the
     mechanism's numbers."""
@@ -63,8 +68,8 @@ def sentence(r: dict) -> str:
     if d.get("tension_start"):
         parts.append(f"a tension of up to {d['tension_start']:.3g} rho0 U^2 under the "
                      "linear law")
-    parts.append(f"the kinetic energy peaked at {d['kinetic_energy_peak']:.3g} times "
-                 "1/2 M U^2")
-    parts.append(f"the closest fluid particles were {d['closest_pair']:.2g} dx apart at the "
-                 "end")
+    parts.append(f"the kinetic energy peaked at {_g(d.get('kinetic_energy_peak'), '.3g')} "
+                 "times 1/2 M U^2")
+    parts.append(f"the closest fluid particles were {_g(d.get('closest_pair'), '.2g')} dx "
+                 "apart at the end")
     return f"{at}; " + "; ".join(parts) + "."

@@ -39,15 +39,21 @@ GRACE_STEPS = 200  # steps before the unconverged share is judged: the start fro
 
 
 @njit(cache=True, parallel=True)
-def residual(rho, drho, total, nf, rho0, dt, with_rho):
-    """Mean over the fluid of |e_i| / rho0, e_i = with_rho (rho_i - rho0) + dt drho_i,
-    where the constraint is active: e_i > 0, or a total stiffness > 0 to give back."""
-    acc = 0.0
+def residual_terms(rho, drho, total, out, nf, rho0, dt, with_rho):
+    """out_i = |e_i| / rho0, e_i = with_rho (rho_i - rho0) + dt drho_i, where the constraint
+    is active (e_i > 0, or a total stiffness > 0 to give back), else 0."""
     for i in prange(nf):
         e = with_rho * (rho[i] - rho0) + dt * drho[i]
-        if e > 0.0 or total[i] > 0.0:
-            acc += abs(e)
-    return acc / (max(nf, 1) * rho0)
+        out[i] = abs(e) / rho0 if (e > 0.0 or total[i] > 0.0) else 0.0
+
+
+def residual(rho, drho, total, nf, rho0, dt, with_rho, scratch=None) -> float:
+    """The mean of :func:`residual_terms` over the fluid. The sum is NumPy's over the
+    array, in the same order on any number of threads, so that the iteration count, and
+    with it the run, does not depend on the thread count."""
+    out = np.empty(nf) if scratch is None else scratch[:nf]
+    residual_terms(rho, drho, total, out, nf, rho0, dt, with_rho)
+    return float(np.sum(out)) / max(nf, 1)
 
 
 @njit(cache=True, parallel=True)
@@ -74,6 +80,7 @@ class DivergenceFree:
         self.cfg = cfg
         self.cap = int(cfg.max_iterations)
         self.unconverged = 0
+        self.scratch = np.empty(0)
 
     def _apply(self, sim, dt):
         """The acceleration of the increments in ``kappa``, kicked into v."""
@@ -84,12 +91,14 @@ class DivergenceFree:
         """Warm start, then Jacobi steps until the error is below ``tol``: (iterations,
         converged)."""
         s, nf, rho0 = sim.state, sim.nf, self.cfg.rho0
+        if self.scratch.shape[0] < nf:
+            self.scratch = np.empty(nf)
         s.kappa[:nf] = total[:nf]
         if np.any(total[:nf]):
             self._apply(sim, dt)
         for it in range(self.cap + 1):
             sim.solve("drho")
-            if residual(s.rho, s.drho, total, nf, rho0, dt, with_rho) <= tol:
+            if residual(s.rho, s.drho, total, nf, rho0, dt, with_rho, self.scratch) <= tol:
                 return it, True
             if it == self.cap:
                 return it, False

@@ -23,6 +23,7 @@ from validation.bench import (
     scaling,
     scene,
     specialisation,
+    splishsplash_side,
     startup,
 )
 from validation.provenance import cpu_model, package_versions
@@ -49,7 +50,7 @@ FULL = Size(pysph_dx=(0.03, 0.015), threads=(1, 2), repeats=3, scaling=scaling.S
 QUICK = Size(pysph_dx=(0.03,), threads=(1, 2), repeats=3, scaling=scaling.SIZES_QUICK,
              scaling_steps=5, startup_repeats=1, ceiling_t_end=0.05)
 
-# name: (limit, why); "speedup" is a lower bound, the others upper bounds
+# name: (limit, why); a name ending in "speedup" is a lower bound, the others upper bounds
 TARGETS = {
     "pysph_speedup": (3.0, "the same end time at least 3x faster than PySPH at "
                            "2 threads, with a front error no worse"),
@@ -57,6 +58,8 @@ TARGETS = {
     "roofline_multiple": (3.0, "the full step within 3x of its roofline bound at the most "
                                "threads, max(bytes / bandwidth, flops / flop rate) summed "
                                "over its phases"),
+    "splishsplash_speedup": (1.0, "dfsph at least as fast as SPlisHSPlasH's DFSPH on the "
+                                  "same scene at 2 threads, with a front error no worse"),
     "scaling_exponent": (1.05, "cost grows no faster than N^1.05"),
     "warm_s": (3.0, "a warm start under 3 s"),
     "cold_s": (30.0, "a cold compile under 30 s"),
@@ -120,6 +123,7 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
     loops = specialisation.loop_options(size.scene_dx, size.repeats, max(size.threads))
     log(f"bench: plain loops / default loops per step = {loops['speedup']:.2f}")
     fusion = fused.run(size.scene_dx, size.threads, size.repeats, log, size.fused_coarsen)
+    splish = splishsplash_side.side_by_side(size.scene_dx, size.threads, size.repeats, log)
     data = {
         "quick": quick,
         "machine": machine(),
@@ -136,8 +140,9 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
         "specialisation": spec,
         "loop_options": loops,
         "fused_pass": fusion,
+        "splishsplash": splish,
         "interfoam": interfoam_cost(),
-        "targets": {k: {"limit": v, "bound": ">=" if k == "pysph_speedup" else "<=",
+        "targets": {k: {"limit": v, "bound": ">=" if k.endswith("speedup") else "<=",
                         "why": why} for k, (v, why) in TARGETS.items()},
     }
     data["verdicts"] = verdicts(data)
@@ -158,6 +163,13 @@ def verdicts(d: dict) -> dict:
                     and r["ours_front_err"] <= r["pysph_front_err"])
         out[f"pysph_speedup dx={r['dx']:g}"] = {"value": r["speedup"], "met": ok and no_worse,
                                                  "front_no_worse": no_worse}
+    top = max(d["splishsplash"]["rows"], key=lambda r: r["threads"])
+    no_worse = (top["theirs"].get("front_err") is not None
+                and top["ours"]["front_err"] <= top["theirs"]["front_err"])
+    out["splishsplash_speedup"] = {
+        "value": top["speedup"], "threads": top["threads"], "front_no_worse": no_worse,
+        "met": top["speedup"] is not None and no_worse
+        and top["speedup"] >= TARGETS["splishsplash_speedup"][0]}
     out["ceiling_ratio"] = {"value": d["ceiling"]["ratio"],
                             "met": d["ceiling"]["ratio"] <= TARGETS["ceiling_ratio"][0]}
     roof = d["roofline"]["step_multiple"]

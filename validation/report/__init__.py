@@ -23,11 +23,17 @@ from validation.stability import stability_maps
 TEMPLATES = Path(__file__).with_name("templates")
 
 
+def _num(v) -> str:
+    """A figure to four digits; a dash for a missing one (None, NaN, or a key the page's
+    data lacks, as when a peer solver was not run)."""
+    missing = v is None or isinstance(v, jinja2.Undefined)
+    return "—" if missing or (isinstance(v, float) and not math.isfinite(v)) else f"{v:.4g}"
+
+
 def _env():
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
                              autoescape=jinja2.select_autoescape(["html"]))
-    env.filters["num"] = lambda v: "—" if v is None or (isinstance(v, float) and
-                                                          not math.isfinite(v)) else f"{v:.4g}"
+    env.filters["num"] = _num
     env.globals.update(method=A.method, across=A.across, counts=counts)
     return env
 

@@ -115,6 +115,42 @@ def variants_block(data: dict) -> str:
         "Stability maps (runs in each class):", "", *_maps(data)])
 
 
+def _time_to_accuracy(sweep: list) -> list[str]:
+    lines = ["| case | error within | fastest | every method: wall s (across) |",
+             "| --- | --- | --- | --- |"]
+    for t in A.time_to_accuracy(sweep):
+        cells = "; ".join(
+            f"{row['method']} {_num(row['wall_s'])} s ({_num(row['across'])})"
+            if row["wall_s"] is not None else
+            f"{row['method']} not reached (best {_num(row['best_error'])})" for row in t["rows"])
+        lines.append(f"| {t['case']} | {t['metric']} <= {_num(t['limit'])} | "
+                     f"{t['fastest'] or 'none reached it'} | {cells} |")
+    return lines
+
+
+def dfsph_block(data: dict) -> str:
+    """The measured part of the README's section on dfsph: each case at its gate
+    resolution, and the time to accuracy of every method."""
+    sweep = [r for r in data["runs"] if r.get("group") == "sweep"]
+    s = data["summary"]
+    lines = [f"Measured by `make validate` (code {s.get('code', '?')}, "
+             f"{'quick' if s.get('quick') else 'full'} suite), `dfsph` at each case's gate "
+             "resolution:", "",
+             "| case | across | status | main error | gates met | mean iterations (density, "
+             "divergence) | steps | wall s |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in (r for r in sweep if r["scheme"] == "dfsph" and r.get("gated")):
+        gates = [g for g in r["gates"] if counts(r, g)]
+        it = r.get("solver_iterations", {})
+        mean = ", ".join(_num(it.get(k, {}).get("mean")) for k in
+                         ("density_iterations", "divergence_iterations"))
+        lines.append(f"| {r['case']} | {_num(A.across(r))} | {r['status']} | "
+                     f"{get_case(r['case']).PRIMARY} {_num(A.error(r))} | "
+                     f"{sum(g['pass'] for g in gates)} of {len(gates)} | {mean} | "
+                     f"{r.get('steps')} | {_num(r.get('wall_s'))} |")
+    return "\n".join(lines + ["", "Time to accuracy, every method, from the same sweep:", "",
+                              *_time_to_accuracy(sweep)])
+
+
 def markdown(data: dict) -> str:
     """The gate table and each case's metrics and observed orders, from ``data``."""
     sweep = [r for r in data["runs"] if r.get("group") == "sweep"]
@@ -126,7 +162,8 @@ def markdown(data: dict) -> str:
            "", "## Gates", "", *_gates(sweep), "", "## The two grid solvers against each other",
            "", "Each at its finest mesh; they agree when a gated metric differs by no more "
            "than the gate's limit.", "", *_cross(sweep), "", "## Scheme variants", "",
-           variants_block(data), "", "## Cases", ""]
+           variants_block(data), "", "## DFSPH and time to accuracy", "", dfsph_block(data),
+           "", "## Cases", ""]
     for name in case_names():
         runs = [r for r in sweep if r["case"] == name]
         if runs:
@@ -136,6 +173,7 @@ def markdown(data: dict) -> str:
 
 BEGIN, END = "<!-- measured variants: begin -->", "<!-- measured variants: end -->"
 SPEED = ("<!-- measured speed: begin -->", "<!-- measured speed: end -->")
+DFSPH = ("<!-- measured dfsph: begin -->", "<!-- measured dfsph: end -->")
 
 
 def speed_block(bench: dict) -> str:
@@ -185,7 +223,8 @@ def replace_block(text: str, markers: tuple, body: str) -> str:
 def write_markdown(data: dict, path: Path, readme: Path | None = None,
                    bench_file: Path = Path("reports") / "bench.json") -> Path:
     """``path`` from ``data``; in ``readme`` (when given and it has the markers) the
-    variants block is rewritten with :func:`variants_block` and, when ``bench_file``
+    variants block is rewritten with :func:`variants_block`, the dfsph block with
+    :func:`dfsph_block` and, when ``bench_file``
     (the last ``make bench``) exists, the speed block with :func:`speed_block`."""
     import json
 
@@ -193,6 +232,7 @@ def write_markdown(data: dict, path: Path, readme: Path | None = None,
     path.write_text(markdown(data))
     if readme is not None and readme.exists():
         text = replace_block(readme.read_text(), (BEGIN, END), variants_block(data))
+        text = replace_block(text, DFSPH, dfsph_block(data))
         if Path(bench_file).exists():
             text = replace_block(text, SPEED, speed_block(json.loads(Path(bench_file).read_text())))
         readme.write_text(text)
