@@ -1,9 +1,10 @@
-"""Akinci et al. (2012) boundary particles: the wall volumes against NumPy, and a fluid
-layer on a wall that sees no density deficit with them (0.70 rho0 without, at h = 3 dx)."""
+"""Akinci et al. (2012) boundary particles: the wall volumes and the wall velocity the
+viscous term sees against NumPy, and a fluid layer on a wall that sees no density
+deficit with them (0.70 rho0 without, at h = 3 dx)."""
 
 import numpy as np
 import pytest
-from terms.common import pairs, poly6
+from terms.common import cubic_spline, pairs, poly6, random_state, run_pass
 
 from sph.kernels import get_kernel
 from sph.walls.akinci import wall_volumes
@@ -23,6 +24,36 @@ def test_wall_volumes_match_numpy(dim, rng):
     _, r, mask = pairs(x[nf:], h, include_self=True)
     want = 1.0 / np.where(mask, poly6(r, h, dim)[0], 0.0).sum(1)
     np.testing.assert_allclose(got, want, rtol=1e-12)
+
+
+@pytest.mark.parametrize("free_slip", (0.0, 1.0))
+@pytest.mark.parametrize("dim", (2, 3))
+def test_wall_velocity_is_extrapolated_from_the_fluid(dim, free_slip, rng):
+    """v~_b = 2 v_b - v_f (no-slip) or v_f (free-slip), v_f the Shepard mean of the fluid
+    velocity around b (Adami et al. 2012, eq. 23), for boundary particles under Morris
+    viscosity."""
+    from sph.schemes import make_scheme
+
+    parts, state, domain = random_state(rng, dim)
+    nf = parts.n_fluid
+    scheme = make_scheme("dfsph", dim=dim, dx=0.05, nu=1e-3,
+                         wall_velocity="free_slip" if free_slip else "no_slip")
+    walls = dict(scheme.passes)["walls"]
+    [term] = walls.terms
+    assert term.name == "akinci_wall_velocity"
+    before = state.vt[nf:].copy()
+    run_pass(term, state, domain, scheme.consts, nf, dim, targets="wall", sources="fluid",
+             finisher=walls.finisher)
+    _, r, mask = pairs(state.x, scheme.consts["cutoff"])
+    w = np.where(mask[nf:, :nf], cubic_spline(r[nf:, :nf], scheme.consts["h"], dim)[0], 0.0)
+    total = w.sum(1)
+    near = total > 0
+    vf = (w @ state.v[:nf])[near] / total[near, None]
+    want = vf if free_slip else 2 * state.v[nf:][near] - vf
+    np.testing.assert_allclose(state.vt[nf:][near], want, rtol=1e-12, atol=1e-12)
+    # with no fluid within the support, the wall keeps its own velocity
+    np.testing.assert_allclose(state.vt[nf:][~near], state.v[nf:][~near], rtol=1e-12)
+    assert not np.array_equal(state.vt[nf:], before)
 
 
 def _bottom_density(walls: str) -> float:

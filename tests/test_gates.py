@@ -87,15 +87,13 @@ def test_muller_gates_in_the_variant_they_name(name, variant, tmp_path):
     assert not failed, (result["status"], result["reason"], failed)
 
 
-# dfsph meets the engineering gates on the dam break; on these two it is known to fail
+# dfsph meets the engineering gates on the Poiseuille channel and the dam break; on the
+# column at rest it is known to fail
 DFSPH_KNOWN = {
     "hydrostatic_column": ("the pressure of the column at rest scatters from particle to "
                            "particle and grows too steep with depth: pressure_l2 0.23 at "
                            "H/30; the constant-density system barely sees a particle-scale "
                            "pattern of stiffness", {"pressure_l2": 0.27}),
-    "poiseuille": ("u_l2_steady 0.065: the viscous term takes the velocity of the Akinci "
-                   "boundary particles as it is (at rest), not extrapolated to the wall "
-                   "face as for Adami's dummy particles", {"u_l2_steady": 0.075}),
 }
 # the impact and the drop take 30 s and more with dfsph: make validate scores them
 DFSPH_CASES = [

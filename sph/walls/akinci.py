@@ -7,13 +7,16 @@ wall particles k (eq. 4), and contributes Psi_b = rho0 V_b to the fluid's densit
 no longer sees a density deficit. Its pressure force on fluid particle i mirrors i's own
 pressure (eq. 10): a_i = - sum_b Psi_b p_i / rho_i^2 grad W_ib, which the mean-pressure
 term gives when p_b = p_i and rho_b = rho_i (``mirror_walls``). The walls' faces still
-reflect a particle that reaches them, as the plain scheme's do.
+reflect a particle that reaches them, as the plain scheme's do. With Morris laminar
+viscosity the wall velocity the viscous term sees is extrapolated from the fluid, as
+for dummy particles (:func:`velocity_pass`).
 """
 
 import numpy as np
 from numba import njit, prange
 
 from sph.kernels import get_kernel
+from sph.loops import SCALAR, TIMES_VJ, Finisher, Term
 from sph.walls import WALLS
 
 
@@ -70,3 +73,30 @@ def contribute(b):
     kernel, h, rho0 = cfg.density_kernel, b.consts["h"], cfg.rho0
     rule = cfg.wall_volume
     b.inits.insert(0, lambda sim: set_wall_masses(sim, kernel, h, rho0, rule))
+    if cfg.viscosity == "laminar" and cfg.nu > 0:
+        velocity_pass(b)
+
+
+@njit(cache=True, inline="always")
+def velocity_pair(i, j, r, xv, w, f, lap, s):
+    return (w, w)
+
+
+@njit(cache=True, inline="always")
+def velocity_finish(i, s, vt_out, sumw, sumv, free_slip):
+    """v~_b = 2 v_b - v_f (no-slip) or v_f (free-slip), v_f the Shepard mean of the fluid
+    velocity around b (Adami et al. 2012, eq. 23)."""
+    for d in range(s.x.shape[1]):
+        vf = sumv[d] / sumw if sumw > 0.0 else s.v[i, d]
+        vt_out[i, d] = vf if free_slip != 0.0 else 2.0 * s.v[i, d] - vf
+
+
+def velocity_pass(b) -> None:
+    """The wall velocity the laminar viscous term sees, extrapolated from the fluid as for
+    Adami's dummy particles, so that no-slip holds at the wall's face rather than at the
+    boundary particles' centres, half a spacing and more behind it."""
+    term = Term(name="akinci_wall_velocity", module=__name__, kernel=b.cfg.kernel,
+                needs=("w",), func="velocity_pair",
+                slots=((SCALAR, "sumw"), (TIMES_VJ, "sumv")))
+    b.add_term("walls", term)
+    b.finisher("walls", Finisher(__name__, "velocity_finish", ("vt",)))
