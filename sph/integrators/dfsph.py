@@ -20,8 +20,12 @@ choice) diverges there, and omega = 0.5 converges. The same system barely sees a
 particle-scale pattern of stiffness (Rayleigh quotient 0.012 for a checkerboard, 0.06
 for stripes): the iteration neither makes nor damps such a pattern, which is why the
 pressure of a column at rest scatters from particle to particle. Each solver starts
-from its total of the previous step (a warm start in full: kappa = p / rho is the
-pressure itself, so it is the answer of the last step).
+from its total of the previous step where the particle is predicted to compress, and
+from 0 elsewhere (a warm start in full: kappa = p / rho is the pressure itself, so it is
+the answer of the last step; the condition is SPlisHSPlasH's). Without the condition a
+droplet that flew off the impact case's surge kept the stiffness it had in the bulk,
+which the bulk's mean error never called back, and its next contact multiplied the
+kinetic energy by 60 in one step.
 A solver that ends at ``max_iterations`` above its tolerance counts as unconverged;
 when more than ``unconverged_fraction`` of the steps (after the first 200) are, the run
 ends ``diverged``.
@@ -69,6 +73,18 @@ def increment(rho, drho, alpha, kappa, total, nf, rho0, dt, with_rho, omega):
 
 
 @njit(cache=True, parallel=True)
+def warm_start(rho, drho, kappa, total, nf, rho0, dt, with_rho):
+    """kappa_i = total_i where particle i is predicted to compress (e_i > 0), else 0 (and
+    its total with it): a particle that moves apart, or is alone, keeps no stiffness
+    from the last step that the bulk's mean error would never call back."""
+    for i in prange(nf):
+        e = with_rho * (rho[i] - rho0) + dt * drho[i]
+        if e <= 0.0:
+            total[i] = 0.0
+        kappa[i] = total[i]
+
+
+@njit(cache=True, parallel=True)
 def pressure_of(p, rho, total, nf):
     for i in prange(nf):
         p[i] = total[i] * rho[i]
@@ -93,7 +109,8 @@ class DivergenceFree:
         s, nf, rho0 = sim.state, sim.nf, self.cfg.rho0
         if self.scratch.shape[0] < nf:
             self.scratch = np.empty(nf)
-        s.kappa[:nf] = total[:nf]
+        sim.solve("drho")
+        warm_start(s.rho, s.drho, s.kappa, total, nf, rho0, dt, with_rho)
         if np.any(total[:nf]):
             self._apply(sim, dt)
         for it in range(self.cap + 1):
