@@ -187,8 +187,10 @@ def speed_block(bench: dict) -> str:
     for name, v in bench.get("verdicts", {}).items():
         target = bench.get("targets", {}).get(name.split(" ")[0], {})
         limit = f"{target.get('bound', '')} {_num(target.get('limit'))}" if target else "—"
-        lines.append(f"| {name} | {_num(v.get('value'))} | {limit} | "
-                     f"{'yes' if v.get('met') else 'no'} |")
+        met = "yes" if v.get("met") else "no"
+        if v.get("front_no_worse") is False:
+            met += ", front error worse"
+        lines.append(f"| {name} | {_num(v.get('value'))} | {limit} | {met} |")
     roof = bench.get("roofline")
     if roof:
         lines += ["", "| threads | bandwidth (GB/s) | flop rate (GFLOP/s) | step / roofline "
