@@ -34,7 +34,14 @@ import numpy as np
 from sph.builder import SchemeBuilder
 from sph.integrators import INTEGRATORS
 from sph.kernels import get_kernel
-from sph.schemes import add_scheme, common_consts, gravity, surface_tension, viscosity
+from sph.schemes import (
+    add_scheme,
+    common_consts,
+    dt_limits,
+    gravity,
+    surface_tension,
+    viscosity,
+)
 from sph.terms import TERMS, dfsph_factor
 from sph.walls import WALLS
 
@@ -77,20 +84,6 @@ def warm_from_pressure(sim) -> None:
     s.kappa_d[:nf] = np.maximum(s.p[:nf], 0.0) / s.rho[:nf]
 
 
-def _dt_limits(b: SchemeBuilder, h: float, viscous: bool) -> None:
-    cfg = b.cfg
-    U = cfg.U
-    b.dt_limits.append(("cfl", lambda vmax, amax: cfg.cfl * h / max(vmax, U)))
-    if viscous and cfg.nu > 0:
-        b.dt_limits.append(("viscous", lambda vmax, amax: cfg.visc_coef * h * h / cfg.nu))
-    b.dt_limits.append(
-        ("force", lambda vmax, amax: cfg.force_coef * math.sqrt(h / amax) if amax > 0 else math.inf)
-    )
-    if cfg.sigma > 0:
-        cap = cfg.cap_coef * math.sqrt(cfg.rho0 * h**3 / (2 * math.pi * cfg.sigma))
-        b.dt_limits.append(("capillary", lambda vmax, amax: cap))
-
-
 @add_scheme("dfsph", DFSPH_DEFAULTS)
 def dfsph(cfg):
     """Divergence-free SPH: summation density and alpha, Akinci boundary particles, a
@@ -123,5 +116,6 @@ def dfsph(cfg):
     b.integrator = INTEGRATORS.get(cfg.integrator)(cfg)
     b.parts.append(f"integrator:{cfg.integrator}")
     b.log_columns = LOG_COLUMNS
-    _dt_limits(b, h, viscous)
+    U = cfg.U
+    dt_limits(b, h, viscous, lambda vmax: max(vmax, U))
     return b.build(cutoff=get_kernel(cfg.kernel).support * h, h_eff=h)

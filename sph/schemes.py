@@ -193,9 +193,13 @@ def gravity(b: SchemeBuilder) -> None:
     b.parts.append("force:gravity")
 
 
-def _dt_limits(b: SchemeBuilder, c: float, h: float, viscous: bool) -> None:
+def dt_limits(b: SchemeBuilder, h: float, viscous: bool, speed) -> None:
+    """The step's limits: ``cfl h / speed(v_max)`` (the signal speed: c0 + v_max for the
+    compressible schemes, the flow speed for an incompressible one), and where they
+    apply the viscous h^2 / nu, body-force sqrt(h / a_max) and capillary limits
+    (Monaghan 1992; Morris et al. 1997; Brackbill et al. 1992)."""
     cfg = b.cfg
-    b.dt_limits.append(("cfl", lambda vmax, amax: cfg.cfl * h / (c + vmax)))
+    b.dt_limits.append(("cfl", lambda vmax, amax: cfg.cfl * h / speed(vmax)))
     if viscous and cfg.nu > 0:
         b.dt_limits.append(("viscous", lambda vmax, amax: cfg.visc_coef * h * h / cfg.nu))
     b.dt_limits.append(
@@ -245,7 +249,7 @@ def wcsph(cfg):
     viscous = viscosity(b)
     gravity(b)
     _integrator(b)
-    _dt_limits(b, c0, h, viscous)
+    dt_limits(b, h, viscous, lambda vmax: c0 + vmax)
     support = get_kernel(cfg.kernel).support * h
     return b.build(cutoff=support, h_eff=h)
 
@@ -312,7 +316,8 @@ def muller(cfg):
     viscous = viscosity(b)
     gravity(b)
     _integrator(b)
-    _dt_limits(b, math.sqrt(k), 0.5 * h, viscous)
+    c = math.sqrt(k)
+    dt_limits(b, 0.5 * h, viscous, lambda vmax: c + vmax)
     return b.build(cutoff=h, h_eff=0.5 * h)
 
 

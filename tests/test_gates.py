@@ -33,6 +33,18 @@ CASES = [
 ]
 
 
+def _finished_within_known_bounds(name: str, result: dict, known: dict) -> None:
+    """A run that did not finish, or a known failure beyond its bound, raises a
+    RuntimeError: not an AssertionError, so that a strict expected failure cannot absorb
+    it."""
+    bounds = known.get(name, ("", {}))[1]
+    worse = {m: result["metrics"].get(m) for m, b in bounds.items()
+             if not result["metrics"].get(m, float("inf")) <= b}
+    if result["status"] != "ok" or worse:
+        raise RuntimeError(f"{name}: {result['status']} {result['reason']}; beyond the "
+                           f"bound of a known failure: {worse}")
+
+
 @pytest.mark.parametrize("name", CASES)
 def test_wcsph_gates(name, tmp_path, record_property):
     case = get_case(name)
@@ -40,14 +52,7 @@ def test_wcsph_gates(name, tmp_path, record_property):
     result = run_sph(case, "wcsph", params, tmp_path, show_progress=False)
     for gate in result["gates"]:
         record_property(gate["metric"], gate["value"])
-    if result["status"] != "ok" or name in KNOWN_FAILURES:
-        # not an AssertionError, so that a strict expected failure cannot absorb it
-        bounds = KNOWN_FAILURES.get(name, ("", {}))[1]
-        worse = {m: result["metrics"].get(m) for m, b in bounds.items()
-                 if not result["metrics"].get(m, float("inf")) <= b}
-        if result["status"] != "ok" or worse:
-            raise RuntimeError(f"{name}: {result['status']} {result['reason']}; beyond the "
-                               f"bound of a known failure: {worse}")
+    _finished_within_known_bounds(name, result, KNOWN_FAILURES)
     assert result["gates"], "every case here has at least one wcsph gate"
     failed = [g for g in result["gates"] if not g["pass"]]
     assert not failed, failed
@@ -109,12 +114,7 @@ def test_dfsph_meets_the_engineering_gates(name, tmp_path):
     case = get_case(name)
     params = build_params(case.Params, {})
     result = run_sph(case, "dfsph", params, tmp_path, show_progress=False)
-    bounds = DFSPH_KNOWN.get(name, ("", {}))[1]
-    worse = {m: result["metrics"].get(m) for m, b in bounds.items()
-             if not result["metrics"].get(m, float("inf")) <= b}
-    if result["status"] != "ok" or worse:
-        raise RuntimeError(f"{name}: {result['status']} {result['reason']}; beyond the "
-                           f"bound of a known failure: {worse}")
+    _finished_within_known_bounds(name, result, DFSPH_KNOWN)
     assert result["gates"], "every case here gates dfsph"
     failed = [g for g in result["gates"] if not g["pass"]]
     assert not failed, failed
