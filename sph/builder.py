@@ -247,7 +247,15 @@ class SchemeBuilder:
                             record=self.cfg.neighbour_record))
                 for name, (terms, fin, own) in self.solver_terms.items()]
 
+    def _fresh_acceleration(self) -> None:
+        """The forces phase leaves a fresh acceleration for the post updates (gravity,
+        colour tension) to add to: its pass writes it, and without a term in that pass
+        (no viscosity, no surface tension, no pressure term) an update zeroes it."""
+        if not self.terms["forces"]:
+            self.updates["forces"].insert(0, lambda sim: sim.state.acc.fill(0.0))
+
     def build(self, cutoff: float, h_eff: float) -> Scheme:
+        self._fresh_acceleration()
         passes = []
         for phase in PHASES:
             if self.terms[phase]:

@@ -26,14 +26,13 @@ total stiffness.
 
 from __future__ import annotations
 
-import math
 from dataclasses import replace
 
 import numpy as np
 
 from sph.builder import SchemeBuilder
 from sph.integrators import INTEGRATORS
-from sph.kernels import get_kernel
+from sph.kernels import get_kernel, lattice_sum
 from sph.schemes import (
     add_scheme,
     common_consts,
@@ -50,18 +49,6 @@ DFSPH_DEFAULTS = dict(kernel="cubic_spline", hdx=1.0, density="summation",
                       normal_threshold=0.3, integrator="dfsph", cfl=0.4,
                       wall_volume="lattice")
 LOG_COLUMNS = ("density_iterations", "divergence_iterations")
-
-
-def lattice_sum(kernel: str, h: float, dx: float, dim: int) -> float:
-    """dx^d sum_k W(|k dx|) over the square lattice: the summed density of a particle
-    inside a lattice of spacing dx, over rho dx^d (not exactly 1 for a finite support)."""
-    k = get_kernel(kernel)
-    n = int(math.ceil(k.support * h / dx))
-    axis = np.arange(-n, n + 1) * dx
-    grid = np.stack(np.meshgrid(*([axis] * dim), indexing="ij"), -1).reshape(-1, dim)
-    r = np.sqrt((grid**2).sum(1))
-    norm = k.norm(dim, h)
-    return float(dx**dim * sum(k.impl.w(float(q), h, norm, dim) for q in r))
 
 
 def calibrate_lattice(sim) -> None:
@@ -107,8 +94,6 @@ def dfsph(cfg):
     WALLS.get(cfg.walls)(b)
     surface_tension(b, h)
     viscous = viscosity(b)
-    if not b.terms["forces"]:  # no pass writes the acceleration afresh: zero it first
-        b.add_update("forces", lambda sim: sim.state.acc.fill(0.0))
     gravity(b)
     b.add_solver_term("drho", TERMS.get("continuity")(cfg))
     b.add_solver_term("pressure", TERMS.get("dfsph_pressure")(cfg))

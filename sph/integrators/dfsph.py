@@ -42,12 +42,19 @@ GRACE_STEPS = 200  # steps before the unconverged share is judged: the start fro
 # set-up state (on the column at rest, 16 of the first 58 steps end at the cap, none after)
 
 
+@njit(cache=True, inline="always")
+def error(rho, drho, i, rho0, dt, with_rho):
+    """e_i = with_rho (rho_i - rho0) + dt drho_i: the predicted density error (with_rho = 1)
+    or the density change over the step (with_rho = 0)."""
+    return with_rho * (rho[i] - rho0) + dt * drho[i]
+
+
 @njit(cache=True, parallel=True)
 def residual_terms(rho, drho, total, out, nf, rho0, dt, with_rho):
     """out_i = |e_i| / rho0, e_i = with_rho (rho_i - rho0) + dt drho_i, where the constraint
     is active (e_i > 0, or a total stiffness > 0 to give back), else 0."""
     for i in prange(nf):
-        e = with_rho * (rho[i] - rho0) + dt * drho[i]
+        e = error(rho, drho, i, rho0, dt, with_rho)
         out[i] = abs(e) / rho0 if (e > 0.0 or total[i] > 0.0) else 0.0
 
 
@@ -66,7 +73,7 @@ def increment(rho, drho, alpha, kappa, total, nf, rho0, dt, with_rho, omega):
     added into total_i."""
     inv = omega / (dt * dt)
     for i in prange(nf):
-        e = with_rho * (rho[i] - rho0) + dt * drho[i]
+        e = error(rho, drho, i, rho0, dt, with_rho)
         new = max(total[i] + inv * e * alpha[i], 0.0)
         kappa[i] = new - total[i]
         total[i] = new
@@ -78,7 +85,7 @@ def warm_start(rho, drho, kappa, total, nf, rho0, dt, with_rho):
     its total with it): a particle that moves apart, or is alone, keeps no stiffness
     from the last step that the bulk's mean error would never call back."""
     for i in prange(nf):
-        e = with_rho * (rho[i] - rho0) + dt * drho[i]
+        e = error(rho, drho, i, rho0, dt, with_rho)
         if e <= 0.0:
             total[i] = 0.0
         kappa[i] = total[i]
@@ -111,10 +118,13 @@ class DivergenceFree:
             self.scratch = np.empty(nf)
         sim.solve("drho")
         warm_start(s.rho, s.drho, s.kappa, total, nf, rho0, dt, with_rho)
-        if np.any(total[:nf]):
+        moved = bool(np.any(total[:nf]))
+        if moved:
             self._apply(sim, dt)
-        for it in range(self.cap + 1):
-            sim.solve("drho")
+        it = 0
+        while True:
+            if moved:
+                sim.solve("drho")  # the rate of the velocities the last kick left
             if residual(s.rho, s.drho, total, nf, rho0, dt, with_rho, self.scratch) <= tol:
                 return it, True
             if it == self.cap:
@@ -122,7 +132,8 @@ class DivergenceFree:
             increment(s.rho, s.drho, s.alpha, s.kappa, total, nf, rho0, dt, with_rho,
                       RELAXATION)
             self._apply(sim, dt)
-        return self.cap, False
+            moved = True
+            it += 1
 
     def step(self, sim, dt):
         s, nf, cfg = sim.state, sim.nf, self.cfg

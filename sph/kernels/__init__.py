@@ -48,6 +48,22 @@ def get_kernel(name: str) -> Kernel:
     return KERNELS.get(name)
 
 
+def lattice_sum(name: str, h: float, dx: float, dim: int) -> float:
+    """dx^d sum_k W(|k dx|) over the square lattice of spacing dx: the summed density of a
+    particle inside the lattice over rho dx^d (not exactly 1 for a finite support)."""
+    import math
+
+    import numpy as np
+
+    k = get_kernel(name)
+    n = int(math.ceil(k.support * h / dx))
+    axis = np.arange(-n, n + 1) * dx
+    grid = np.stack(np.meshgrid(*([axis] * dim), indexing="ij"), -1).reshape(-1, dim)
+    norm = k.norm(dim, h)
+    return float(dx**dim * sum(k.impl.w(float(q), h, norm, dim)
+                               for q in np.sqrt((grid**2).sum(1))))
+
+
 def _register_all():
     from sph.kernels import (  # noqa: F401
         cubic_spline,

@@ -15,7 +15,7 @@ for dummy particles (:func:`velocity_pass`).
 import numpy as np
 from numba import njit, prange
 
-from sph.kernels import get_kernel
+from sph.kernels import get_kernel, lattice_sum
 from sph.loops import SCALAR, TIMES_VJ, Finisher, Term
 from sph.walls import WALLS
 
@@ -49,8 +49,6 @@ def set_wall_masses(sim, kernel: str, h: float, rho0: float, rule: str = "akinci
     k = get_kernel(kernel)
     dim = s.x.shape[1]
     if rule == "lattice":
-        from sph.scheme_dfsph import lattice_sum
-
         dx = sim.scheme.cfg.dx
         volumes = dx**dim / lattice_sum(kernel, h, dx, dim)
     else:
