@@ -30,12 +30,8 @@ CASES = {"hydrostatic_column": ("pressure_l2",),
 
 
 def _scene_run(dx: float, opts: dict) -> tuple[float, float]:
-    sim = scene.simulation(dx, **opts)
-    probes = scene.probes(dx)
-    res = sim.run(scene.T_END, callbacks=probes)
-    t, front = probes[0].as_arrays()
-    _, height = probes[1].as_arrays()
-    return res.wall_s / res.steps, scene.score(t, front, height)["front_mean_error"]
+    res, series = scene.run_to_end(scene.simulation(dx, **opts), dx)
+    return res.wall_s / res.steps, scene.score(**series)["front_mean_error"]
 
 
 def speed(dx: float, threads: int, repeats: int) -> dict:

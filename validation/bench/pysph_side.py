@@ -80,13 +80,9 @@ def run_ours(dx: float, threads: int) -> dict:
     """One run of the scene with ``wcsph`` on ``threads`` threads."""
     numba.set_num_threads(threads)
     sim = scene.simulation(dx)
-    probes = scene.probes(dx)
-    res = sim.run(scene.T_END, callbacks=probes)
-    t, front = probes[0].as_arrays()
-    _, height = probes[1].as_arrays()
+    res, series = scene.run_to_end(sim, dx)
     return {"run_s": res.wall_s, "steps": res.steps, "status": res.status,
-            "particles": sim.state.x.shape[0], "fluid": sim.nf,
-            "series": {"t": list(t), "front": list(front), "height": list(height)}}
+            "particles": sim.state.x.shape[0], "fluid": sim.nf, "series": series}
 
 
 def side_by_side(dxs, thread_counts, reps: int, log=print) -> tuple[list, str]:

@@ -99,6 +99,16 @@ def probes(dx: float) -> list[Series]:
             Series("height", lambda s: dam_break.back_height(s, dx), every)]
 
 
+def run_to_end(sim: Simulation, dx: float) -> tuple:
+    """Run ``sim`` to the scene's end time with the front and height probes: its
+    :class:`RunResult` and the series ``{"t", "front", "height"}`` as lists."""
+    front, height = probes(dx)
+    res = sim.run(T_END, callbacks=[front, height])
+    t, xf = front.as_arrays()
+    _, hb = height.as_arrays()
+    return res, {"t": list(t), "front": list(xf), "height": list(hb)}
+
+
 def score(t, front, height) -> dict:
     """The dam-break case's metrics against Martin & Moyce (1952) with a = 1 m (the
     scene's nominal column width)."""

@@ -56,13 +56,9 @@ def loop_options(dx: float, repeats: int, threads: int) -> dict:
         scene.simulation(dx, **opts).run(scene.T_END / 50)
         times, err = [], None
         for _ in range(repeats):
-            sim = scene.simulation(dx, **opts)
-            probes = scene.probes(dx)
-            res = sim.run(scene.T_END, callbacks=probes)
+            res, series = scene.run_to_end(scene.simulation(dx, **opts), dx)
             times.append(res.wall_s / res.steps)
-            t, front = probes[0].as_arrays()
-            _, height = probes[1].as_arrays()
-            err = scene.score(t, front, height)["front_mean_error"]
+            err = scene.score(**series)["front_mean_error"]
         out[key] = {"s_per_step": median(times), "runs_s_per_step": times,
                     "front_err": err, "options": opts}
     out["speedup"] = out["plain"]["s_per_step"] / out["default"]["s_per_step"]

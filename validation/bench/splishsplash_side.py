@@ -32,6 +32,7 @@ from sph.particles import block
 from sph.schemes import make_scheme
 from validation.bench import pysph_side, scene
 from validation.geometry import with_walls
+from validation.runner import solver_stats
 
 SCRIPT = Path(__file__).with_name("peers") / "splishsplash_dam_break.py"
 GL_LIBRARIES = ("libGLdispatch.so.0", "libGLX.so.0", "libOpenGL.so.0", "libGL.so.1")
@@ -112,15 +113,12 @@ def simulation(dx: float) -> Simulation:
 def run_ours(dx: float, threads: int) -> dict:
     numba.set_num_threads(threads)
     sim = simulation(dx)
-    probes = scene.probes(dx)
-    res = sim.run(scene.T_END, callbacks=probes)
-    t, front = probes[0].as_arrays()
-    _, height = probes[1].as_arrays()
-    first = len(res.log[0]) - 2 if res.log else 0  # the two solver columns end each row
+    res, series = scene.run_to_end(sim, dx)
+    iterations = solver_stats(res.log, sim.scheme.log_columns)
     return {"run_s": res.wall_s, "steps": res.steps, "status": res.status, "fluid": sim.nf,
-            "mean_iterations": float(np.mean([r[first] for r in res.log])),
-            "mean_iterations_v": float(np.mean([r[first + 1] for r in res.log])),
-            "series": {"t": list(t), "front": list(front), "height": list(height)}}
+            "mean_iterations": iterations["density_iterations"]["mean"],
+            "mean_iterations_v": iterations["divergence_iterations"]["mean"],
+            "series": series}
 
 
 def _side(runs: list) -> dict:
