@@ -97,6 +97,19 @@ class SchemeConfig:
     fastmath: bool = option(True, "LLVM fast-math without nnan/ninf in the pair loops")
     neighbour_record: bool = option(True, "one cell scan per evaluation for the fluid "
                                     "passes")
+    neighbour_skin: float = option(0.0, "Verlet skin of the neighbour record, in cut-offs: "
+                                   "the record reaches (1 + skin) cut-offs and is rebuilt "
+                                   "once a particle has moved half the skin; 0 rebuilds it "
+                                   "at every evaluation", lower=">=0")
+    reorder_every: int = option(25, "steps between permutations of the particles into "
+                                "cell order, for sets of 20,000 or more and for symmetric "
+                                "pairs (0: never)", lower=">=0")
+    pair_evaluation: str = option("one_sided", "fluid passes: each target sums over all its "
+                                  "neighbours, or each pair is evaluated once for both "
+                                  "(cells coloured in slabs)", ("one_sided", "symmetric"))
+    position_precision: str = option("float64", "positions the pair loops read: float64, "
+                                     "or float32 offsets from each particle's cell",
+                                     ("float64", "float32"))
     extra: dict = field(default_factory=dict)
 
     @property
@@ -244,7 +257,10 @@ class SchemeBuilder:
     def _solver_passes(self) -> list:
         return [(name, Pass(name=f"solver_{name}", terms=tuple(terms), finisher=fin,
                             include_self=own, fastmath=self.cfg.fastmath,
-                            record=self.cfg.neighbour_record))
+                            record=self.cfg.neighbour_record,
+                            skin=self.cfg.neighbour_skin,
+                            relative=self.cfg.position_precision == "float32",
+                            symmetric=self.cfg.pair_evaluation == "symmetric"))
                 for name, (terms, fin, own) in self.solver_terms.items()]
 
     def _fresh_acceleration(self) -> None:
@@ -269,6 +285,9 @@ class SchemeBuilder:
                     include_self=phase in self.self_terms,
                     fastmath=self.cfg.fastmath,
                     record=self.cfg.neighbour_record,
+                    skin=self.cfg.neighbour_skin,
+                    relative=self.cfg.position_precision == "float32",
+                    symmetric=self.cfg.pair_evaluation == "symmetric",
                 )
                 passes.append((phase, p))
         self.consts["cutoff"] = cutoff
@@ -314,6 +333,18 @@ class Scheme:
     @property
     def name(self) -> str:
         return self.cfg.scheme
+
+    @property
+    def cell_ordered(self) -> bool:
+        """Whether the passes need the particles in cell order whatever their number:
+        symmetric pairs write into both particles, and out of cell order two threads'
+        writes share cache lines."""
+        return any(p.symmetric for _, p in self.passes + self.solver_passes)
+
+    @property
+    def reach(self) -> float:
+        """The neighbour record's radius: the cut-off plus the Verlet skin."""
+        return self.cutoff * (1.0 + self.cfg.neighbour_skin)
 
     def stages(self, dim: int) -> dict:
         """Callables ``stage(sim)`` for one evaluation, by phase, in phase order."""

@@ -39,6 +39,16 @@ build scans the cells and records each target's neighbours, the others visit the
 (:class:`CompiledPass`); on the 2D dam break that made the step about 25% faster. The
 loops are compiled with LLVM's fast-math flags except "nnan" and "ninf" (``FAST_FLAGS``),
 so sums may be reassociated but a NaN still reaches the step's health check.
+
+Three scheme options change the loops, not the sums (``make bench`` measures each):
+
+* ``skin`` (a Verlet list, Verlet 1967): the record reaches (1 + skin) cut-offs and
+  serves until a particle has moved half the skin; the passes skip recorded pairs beyond
+  the cut-off.
+* ``relative``: the pair vector from float32 offsets of the particles to their cells and
+  the cell offset between them, which the record keeps in one byte per neighbour.
+* ``symmetric``: each pair once for both particles, in cells coloured in slabs
+  (:mod:`sph.loops_symmetric`).
 """
 
 from __future__ import annotations
@@ -53,6 +63,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import NamedTuple
 
+from numba import get_num_threads
+
 from sph.kernels import get_kernel
 from sph.neighbours import SPLIT
 
@@ -64,7 +76,7 @@ PAIR_ARGS = ("i", "j", "r", "xv", "w", "f", "lap", "s")  # before a pair functio
 # turned into reciprocal multiplications and products fused, but a NaN or an infinity
 # still propagates to the step's health check instead of being assumed away.
 FAST_FLAGS = {"reassoc", "nsz", "arcp", "contract", "afn"}
-MODES = ("scan", "record", "read")
+MODES = ("scan", "record", "read", "symmetric")
 
 
 def _fast_literal(on: bool) -> str:
@@ -129,6 +141,14 @@ class Pass:
     include_self: bool = False
     fastmath: bool = field(default=False, compare=True)
     record: bool = True  # fluid-target passes share one neighbour record per build
+    skin: float = 0.0  # the record reaches (1 + skin) cut-offs and serves several builds
+    relative: bool = False  # pair vectors from float32 offsets to each particle's cell
+    symmetric: bool = False  # fluid targets: each pair once, both particles' sums from it
+
+    @property
+    def reach_factor(self) -> float:
+        """The record's radius over the cut-off: 1 + skin."""
+        return 1.0 + self.skin
 
     def accumulators(self) -> list[tuple[str, str]]:
         """Unique (shape, name) accumulators in order of first appearance."""
@@ -218,13 +238,16 @@ def _prelude(p: Pass, dim: int, mode: str) -> tuple[list, list]:
         "",
         "",
         f"@njit(cache=True, parallel=True, fastmath={_fast_literal(p.fastmath)})",
-        "def run(s, start, order, cc, nc, periodic, box, nf, prm, nbr, cnt, near, use_near):",
+        ("def run(s, start, order, cc, nc, periodic, box, nf, prm, nbr, cnt, near, use_near, "
+         "xr, code, offs, cell, acc, nt):"),
         "    x = s.x",
         "    v = s.v",
         "    vt = s.vt",
         "    n = x.shape[0]",
         f"    rc2 = prm[{idx['cutoff']}] * prm[{idx['cutoff']}]",
     ]
+    if p.skin:
+        lines.append(f"    rs2 = rc2 * {p.reach_factor ** 2!r}")
     for k, kname in enumerate(kernels):
         lines.append(f"    kh{k} = prm[{idx['h:' + kname]}]")
         lines.append(f"    kn{k} = prm[{idx['norm:' + kname]}]")
@@ -253,17 +276,15 @@ def generate_source(p: Pass, dim: int, mode: str = "scan") -> str:
     accs = p.accumulators()
     D = range(dim)
     lines, written = _prelude(p, dim, mode)
+    if mode == "symmetric":
+        from sph.loops_symmetric import generate
+
+        return generate(p, dim, lines, written, _store)
     lo, hi = ("0", "nf") if p.targets == "fluid" else ("nf", "n")
     lines.append(f"    for i in prange({lo}, {hi}):")
     ind = "        "
-    for shape, name in accs:
-        if shape == "scalar":
-            lines.append(f"{ind}a_{name} = 0.0")
-        elif shape == "vector":
-            lines += [f"{ind}a_{name}_{d} = 0.0" for d in D]
-        else:
-            lines += [f"{ind}a_{name}_{a}{b} = 0.0" for a in D for b in D]
-    lines += [f"{ind}xi{d} = x[i, {d}]" for d in D]
+    lines += [f"{ind}{z}" for z in _zero_lines(accs, dim)]
+    lines += [f"{ind}xi{d} = {'xr' if p.relative else 'x'}[i, {d}]" for d in D]
     lines += [f"{ind}vi{d} = v[i, {d}]" for d in D]
     if mode == "read":
         first = "-1" if p.include_self else "0"
@@ -285,6 +306,7 @@ def generate_source(p: Pass, dim: int, mode: str = "scan") -> str:
     strides = [" * ".join(f"nc[{e}]" for e in range(d)) for d in D[1:]]
     row = " + ".join(f"c{d + 1} * {st}" for d, st in enumerate(strides)) or "0"
     body = _pair_body(p, dim, kernels, mode)
+    fast = _pair_body(p, dim, kernels, mode, run_of_cells=True)
     lines += [
         f"{ind}row = {row}",
         f"{ind}if periodic[0] == 0 or (cc[i, 0] >= {SPLIT} and cc[i, 0] <= nc[0] - {SPLIT + 1}):",
@@ -292,7 +314,7 @@ def generate_source(p: Pass, dim: int, mode: str = "scan") -> str:
         f"{ind}    k0 = start[row + max(cc[i, 0] - {SPLIT}, 0)]",
         f"{ind}    k1 = start[row + min(cc[i, 0] + {SPLIT}, nc[0] - 1) + 1]",
         f"{ind}    for k in range(k0, k1):",
-        *[f"{ind}        {line}" for line in body],
+        *[f"{ind}        {line}" for line in fast],
         f"{ind}else:",
     ]
     lines += _axis_block(0, ind + "    ")
@@ -304,6 +326,19 @@ def generate_source(p: Pass, dim: int, mode: str = "scan") -> str:
     lines += _store(p, accs, written, dim)
     return "\n".join(lines) + "\n"
 
+
+
+def _zero_lines(accs, dim: int) -> list[str]:
+    """The local sums a_* of one target, set to 0."""
+    D, lines = range(dim), []
+    for shape, name in accs:
+        if shape == "scalar":
+            lines.append(f"a_{name} = 0.0")
+        elif shape == "vector":
+            lines += [f"a_{name}_{d} = 0.0" for d in D]
+        else:
+            lines += [f"a_{name}_{a}{b} = 0.0" for a in D for b in D]
+    return lines
 
 
 def _store(p: Pass, accs, written, dim: int) -> list[str]:
@@ -335,7 +370,26 @@ def _store(p: Pass, accs, written, dim: int) -> list[str]:
     return lines
 
 
-def _neighbour_lines(p: Pass, dim: int, mode: str) -> list[str]:
+def _relative_lines(p: Pass, dim: int, mode: str, run_of_cells: bool) -> list[str]:
+    """Pair vectors from float32 offsets to the cells: x_i - x_j = (xr_i - xr_j) - o e,
+    with o the integer cell offset of j from i (its periodic image's, across a periodic
+    face) and e the cell edge. A scan knows o from its loops (along axis 0 in a run of
+    cells, from the cells' coordinates); the record stores it as one code per neighbour,
+    and a read takes o e from the table ``offs[code]``."""
+    D = range(dim)
+    if mode == "read":
+        return [f"dx{d} = (xi{d} - xr[j, {d}]) - offs[cd, {d}]" for d in D]
+    lines = ["o0 = cc[j, 0] - cc[i, 0]"] if run_of_cells else []
+    return lines + [f"dx{d} = (xi{d} - xr[j, {d}]) - o{d} * cell[{d}]" for d in D]
+
+
+def _offset_code(dim: int) -> str:
+    """The record's code of a cell offset: sum over axes of (o_d + SPLIT) (2 SPLIT + 1)^d."""
+    width = 2 * SPLIT + 1
+    return " + ".join(f"(o{d} + {SPLIT}) * {width ** d}" for d in range(dim))
+
+
+def _neighbour_lines(p: Pass, dim: int, mode: str, run_of_cells: bool = False) -> list[str]:
     """The first lines of the loop body: which j, its separation and the distance test.
     In "record" mode every neighbour j != i is stored before the pass's own source
     filter; in "read" mode slot k = -1 is the particle itself (passes that include it)
@@ -346,27 +400,40 @@ def _neighbour_lines(p: Pass, dim: int, mode: str) -> list[str]:
     if mode == "read":
         lines = ["j = i if k < 0 else nbr[i, k]" if p.include_self else "j = nbr[i, k]"]
         lines += fluid_only
-        for d in D:
+        if p.relative:
+            centre = sum(SPLIT * (2 * SPLIT + 1) ** d for d in D)
+            lines.append(f"cd = {centre} if k < 0 else code[i, k]" if p.include_self
+                         else "cd = code[i, k]")
+            lines += _relative_lines(p, dim, mode, run_of_cells)
+        for d in (() if p.relative else D):
             lines += [f"dx{d} = xi{d} - x[j, {d}]",
                       f"if periodic[{d}] != 0:",
                       f"    if dx{d} > 0.5 * box[{d}]:",
                       f"        dx{d} -= box[{d}]",
                       f"    elif dx{d} < -0.5 * box[{d}]:",
                       f"        dx{d} += box[{d}]"]
-        return lines + ["r2 = " + " + ".join(f"dx{d} * dx{d}" for d in D)]
+        lines.append("r2 = " + " + ".join(f"dx{d} * dx{d}" for d in D))
+        return lines + (["if r2 >= rc2:", "    continue"] if p.skin else [])
     lines = ["j = order[k]"]
     if not p.include_self:
         lines += ["if j == i:", "    continue"]
     if mode == "scan":
         lines += fluid_only
-    lines += [f"dx{d} = xi{d} - x[j, {d}] - sh{d}" for d in D]
-    lines += ["r2 = " + " + ".join(f"dx{d} * dx{d}" for d in D), "if r2 >= rc2:",
+    if p.relative:
+        lines += _relative_lines(p, dim, mode, run_of_cells)
+    else:
+        lines += [f"dx{d} = xi{d} - x[j, {d}] - sh{d}" for d in D]
+    reach = "rs2" if p.skin and mode == "record" else "rc2"
+    lines += ["r2 = " + " + ".join(f"dx{d} * dx{d}" for d in D), f"if r2 >= {reach}:",
               "    continue"]
     if mode == "record":
-        store = ["if m_i < cap:", "    nbr[i, m_i] = j", "m_i += 1",
-                 "if j >= nf:", "    near[j] = 1"]
+        store = ["if m_i < cap:", "    nbr[i, m_i] = j",
+                 *([f"    code[i, m_i] = {_offset_code(dim)}"] if p.relative else []),
+                 "m_i += 1", "if j >= nf:", "    near[j] = 1"]
         lines += (["if j != i:"] + [f"    {x}" for x in store]) if p.include_self else store
         lines += fluid_only
+        if p.skin:
+            lines += ["if r2 >= rc2:", "    continue"]
     return lines
 
 
@@ -384,12 +451,14 @@ def _accumulate(kind: str, name: str, val: str, dim: int) -> list[str]:
     return [f"a_{name}_{a}{b} += {val} * dx{a} * dx{b}" for a in D for b in D]
 
 
-def _pair_body(p: Pass, dim: int, kernels: list, mode: str = "scan") -> list[str]:
+def _pair_body(p: Pass, dim: int, kernels: list, mode: str = "scan",
+               run_of_cells: bool = False) -> list[str]:
     """The loop body for one candidate slot ``k``: the neighbour and distance test
     (:func:`_neighbour_lines`), the kernel values the terms need, the pair functions and
-    the accumulation into their slots."""
+    the accumulation into their slots. ``run_of_cells``: the body of the loop over one
+    row's run of cells, where j's cell offset along axis 0 is not a loop variable."""
     D = range(dim)
-    lines = _neighbour_lines(p, dim, mode)
+    lines = _neighbour_lines(p, dim, mode, run_of_cells)
     lines += [
         "r = np.sqrt(r2)",
         "xv = " + " + ".join(f"dx{d} * (vi{d} - v[j, {d}])" for d in D),
@@ -467,14 +536,19 @@ class CompiledPass:
         self.spec = p
         self.dim = dim
         self.listed = p.targets == "fluid" and p.record
+        self.symmetric = p.targets == "fluid" and p.symmetric
+        self.acc = np.zeros((1, 1))
         self._runs = {}
-        if not self.listed:
+        if self.symmetric:
+            self._runs["symmetric"] = compile_pass(p, dim, "symmetric")
+        elif not self.listed:
             self._runs["scan"] = compile_pass(p, dim, "scan")
         missing = [name for name in p.param_names() if name not in consts]
         if missing:
             raise KeyError(f"pass {p.name}: no value for parameters {missing}")
         self.prm = np.array([float(consts[name]) for name in p.param_names()])
         self.cutoff = float(consts["cutoff"])
+        self.reach = self.cutoff * p.reach_factor  # the radius of the record it reads
 
     def _run(self, mode: str):
         if mode not in self._runs:
@@ -482,9 +556,14 @@ class CompiledPass:
         return self._runs[mode]
 
     def __call__(self, state, cells, n_fluid: int):
+        if self.symmetric:
+            self._scratch(cells, len(state.x))
+            self._call("symmetric", state, cells, n_fluid)
+            cells.near_for = self.reach
+            return None
         if not self.listed:
-            return self._call("scan", state, cells, n_fluid, cells.listed_for == self.cutoff)
-        if cells.listed_for == self.cutoff:
+            return self._call("scan", state, cells, n_fluid, cells.near_for == self.reach)
+        if cells.listed_for == self.reach:
             return self._call("read", state, cells, n_fluid)
         cells.ensure_list()
         cells.near[:] = 0
@@ -493,11 +572,24 @@ class CompiledPass:
         if need > cells.nbr.shape[1]:
             cells.ensure_list(need + need // 4 + 4)
             self._call("record", state, cells, n_fluid)
-        cells.listed_for = self.cutoff
+        cells.listed_for = cells.near_for = self.reach
+        return None
+
+    def _scratch(self, cells, n: int) -> None:
+        """The symmetric pass's sums, one column per accumulator component."""
+        import numpy as np
+
+        from sph.loops_symmetric import columns
+
+        width = columns(self.spec, self.dim)[""]
+        if self.acc.shape != (n, width):
+            self.acc = np.zeros((n, width))
+        cells.ensure_list()
 
     def _call(self, mode, state, cells, n_fluid, use_near=False):
         if cells.nbr is None:
             cells.ensure_list()
         self._run(mode)(state, cells.start, cells.order, cells.cc, cells.nc, cells.periodic,
                         cells.box, n_fluid, self.prm, cells.nbr, cells.cnt, cells.near,
-                        1 if use_near else 0)
+                        1 if use_near else 0, cells.xr, cells.code, cells.offs, cells.cell,
+                        self.acc, get_num_threads())

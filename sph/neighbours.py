@@ -40,6 +40,11 @@ class CellList:
     cnt: np.ndarray = None  # (n,) int32 neighbours found per particle (may exceed width)
     near: np.ndarray = None  # (n,) uint8: 1 where a fluid particle recorded it
     listed_for: float = 0.0  # the cut-off the record holds; 0 when there is none
+    near_for: float = 0.0  # the reach for which ``near`` marks the walls near fluid; 0: none
+    relative: bool = False  # keep float32 positions relative to the cells (xr, code)
+    xr: np.ndarray = None  # (n, dim) float32 offset of each particle from its cell's corner
+    code: np.ndarray = None  # (n, width) int8 cell offset of each recorded neighbour
+    offs: np.ndarray = None  # (codes, dim) the cell offset o e of each code
 
     @classmethod
     def for_domain(cls, domain: Domain, support: float, pad: float) -> CellList:
@@ -73,7 +78,11 @@ class CellList:
                 nc[d] = max(1, int(np.ceil(length / edge)))
                 cell[d] = edge
         per = np.array([1 if p else 0 for p in domain.periodic], dtype=np.int64)
-        return cls(lo=lo, cell=cell, nc=nc, periodic=per, box=box)
+        width = 2 * SPLIT + 1
+        codes = np.arange(width**dim)
+        offs = np.stack([(codes // width**d % width - SPLIT) * cell[d] for d in range(dim)], 1)
+        return cls(lo=lo, cell=cell, nc=nc, periodic=per, box=box, offs=offs,
+                   xr=np.zeros((1, dim), np.float32), code=np.zeros((1, 1), np.int8))
 
     @property
     def n_cells(self) -> int:
@@ -90,8 +99,17 @@ class CellList:
         build_cells(
             x, self.lo, self.cell, self.nc, self.periodic, self.cc, self.lin, self.buf, self.order
         )
-        self.listed_for = 0.0
+        self.listed_for = self.near_for = 0.0
+        self.refresh(x)
         return self
+
+    def refresh(self, x: np.ndarray) -> None:
+        """With ``relative``: each particle's float32 offset from the corner of the cell it
+        was binned into at the last build."""
+        if self.relative:
+            if self.xr.shape != x.shape:
+                self.xr = np.empty(x.shape, dtype=np.float32)
+            relative_positions(x, self.lo, self.cell, self.cc, self.xr)
 
     def ensure_list(self, width: int = 0) -> None:
         """Room for ``width`` neighbours per particle in the record (kept if larger)."""
@@ -99,6 +117,8 @@ class CellList:
         if self.nbr is None or len(self.nbr) != n or self.nbr.shape[1] < width:
             old = 0 if self.nbr is None else self.nbr.shape[1]
             self.nbr = np.zeros((n, max(width, old)), dtype=np.int32)
+            if self.relative:
+                self.code = np.zeros(self.nbr.shape, dtype=np.int8)
             self.cnt = np.zeros(n, dtype=np.int32)
             self.near = np.zeros(n, dtype=np.uint8)
 
@@ -138,6 +158,31 @@ def _counting_sort(lin, buf, order):
         c = lin[i] + 1
         order[buf[c]] = i
         buf[c] += 1
+
+
+@njit(cache=True, parallel=True)
+def relative_positions(x, lo, cell, cc, xr):
+    """xr_i = x_i - (lo + c_i e) in float32: within a cell edge e of 0, so its rounding
+    error is at most 2^-24 e, whatever the domain's size."""
+    for i in prange(x.shape[0]):
+        for d in range(x.shape[1]):
+            xr[i, d] = x[i, d] - (lo[d] + cc[i, d] * cell[d])
+
+
+@njit(cache=True, parallel=True)
+def moved_beyond(x, x_ref, n, limit):
+    """1 if any of the first ``n`` particles lies more than ``limit`` from its position
+    ``x_ref`` at the last build, else 0: the Verlet-list test (a record of radius
+    r_c + s holds every pair within r_c while no particle has moved s / 2)."""
+    lim2 = limit * limit
+    far = 0
+    for i in prange(n):
+        d2 = 0.0
+        for d in range(x.shape[1]):
+            d2 += (x[i, d] - x_ref[i, d]) ** 2
+        if d2 > lim2:
+            far += 1
+    return 1 if far > 0 else 0
 
 
 @njit(cache=True)

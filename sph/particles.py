@@ -56,6 +56,11 @@ class Particles:
     def n_fluid(self) -> int:
         return int(np.count_nonzero(self.kind == FLUID))
 
+    def permuted(self, perm: np.ndarray) -> Particles:
+        """The same particles in the order ``perm`` (fluid must stay first)."""
+        return Particles(x=self.x[perm], v=self.v[perm], mass=self.mass[perm],
+                         rho=self.rho[perm], p=self.p[perm], kind=self.kind[perm])
+
     @classmethod
     def concat(cls, *parts: Particles) -> Particles:
         return cls(

@@ -61,7 +61,7 @@ def calibrate_lattice(sim) -> None:
     cfg, nf = sim.scheme.cfg, sim.nf
     factor = lattice_sum(cfg.kernel, cfg.h, cfg.dx, cfg.dim)
     sim.state.m[:nf] /= factor
-    sim.cells.build(sim.state.x)
+    sim.build_neighbours()
     sim.stage_of("density")(sim)
 
 

@@ -167,7 +167,7 @@ def calibrate_mass(sim) -> None:
     factor is set by the particle whose summed density most exceeds its initial value."""
     s = sim.state
     given = s.rho[: sim.nf].copy()
-    sim.cells.build(s.x)
+    sim.build_neighbours()
     sim.stage_of("density")(sim)
     factor = float(np.max(s.rho[: sim.nf] / given))
     s.m[:] /= factor

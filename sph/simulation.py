@@ -14,7 +14,7 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 
 from sph.domain import Domain
-from sph.neighbours import CellList
+from sph.neighbours import CellList, moved_beyond
 from sph.particles import Particles
 from sph.state import make_state
 from sph.updates import fluid_stats
@@ -73,18 +73,18 @@ class RunResult:
 class Simulation:
     """A set of particles in a domain, advanced by a scheme.
 
-    Every ``reorder_every`` steps (and before the first) the particles are permuted into
-    cell order, fluid first and walls after, so that neighbours are near in memory; ``ids``
-    holds each particle's index in the set-up, and snapshots carry it as ``id``. Only sets
-    of ``REORDER_MIN`` particles or more are reordered: on the 2D dam break (2 cores) it
-    made the step 20% faster at 1e6 particles and 4% at 1e5, no different at 1e4, and 8%
-    slower at 3.5e3, where every array already sits in cache.
+    Every ``reorder_every`` steps of the scheme (and before the first) the particles are
+    permuted into cell order, fluid first and walls after, so that neighbours are near in
+    memory and a block of consecutive targets reads one block of neighbour data; ``ids``
+    holds each particle's index in the set-up, and snapshots carry it as ``id``. Sets of
+    fewer than ``REORDER_MIN`` particles, whose arrays sit in cache anyway, are reordered
+    only when the scheme's passes need it (:attr:`sph.builder.Scheme.cell_ordered`);
+    ``make bench`` measures what the order is worth at 1e6 particles.
     """
 
     REORDER_MIN = 20_000
 
-    def __init__(self, particles: Particles, scheme, domain: Domain, health: Health | None = None,
-                 reorder_every: int = 25):
+    def __init__(self, particles: Particles, scheme, domain: Domain, health: Health | None = None):
         if particles.dim != domain.dim or scheme.cfg.dim != domain.dim:
             raise ValueError(
                 f"dimension mismatch: particles {particles.dim}D, domain {domain.dim}D, "
@@ -95,12 +95,16 @@ class Simulation:
         self.domain = domain
         self.health = health or Health()
         self.stop_reason = ""  # set (by a signal handler) to end the run as interrupted
-        self.reorder_every = int(reorder_every)
+        self.reorder_every = int(scheme.cfg.reorder_every)
+        self._reorders = scheme.cell_ordered or particles.n >= self.REORDER_MIN
         self.nf = particles.n_fluid
         self.ids = np.arange(particles.n)
         self.state = make_state(particles, scheme.fields)
         pad = float(np.max(np.abs(particles.x - np.clip(particles.x, domain.lo, domain.hi))))
-        self.cells = CellList.for_domain(domain, scheme.cutoff, pad + scheme.cutoff)
+        self.cells = CellList.for_domain(domain, scheme.reach, pad + scheme.reach)
+        self.cells.relative = scheme.cfg.position_precision == "float32"
+        self._x_built = None  # positions at the last cell build, with a Verlet skin
+        self.builds = 0  # cell-list builds so far
         self._stages = scheme.stages(domain.dim)
         self._solvers = scheme.solver_stages(domain.dim)
         self.step_info: dict[str, float] = {}  # the integrator's figures of the last step
@@ -124,7 +128,15 @@ class Simulation:
         self.dt = dt
         clock, tm = time.perf_counter, self.timings
         t0 = clock()
-        self.cells.build(self.state.x)
+        skin = self.scheme.reach - self.scheme.cutoff
+        x = self.state.x
+        if (skin == 0.0 or self._x_built is None
+                or moved_beyond(x, self._x_built, len(x), 0.5 * skin)):
+            self.build_neighbours()
+        else:
+            self.cells.refresh(x)
+            if self.cells.listed_for == 0.0:
+                self.cells.near_for = 0.0  # marks from a symmetric pass at the last positions
         t1 = clock()
         tm["neighbours"] = tm.get("neighbours", 0.0) + t1 - t0
         for phase, stages in self._stages.items():
@@ -132,6 +144,17 @@ class Simulation:
                 stage(self)
             t0, t1 = t1, clock()
             tm[phase] = tm.get(phase, 0.0) + t1 - t0
+
+    def build_neighbours(self) -> CellList:
+        """Bin the particles into cells afresh (the next fluid pass records neighbours);
+        with a Verlet skin, the positions are kept to test the record against."""
+        self.cells.build(self.state.x)
+        self.builds += 1
+        if self.scheme.reach > self.scheme.cutoff:
+            if self._x_built is None or self._x_built.shape != self.state.x.shape:
+                self._x_built = np.empty_like(self.state.x)
+            self._x_built[:] = self.state.x
+        return self.cells
 
     def solve(self, name: str) -> None:
         """Run the scheme's solver pass ``name`` once at the current state."""
@@ -143,6 +166,7 @@ class Simulation:
         """Permute every per-particle array into cell order (a stable counting sort, so
         the same state always gives the same order), fluid before walls."""
         order = self.cells.build(self.state.x).order
+        self._x_built = None
         perm = np.concatenate([order[order < self.nf], order[order >= self.nf]])
         n = len(perm)
         for arr in self.state:
@@ -280,8 +304,8 @@ class Simulation:
             if stop:
                 status, reason = stop, why
                 break
-            if (self.reorder_every and self.step_count % self.reorder_every == 0
-                    and len(self.ids) >= self.REORDER_MIN):
+            if (self._reorders and self.reorder_every
+                    and self.step_count % self.reorder_every == 0):
                 t0 = time.perf_counter()
                 self.reorder()
                 self._add_time("reorder", t0)

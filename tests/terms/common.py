@@ -99,11 +99,22 @@ def random_state(rng, dim, n_fluid=150, n_wall=60, dx=0.05):
     return parts, state, Domain(lo=tuple(lo), hi=tuple(hi))
 
 
+# the loop form every check runs in: Pass flags ("symmetric", "relative"); the default
+# is the one-sided loop over float64 positions (tests/terms/test_loop_forms.py sets others)
+LOOP: dict = {}
+# and the tolerance it allows, relative to the largest value: float32 offsets within a
+# cell of edge e are rounded to 2^-24 e ~ 6e-8 e, and the sums lose a few more digits
+# where neighbours' contributions cancel
+LOOP_RTOL = 0.0
+
+
 def run_pass(term, state, domain, consts, nf, dim, include_self=False, finisher=None,
              targets="fluid", sources="all"):
     p = Pass(name=f"test_{term.name}", terms=(term,), include_self=include_self,
-             finisher=finisher, targets=targets, sources=sources)
-    cells = CellList.for_domain(domain, consts["cutoff"], pad=0.3).build(state.x)
+             finisher=finisher, targets=targets, sources=sources, **LOOP)
+    cells = CellList.for_domain(domain, consts["cutoff"], pad=0.3)
+    cells.relative = p.relative
+    cells.build(state.x)
     CompiledPass(p, dim, consts)(state, cells, nf)
 
 
@@ -136,7 +147,7 @@ def check_term(name, reference, rng, dim, scheme="wcsph", include_self=False,
     fin = finisher(built.cfg) if finisher else None
     run_pass(term, state, domain, consts, nf, dim, include_self=include_self, finisher=fin)
     for field, value in want.items():
-        close(getattr(state, field)[:nf], value, rtol)
+        close(getattr(state, field)[:nf], value, max(rtol, LOOP_RTOL))
     return want
 
 

@@ -82,10 +82,16 @@ def scheme_options(p: SceneParams, **extra) -> dict:
     return {**opts, **extra}
 
 
-def simulation(dx: float, dim: int = 2, **extra) -> Simulation:
-    """The scene as a ready simulation; ``extra`` scheme options switch terms on or off."""
+def simulation(dx: float, dim: int = 2, shuffle: bool = False, **extra) -> Simulation:
+    """The scene as a ready simulation; ``extra`` scheme options switch terms on or off;
+    ``shuffle`` puts the fluid and the walls each in a random order (seeded)."""
     p = SceneParams(dx=dx)
     parts, domain = particles(dx, dim)
+    if shuffle:
+        rng = np.random.default_rng(0)
+        nf = parts.n_fluid
+        perm = np.r_[rng.permutation(nf), nf + rng.permutation(parts.n - nf)]
+        parts = parts.permuted(perm)
     opts = scheme_options(p, **extra)
     if dim == 3:
         opts["gravity"] = (0.0, -p.g, 0.0)

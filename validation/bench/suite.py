@@ -1,4 +1,4 @@
-"""``make bench``: its eight parts, run side by side in one call, written to
+"""``make bench``: its nine parts, run side by side in one call, written to
 ``reports/bench.json`` and ``reports/bench.html``.
 
 Every figure is a median over ``repeats`` runs after a warm-up; every ratio comes from
@@ -25,6 +25,7 @@ from validation.bench import (
     specialisation,
     splishsplash_side,
     startup,
+    trials,
 )
 from validation.provenance import cpu_model, package_versions
 from validation.result import write_json
@@ -123,6 +124,7 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
     loops = specialisation.loop_options(size.scene_dx, size.repeats, max(size.threads))
     log(f"bench: plain loops / default loops per step = {loops['speedup']:.2f}")
     fusion = fused.run(size.scene_dx, size.threads, size.repeats, log, size.fused_coarsen)
+    tried = trials.run(size.scene_dx, size.threads, size.repeats, log, size.fused_coarsen)
     splish = splishsplash_side.side_by_side(size.scene_dx, size.threads, size.repeats, log)
     data = {
         "quick": quick,
@@ -135,11 +137,13 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
         "ceiling": {k: top[k] for k in ("pairs_per_s_ceiling", "pairs_per_s_step", "ratio",
                                         "phases", "threads")} | {"by_threads": ceil},
         "roofline": roof,
-        "scaling": scaling.run(size.scaling, size.scaling_steps, log),
+        "scaling": scaling.run(size.scaling, size.scaling_steps, log,
+                               scaling.ORDER_SIZE["quick" if quick else "full"]),
         "startup": startup.run(size.startup_schemes, size.startup_repeats, log),
         "specialisation": spec,
         "loop_options": loops,
         "fused_pass": fusion,
+        "loop_trials": tried,
         "splishsplash": splish,
         "interfoam": interfoam_cost(),
         "targets": {k: {"limit": v, "bound": ">=" if k.endswith("speedup") else "<=",

@@ -209,7 +209,42 @@ def speed_block(bench: dict) -> str:
                  for m, d in row["relative_difference"].items()]
         lines += ["", "Relative change of the gated metrics with the fused pass: "
                   + "; ".join(diffs) + "."]
+    lines += _trials_lines(bench.get("loop_trials") or {})
+    lines += _scaling_lines(bench.get("scaling") or {})
     return "\n".join(lines)
+
+
+def _trials_lines(tried: dict) -> list:
+    """One row per loop option: its speed-up over the loops without it at each thread
+    count, the largest relative change of a gated metric, and whether wcsph has it by
+    default."""
+    if not tried:
+        return []
+    threads = [r["threads"] for r in next(iter(tried.values()))["speed"]]
+    lines = ["", "| loop option | " + " | ".join(f"speed-up, {t} thread(s)" for t in threads)
+             + " | largest change of a gated metric | wcsph's default |",
+             "| --- |" + " --- |" * (len(threads) + 2)]
+    for t in tried.values():
+        opt = ", ".join(f"{k}={v}" for k, v in t["options"].items())
+        ups = " | ".join(_num(r["speedup"]) for r in t["speed"])
+        lines.append(f"| {opt} | {ups} | {_num(t['largest_relative_difference'])} | "
+                     f"{'yes' if t['is_default'] else 'no'} |")
+    return lines
+
+
+def _scaling_lines(scaling: dict) -> list:
+    """The exponent of cost against N over each decade, and the cell-order A/B."""
+    lines = []
+    for row in scaling.get("per_decade", []):
+        lines.append(f"{row['dim']}D, {_num(row['from'])} to {_num(row['to'])} particles: "
+                     f"exponent {_num(row['exponent'])}.")
+    order = scaling.get("cell_order")
+    if order and "error" not in order:
+        lines.append(f"{order['dim']}D, {order['particles']} particles in a shuffled order: "
+                     f"{_num(order['unordered_s_per_step'])} s per step as they lie, "
+                     f"{_num(order['ordered_s_per_step'])} s kept in cell order "
+                     f"(speed-up {_num(order['speedup'])}).")
+    return [""] + [f"- {x}" for x in lines] if lines else []
 
 
 def replace_block(text: str, markers: tuple, body: str) -> str:
