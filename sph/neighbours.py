@@ -41,6 +41,9 @@ class CellList:
     near: np.ndarray = None  # (n,) uint8: 1 where a fluid particle recorded it
     listed_for: float = 0.0  # the cut-off the record holds; 0 when there is none
     near_for: float = 0.0  # the reach for which ``near`` marks the walls near fluid; 0: none
+    skin: float = 0.0  # Verlet skin (a length): a build serves while no particle moved skin/2
+    x_built: np.ndarray = None  # positions at the last build, kept when skin > 0
+    builds: int = 0  # builds so far
     relative: bool = False  # keep float32 positions relative to the cells (xr, code)
     xr: np.ndarray = None  # (n, dim) float32 offset of each particle from its cell's corner
     code: np.ndarray = None  # (n, width) int8 cell offset of each recorded neighbour
@@ -100,8 +103,20 @@ class CellList:
             x, self.lo, self.cell, self.nc, self.periodic, self.cc, self.lin, self.buf, self.order
         )
         self.listed_for = self.near_for = 0.0
+        self.builds += 1
+        if self.skin > 0:
+            if self.x_built is None or self.x_built.shape != x.shape:
+                self.x_built = np.empty_like(x)
+            self.x_built[:] = x
         self.refresh(x)
         return self
+
+    def stale(self, x: np.ndarray) -> bool:
+        """Whether positions ``x`` need a new build: always without a skin, else once a
+        particle has moved more than half the skin since the last one."""
+        if self.skin == 0 or self.x_built is None or self.x_built.shape != x.shape:
+            return True
+        return bool(moved_beyond(x, self.x_built, len(x), 0.5 * self.skin))
 
     def refresh(self, x: np.ndarray) -> None:
         """With ``relative``: each particle's float32 offset from the corner of the cell it

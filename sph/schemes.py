@@ -2,7 +2,9 @@
 
 * ``wcsph``  — weakly-compressible SPH: Wendland C2, continuity density with delta-SPH
   diffusion, Tait EOS, momentum-conserving pressure gradient, Morris laminar viscosity,
-  Adami dummy walls, free-surface CSF surface tension, kick-drift-kick with adaptive dt.
+  Adami dummy walls, free-surface CSF surface tension, kick-drift-kick with adaptive dt;
+  its neighbour record has a Verlet skin of 0.1 cut-offs, which ``make bench`` finds
+  faster at every thread count on the dam break, with the same sums to round-off.
 * ``muller`` — Müller, Charypar & Gross (2003), as in the seed: poly6 summation density,
   p = k (rho - rho0), mean pressure with the spiky gradient, viscosity-kernel Laplacian,
   colour-field surface tension, reflecting walls, symplectic Euler with the adaptive
@@ -47,7 +49,7 @@ SCHEMES = Registry("scheme")
 WCSPH_DEFAULTS = dict(kernel="wendland_c2", hdx=1.3, eos="tait", gamma=7.0,
                       density="continuity", diffusion="molteni", viscosity="laminar",
                       walls="adami", surface_tension="csf", normal_threshold=0.3,
-                      integrator="kdk")
+                      integrator="kdk", neighbour_skin=0.1)
 MULLER_DEFAULTS = dict(kernel="poly6", density_kernel="poly6", pressure_kernel="spiky",
                        viscosity_kernel="viscosity", hdx=3.0, c0_factor=3.0, eos="linear",
                        gamma=1.0,

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 
 from sph.domain import Domain
-from sph.neighbours import CellList, moved_beyond
+from sph.neighbours import CellList
 from sph.particles import Particles
 from sph.state import make_state
 from sph.updates import fluid_stats
@@ -103,8 +103,7 @@ class Simulation:
         pad = float(np.max(np.abs(particles.x - np.clip(particles.x, domain.lo, domain.hi))))
         self.cells = CellList.for_domain(domain, scheme.reach, pad + scheme.reach)
         self.cells.relative = scheme.cfg.position_precision == "float32"
-        self._x_built = None  # positions at the last cell build, with a Verlet skin
-        self.builds = 0  # cell-list builds so far
+        self.cells.skin = scheme.reach - scheme.cutoff
         self._stages = scheme.stages(domain.dim)
         self._solvers = scheme.solver_stages(domain.dim)
         self.step_info: dict[str, float] = {}  # the integrator's figures of the last step
@@ -128,10 +127,8 @@ class Simulation:
         self.dt = dt
         clock, tm = time.perf_counter, self.timings
         t0 = clock()
-        skin = self.scheme.reach - self.scheme.cutoff
         x = self.state.x
-        if (skin == 0.0 or self._x_built is None
-                or moved_beyond(x, self._x_built, len(x), 0.5 * skin)):
+        if self.cells.stale(x):
             self.build_neighbours()
         else:
             self.cells.refresh(x)
@@ -146,15 +143,13 @@ class Simulation:
             tm[phase] = tm.get(phase, 0.0) + t1 - t0
 
     def build_neighbours(self) -> CellList:
-        """Bin the particles into cells afresh (the next fluid pass records neighbours);
-        with a Verlet skin, the positions are kept to test the record against."""
-        self.cells.build(self.state.x)
-        self.builds += 1
-        if self.scheme.reach > self.scheme.cutoff:
-            if self._x_built is None or self._x_built.shape != self.state.x.shape:
-                self._x_built = np.empty_like(self.state.x)
-            self._x_built[:] = self.state.x
-        return self.cells
+        """Bin the particles into cells afresh (the next fluid pass records neighbours)."""
+        return self.cells.build(self.state.x)
+
+    @property
+    def builds(self) -> int:
+        """Cell-list builds so far."""
+        return self.cells.builds
 
     def solve(self, name: str) -> None:
         """Run the scheme's solver pass ``name`` once at the current state."""
@@ -166,7 +161,7 @@ class Simulation:
         """Permute every per-particle array into cell order (a stable counting sort, so
         the same state always gives the same order), fluid before walls."""
         order = self.cells.build(self.state.x).order
-        self._x_built = None
+        self.cells.x_built = None  # the record and the cells are of the order before
         perm = np.concatenate([order[order < self.nf], order[order >= self.nf]])
         n = len(perm)
         for arr in self.state:

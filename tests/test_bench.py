@@ -82,7 +82,7 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     tiny = Size(pysph_dx=(0.1,), threads=(1, 2), repeats=1, scaling=((2, 2e3), (2, 8e3)),
                 scaling_steps=2, startup_repeats=1, ceiling_t_end=0.01,
                 specialisation_steps=5, scene_dx=0.1, startup_schemes=("wcsph",),
-                fused_coarsen=3.0)
+                fused_coarsen=3.0, cell_order=(2, 2e3))
     data = run_bench(out=tmp_path, size=tiny)
     assert "could not be installed" in capsys.readouterr().out
     on_disk = json.loads((tmp_path / "bench.json").read_text())
@@ -100,6 +100,19 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     assert np.isfinite(row["ours_front_err"])
     assert set(on_disk["ceiling"]["phases"]) >= {"neighbours", "density", "forces", "walls"}
     assert len(on_disk["scaling"]["runs"]) == 2 and on_disk["scaling"]["exponent"] is not None
+    assert [d["dim"] for d in on_disk["scaling"]["per_decade"]] == [2]
+    order = on_disk["scaling"]["cell_order"]
+    assert order["unordered_s_per_step"] > 0 and order["ordered_s_per_step"] > 0, order
+    tried = on_disk["loop_trials"]
+    assert set(tried) == {"neighbour_skin", "position_precision", "pair_evaluation"}
+    for name, t in tried.items():
+        assert [r["threads"] for r in t["speed"]] == [1, 2], name
+        assert all(r["option"]["s_per_step"] > 0 for r in t["speed"]), name
+        for case, row in t["accuracy"].items():
+            assert row["option"]["status"] == row["base"]["status"] == "ok", (name, case)
+    # the skin and the symmetric pairs change the sums' order only
+    for name in ("neighbour_skin", "pair_evaluation"):
+        assert tried[name]["largest_relative_difference"] < 1e-6, tried[name]
     assert list(on_disk["startup"]) == ["wcsph"] and on_disk["startup"]["wcsph"]["cold_s"] > 0
     spec = on_disk["specialisation"]
     assert "term:surface_tension_csf" in spec["all_terms_parts"]
@@ -118,7 +131,8 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
         assert all(d < 0.05 for d in row["relative_difference"].values()), (name, row)
     html = (tmp_path / "bench.html").read_text()
     for section in ("Side by side with PySPH", "roofline", "hand-written loops", "Scaling",
-                    "Start-up", "costs nothing", "One fused pass", "interFoam"):
+                    "Start-up", "costs nothing", "One fused pass", "interFoam",
+                    "Loop options tried", "Cell order"):
         assert section in html
     for img in ("bench_front.png", "bench_scaling.png", "bench_phases.png",
                 "bench_roofline.png"):

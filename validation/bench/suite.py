@@ -44,12 +44,14 @@ class Size:
     scene_dx: float = scene.PYSPH_DX  # the ceiling's and the specialisation's spacing
     startup_schemes: tuple = ("wcsph", "muller")  # the schemes whose start-up is timed
     fused_coarsen: float = 1.0  # the fused pass's cases at this many times their dx
+    cell_order: tuple = scaling.ORDER_SIZE["full"]  # (dim, particles) of the cell-order A/B
 
 
 FULL = Size(pysph_dx=(0.03, 0.015), threads=(1, 2), repeats=3, scaling=scaling.SIZES,
             scaling_steps=20, startup_repeats=3, ceiling_t_end=0.25)
 QUICK = Size(pysph_dx=(0.03,), threads=(1, 2), repeats=3, scaling=scaling.SIZES_QUICK,
-             scaling_steps=5, startup_repeats=1, ceiling_t_end=0.05)
+             scaling_steps=5, startup_repeats=1, ceiling_t_end=0.05,
+             cell_order=scaling.ORDER_SIZE["quick"])
 
 # name: (limit, why); a name ending in "speedup" is a lower bound, the others upper bounds
 TARGETS = {
@@ -137,8 +139,7 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
         "ceiling": {k: top[k] for k in ("pairs_per_s_ceiling", "pairs_per_s_step", "ratio",
                                         "phases", "threads")} | {"by_threads": ceil},
         "roofline": roof,
-        "scaling": scaling.run(size.scaling, size.scaling_steps, log,
-                               scaling.ORDER_SIZE["quick" if quick else "full"]),
+        "scaling": scaling.run(size.scaling, size.scaling_steps, log, size.cell_order),
         "startup": startup.run(size.startup_schemes, size.startup_repeats, log),
         "specialisation": spec,
         "loop_options": loops,
