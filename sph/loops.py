@@ -328,17 +328,20 @@ def generate_source(p: Pass, dim: int, mode: str = "scan") -> str:
 
 
 
+def components(shape: str, name: str, dim: int) -> list[str]:
+    """The local sums a_* that hold accumulator ``name`` of ``shape``: one for a scalar,
+    dim for a vector, dim^2 for a tensor (row by row)."""
+    D = range(dim)
+    if shape == "scalar":
+        return [f"a_{name}"]
+    if shape == "vector":
+        return [f"a_{name}_{d}" for d in D]
+    return [f"a_{name}_{a}{b}" for a in D for b in D]
+
+
 def _zero_lines(accs, dim: int) -> list[str]:
     """The local sums a_* of one target, set to 0."""
-    D, lines = range(dim), []
-    for shape, name in accs:
-        if shape == "scalar":
-            lines.append(f"a_{name} = 0.0")
-        elif shape == "vector":
-            lines += [f"a_{name}_{d} = 0.0" for d in D]
-        else:
-            lines += [f"a_{name}_{a}{b} = 0.0" for a in D for b in D]
-    return lines
+    return [f"{c} = 0.0" for shape, name in accs for c in components(shape, name, dim)]
 
 
 def _store(p: Pass, accs, written, dim: int) -> list[str]:
@@ -361,12 +364,10 @@ def _store(p: Pass, accs, written, dim: int) -> list[str]:
         lines.append(f"{ind}fin(i, s, {outs}{', '.join(args)}{extra})")
     else:
         for shape, name in accs:
-            if shape == "scalar":
-                lines.append(f"{ind}w_{name}[i] = a_{name}")
-            elif shape == "vector":
-                lines += [f"{ind}w_{name}[i, {d}] = a_{name}_{d}" for d in D]
-            else:
-                lines += [f"{ind}w_{name}[i, {a}, {b}] = a_{name}_{a}{b}" for a in D for b in D]
+            index = {"scalar": ["i"], "vector": [f"i, {d}" for d in D]}.get(
+                shape, [f"i, {a}, {b}" for a in D for b in D])
+            lines += [f"{ind}w_{name}[{k}] = {c}"
+                      for k, c in zip(index, components(shape, name, dim), strict=True)]
     return lines
 
 
@@ -470,21 +471,33 @@ def _pair_body(p: Pass, dim: int, kernels: list, mode: str = "scan",
             "else:",
             *[f"    vtj{d} = vt[j, {d}]" for d in D],
         ]
-    computed = set()
+    lines += kernel_lines(p, dim, kernels)
+    for t, term in enumerate(p.terms):
+        lines.append(term_call(t, term, kernels))
+        for slot, (kind, name) in enumerate(term.slots):
+            lines += _accumulate(kind, name, f"out{t}[{slot}]", dim)
+    return lines
+
+
+def kernel_lines(p: Pass, dim: int, kernels: list, r: str = "r") -> list[str]:
+    """Each kernel value a term of the pass needs, once: q<k>_<w|f|lap> at distance r."""
+    lines, computed = [], set()
     for term in p.terms:
         k = kernels.index(term.kernel) if term.needs else None
         for q in term.needs:
             if (k, q) not in computed:
-                lines.append(f"q{k}_{q} = k{k}_{q}(r, kh{k}, kn{k}, {dim})")
+                lines.append(f"q{k}_{q} = k{k}_{q}({r}, kh{k}, kn{k}, {dim})")
                 computed.add((k, q))
-    for t, term in enumerate(p.terms):
-        k = kernels.index(term.kernel) if term.needs else None
-        qs = [f"q{k}_{q}" if q in term.needs else "0.0" for q in ("w", "f", "lap")]
-        extra = "".join(f", P_{name}" for name in term.params)
-        lines.append(f"out{t} = t{t}(i, j, r, xv, {', '.join(qs)}, s{extra})")
-        for slot, (kind, name) in enumerate(term.slots):
-            lines += _accumulate(kind, name, f"out{t}[{slot}]", dim)
     return lines
+
+
+def term_call(t: int, term: Term, kernels: list, i: str = "i", j: str = "j",
+              r: str = "r", xv: str = "xv") -> str:
+    """``out<t> = t<t>(i, j, r, xv, w, f, lap, s, *params)``: term t's pair function."""
+    k = kernels.index(term.kernel) if term.needs else None
+    qs = [f"q{k}_{q}" if q in term.needs else "0.0" for q in ("w", "f", "lap")]
+    extra = "".join(f", P_{name}" for name in term.params)
+    return f"out{t} = t{t}({i}, {j}, {r}, {xv}, {', '.join(qs)}, s{extra})"
 
 
 def cache_dir() -> Path:

@@ -18,6 +18,7 @@ axis with an odd number of slabs runs its last slab on its own, third.
 
 from __future__ import annotations
 
+from sph.loops import kernel_lines, term_call
 from sph.neighbours import SPLIT
 
 _VIJ, _VJ, _XIJ, _SCALAR = "times_vij", "times_vj", "times_xij", "scalar"
@@ -48,9 +49,10 @@ def _sum_into(kind: str, name: str, val: str, dim: int, target: str, cols: dict)
     else:
         terms = [f"{val} * dx{a} * dx{b}" for a in D for b in D]
     if target == "i":
-        names = ([f"a_{name}"] if kind == _SCALAR else
-                 [f"a_{name}_{d}" for d in D] if kind in vec else
-                 [f"a_{name}_{a}{b}" for a in D for b in D])
+        from sph.loops import components
+
+        shape = "scalar" if kind == _SCALAR else "vector" if kind in vec else "tensor"
+        names = components(shape, name, dim)
         return [f"{n} += {t}" for n, t in zip(names, terms, strict=True)]
     return [f"acc[j, {c + k}] += {t}" for k, t in enumerate(terms)]
 
@@ -68,20 +70,11 @@ def _pair_lines(p, dim: int, kernels: list, cols: dict) -> list:
     lines += [f"vj{d} = v[j, {d}]" for d in D]
     lines.append("xv = " + " + ".join(f"dx{d} * (vi{d} - vj{d})" for d in D))
     lines += [f"vtj{d} = vj{d} if j < nf else vt[j, {d}]" for d in D]
-    computed = set()
-    for term in p.terms:
-        k = kernels.index(term.kernel) if term.needs else None
-        for q in term.needs:
-            if (k, q) not in computed:
-                lines.append(f"q{k}_{q} = k{k}_{q}(r, kh{k}, kn{k}, {dim})")
-                computed.add((k, q))
+    lines += kernel_lines(p, dim, kernels)
     for who, a, b in (("i", "i", "j"), ("j", "j", "i")):
         lines.append(f"if {a} < nf:")
         for t, term in enumerate(p.terms):
-            k = kernels.index(term.kernel) if term.needs else None
-            qs = [f"q{k}_{q}" if q in term.needs else "0.0" for q in ("w", "f", "lap")]
-            extra = "".join(f", P_{name}" for name in term.params)
-            lines.append(f"    out{t} = t{t}({a}, {b}, r, xv, {', '.join(qs)}, s{extra})")
+            lines.append(f"    {term_call(t, term, kernels, a, b)}")
             for slot, (kind, name) in enumerate(term.slots):
                 lines += [f"    {x}" for x in
                           _sum_into(kind, name, f"out{t}[{slot}]", dim, who, cols)]
@@ -205,16 +198,10 @@ def generate(p, dim: int, prelude: list, written: list, store) -> str:
 
 def _local_columns(p, dim: int, cols: dict) -> list:
     """(column, local sum name) for every component of every accumulator."""
-    D, out = range(dim), []
-    for shape, name in p.accumulators():
-        c = cols[name]
-        if shape == "scalar":
-            out.append((c, f"a_{name}"))
-        elif shape == "vector":
-            out += [(c + d, f"a_{name}_{d}") for d in D]
-        else:
-            out += [(c + a * dim + b, f"a_{name}_{a}{b}") for a in D for b in D]
-    return out
+    from sph.loops import components
+
+    return [(cols[name] + k, c) for shape, name in p.accumulators()
+            for k, c in enumerate(components(shape, name, dim))]
 
 
 def _self_lines(p, dim: int, kernels: list) -> list:
@@ -222,15 +209,11 @@ def _self_lines(p, dim: int, kernels: list) -> list:
     D, ind = range(dim), "        "
     lines = [f"{ind}dx{d} = 0.0" for d in D] + [f"{ind}vi{d} = v[i, {d}]" for d in D]
     lines += [f"{ind}vtj{d} = vi{d}" for d in D] + [f"{ind}j = i"]
-    for k, _ in enumerate(kernels):
-        lines += [f"{ind}q{k}_{q} = k{k}_{q}(0.0, kh{k}, kn{k}, {dim})" for q in ("w", "f", "lap")]
     from sph.loops import _accumulate
 
+    lines += [f"{ind}{x}" for x in kernel_lines(p, dim, kernels, "0.0")]
     for t, term in enumerate(p.terms):
-        k = kernels.index(term.kernel) if term.needs else None
-        qs = [f"q{k}_{q}" if q in term.needs else "0.0" for q in ("w", "f", "lap")]
-        extra = "".join(f", P_{name}" for name in term.params)
-        lines.append(f"{ind}out{t} = t{t}(i, i, 0.0, 0.0, {', '.join(qs)}, s{extra})")
+        lines.append(f"{ind}{term_call(t, term, kernels, 'i', 'i', '0.0', '0.0')}")
         for slot, (kind, name) in enumerate(term.slots):
             lines += [f"{ind}{x}" for x in _accumulate(kind, name, f"out{t}[{slot}]", dim)]
     return lines

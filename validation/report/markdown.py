@@ -236,7 +236,7 @@ def _scaling_lines(scaling: dict) -> list:
     """The exponent of cost against N over each decade, and the cell-order A/B."""
     lines = []
     for row in scaling.get("per_decade", []):
-        lines.append(f"{row['dim']}D, {_num(row['from'])} to {_num(row['to'])} particles: "
+        lines.append(f"{row['dim']}D, {int(row['from']):,} to {int(row['to']):,} particles: "
                      f"exponent {_num(row['exponent'])}.")
     order = scaling.get("cell_order")
     if order and "error" not in order:
