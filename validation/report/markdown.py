@@ -240,7 +240,7 @@ def _scaling_lines(scaling: dict) -> list:
                      f"exponent {_num(row['exponent'])}.")
     order = scaling.get("cell_order")
     if order and "error" not in order:
-        lines.append(f"{order['dim']}D, {order['particles']} particles in a shuffled order: "
+        lines.append(f"{order['dim']}D, {order['particles']:,} particles in a shuffled order: "
                      f"{_num(order['unordered_s_per_step'])} s per step as they lie, "
                      f"{_num(order['ordered_s_per_step'])} s kept in cell order "
                      f"(speed-up {_num(order['speedup'])}).")
