@@ -256,12 +256,15 @@ class SchemeBuilder:
 
     def _solver_passes(self) -> list:
         return [(name, Pass(name=f"solver_{name}", terms=tuple(terms), finisher=fin,
-                            include_self=own, fastmath=self.cfg.fastmath,
-                            record=self.cfg.neighbour_record,
-                            skin=self.cfg.neighbour_skin,
-                            relative=self.cfg.position_precision == "float32",
-                            symmetric=self.cfg.pair_evaluation == "symmetric"))
+                            include_self=own, **self._loop_options()))
                 for name, (terms, fin, own) in self.solver_terms.items()]
+
+    def _loop_options(self) -> dict:
+        """The scheme options that shape every pass's loop (not its sums' terms)."""
+        c = self.cfg
+        return dict(fastmath=c.fastmath, record=c.neighbour_record, skin=c.neighbour_skin,
+                    relative=c.position_precision == "float32",
+                    symmetric=c.pair_evaluation == "symmetric")
 
     def _fresh_acceleration(self) -> None:
         """The forces phase leaves a fresh acceleration for the post updates (gravity,
@@ -283,11 +286,7 @@ class SchemeBuilder:
                     sources=sources,
                     finisher=self.finishers.get(phase),
                     include_self=phase in self.self_terms,
-                    fastmath=self.cfg.fastmath,
-                    record=self.cfg.neighbour_record,
-                    skin=self.cfg.neighbour_skin,
-                    relative=self.cfg.position_precision == "float32",
-                    symmetric=self.cfg.pair_evaluation == "symmetric",
+                    **self._loop_options(),
                 )
                 passes.append((phase, p))
         self.consts["cutoff"] = cutoff

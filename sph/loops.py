@@ -196,10 +196,15 @@ def _sources_digest(p: Pass) -> str:
     return h.hexdigest()[:16]
 
 
-def _axis_block(d: int, indent: str, stop: str = str(SPLIT + 1)) -> list[str]:
+def _axis_block(d: int, indent: str, stop: str = str(SPLIT + 1), first: str = str(-SPLIT),
+                base: str = "") -> list[str]:
+    """The loop over cell offsets o_d in [first, stop) along axis d from the cell
+    ``base`` (i's own by default), wrapping across a periodic face (shift sh_d) and
+    skipping cells beyond a closed one."""
+    base = base or f"cc[i, {d}]"
     return [
-        f"{indent}for o{d} in range({-SPLIT}, {stop}):",
-        f"{indent}    c{d} = cc[i, {d}] + o{d}",
+        f"{indent}for o{d} in range({first}, {stop}):",
+        f"{indent}    c{d} = {base} + o{d}",
         f"{indent}    sh{d} = 0.0",
         f"{indent}    if c{d} < 0:",
         f"{indent}        if periodic[{d}] == 0:",
@@ -597,7 +602,6 @@ class CompiledPass:
         width = columns(self.spec, self.dim)[""]
         if self.acc.shape != (n, width):
             self.acc = np.zeros((n, width))
-        cells.ensure_list()
 
     def _call(self, mode, state, cells, n_fluid, use_near=False):
         if cells.nbr is None:

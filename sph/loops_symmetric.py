@@ -18,10 +18,19 @@ axis with an odd number of slabs runs its last slab on its own, third.
 
 from __future__ import annotations
 
-from sph.loops import kernel_lines, term_call
+from sph.loops import (
+    SCALAR,
+    TIMES_VIJ,
+    TIMES_VJ,
+    TIMES_XIJ,
+    _accumulate,
+    _axis_block,
+    _zero_lines,
+    components,
+    kernel_lines,
+    term_call,
+)
 from sph.neighbours import SPLIT
-
-_VIJ, _VJ, _XIJ, _SCALAR = "times_vij", "times_vj", "times_xij", "scalar"
 
 
 def columns(p, dim: int) -> dict:
@@ -29,7 +38,7 @@ def columns(p, dim: int) -> dict:
     out, col = {}, 0
     for shape, name in p.accumulators():
         out[name] = col
-        col += {"scalar": 1, "vector": dim}.get(shape, dim * dim)
+        col += len(components(shape, name, dim))
     out[""] = col
     return out
 
@@ -38,20 +47,18 @@ def _sum_into(kind: str, name: str, val: str, dim: int, target: str, cols: dict)
     """``val`` summed into ``name`` for ``target`` ("i": the local sums; "j": ``acc``)."""
     D = range(dim)
     sign, me, other = ("", "i", "j") if target == "i" else ("-", "j", "i")
-    vec = {_XIJ: [f"{sign}dx{d}" for d in D],
-           _VIJ: [f"(v{me}{d} - vt{other}{d})" for d in D],
-           _VJ: [f"v{other}{d}" for d in D]}
+    vec = {TIMES_XIJ: [f"{sign}dx{d}" for d in D],
+           TIMES_VIJ: [f"(v{me}{d} - vt{other}{d})" for d in D],
+           TIMES_VJ: [f"v{other}{d}" for d in D]}
     c = cols[name]
-    if kind == _SCALAR:
+    if kind == SCALAR:
         terms = [val]
     elif kind in vec:
         terms = [f"{val} * {e}" for e in vec[kind]]
     else:
         terms = [f"{val} * dx{a} * dx{b}" for a in D for b in D]
     if target == "i":
-        from sph.loops import components
-
-        shape = "scalar" if kind == _SCALAR else "vector" if kind in vec else "tensor"
+        shape = "scalar" if kind == SCALAR else "vector" if kind in vec else "tensor"
         names = components(shape, name, dim)
         return [f"{n} += {t}" for n, t in zip(names, terms, strict=True)]
     return [f"acc[j, {c + k}] += {t}" for k, t in enumerate(terms)]
@@ -81,22 +88,6 @@ def _pair_lines(p, dim: int, kernels: list, cols: dict) -> list:
     return lines
 
 
-def _wrap(d: int, ind: str, first: str) -> list:
-    return [f"{ind}for o{d} in range({first}, {SPLIT + 1}):",
-            f"{ind}    c{d} = ca{d} + o{d}",
-            f"{ind}    sh{d} = 0.0",
-            f"{ind}    if c{d} < 0:",
-            f"{ind}        if periodic[{d}] == 0:",
-            f"{ind}            continue",
-            f"{ind}        c{d} += nc[{d}]",
-            f"{ind}        sh{d} = -box[{d}]",
-            f"{ind}    elif c{d} >= nc[{d}]:",
-            f"{ind}        if periodic[{d}] == 0:",
-            f"{ind}            continue",
-            f"{ind}        c{d} -= nc[{d}]",
-            f"{ind}        sh{d} = box[{d}]"]
-
-
 def _stencil(dim: int, indent: str, body: list) -> list:
     """Loops over the half stencil's cells around cell (ca0, ...), with periodic wraps,
     around one copy of ``body``. Along axis 0 a row's cells are one run of sorted slots
@@ -106,7 +97,7 @@ def _stencil(dim: int, indent: str, body: list) -> list:
     for d in reversed(range(1, dim)):
         higher = [f"o{e} == 0" for e in range(d + 1, dim)]
         first = f"0 if {' and '.join(higher)} else {-SPLIT}" if higher else "0"
-        lines += _wrap(d, ind, first)
+        lines += _axis_block(d, ind, str(SPLIT + 1), first, f"ca{d}")
         ind += "    "
     strides = [" * ".join(f"nc[{e}]" for e in range(d)) for d in range(1, dim)]
     row = " + ".join(f"c{d} * {st}" for d, st in zip(range(1, dim), strides, strict=True))
@@ -149,8 +140,6 @@ def generate(p, dim: int, prelude: list, written: list, store) -> str:
     Each thread takes every T-th slab of a colour: the fluid often fills only some slabs,
     and contiguous chunks of slabs would leave threads idle. ``store`` gives the lines
     that store target i's sums (:func:`sph.loops._store`)."""
-    from sph.loops import _zero_lines
-
     D = range(dim)
     kernels = p.kernel_names()
     cols = columns(p, dim)
@@ -198,8 +187,6 @@ def generate(p, dim: int, prelude: list, written: list, store) -> str:
 
 def _local_columns(p, dim: int, cols: dict) -> list:
     """(column, local sum name) for every component of every accumulator."""
-    from sph.loops import components
-
     return [(cols[name] + k, c) for shape, name in p.accumulators()
             for k, c in enumerate(components(shape, name, dim))]
 
@@ -209,8 +196,6 @@ def _self_lines(p, dim: int, kernels: list) -> list:
     D, ind = range(dim), "        "
     lines = [f"{ind}dx{d} = 0.0" for d in D] + [f"{ind}vi{d} = v[i, {d}]" for d in D]
     lines += [f"{ind}vtj{d} = vi{d}" for d in D] + [f"{ind}j = i"]
-    from sph.loops import _accumulate
-
     lines += [f"{ind}{x}" for x in kernel_lines(p, dim, kernels, "0.0")]
     for t, term in enumerate(p.terms):
         lines.append(f"{ind}{term_call(t, term, kernels, 'i', 'i', '0.0', '0.0')}")

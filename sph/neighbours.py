@@ -50,9 +50,10 @@ class CellList:
     offs: np.ndarray = None  # (codes, dim) the cell offset o e of each code
 
     @classmethod
-    def for_domain(cls, domain: Domain, support: float, pad: float) -> CellList:
+    def for_domain(cls, domain: Domain, support: float, pad: float, skin: float = 0.0,
+                   relative: bool = False) -> CellList:
         """A grid of cells of edge support / SPLIT over the domain, widened by ``pad`` on
-        non-periodic axes (walls, splashes).
+        non-periodic axes (walls, splashes); ``skin`` and ``relative`` as the fields say.
 
         On a periodic axis the cells tile the period exactly; the period must be at least
         three supports, so that the (2 SPLIT + 1)-cell stencil never meets a cell twice.
@@ -84,8 +85,9 @@ class CellList:
         width = 2 * SPLIT + 1
         codes = np.arange(width**dim)
         offs = np.stack([(codes // width**d % width - SPLIT) * cell[d] for d in range(dim)], 1)
-        return cls(lo=lo, cell=cell, nc=nc, periodic=per, box=box, offs=offs,
-                   xr=np.zeros((1, dim), np.float32), code=np.zeros((1, 1), np.int8))
+        return cls(lo=lo, cell=cell, nc=nc, periodic=per, box=box, offs=offs, skin=skin,
+                   relative=relative, xr=np.zeros((1, dim), np.float32),
+                   code=np.zeros((1, 1), np.int8))
 
     @property
     def n_cells(self) -> int:
@@ -119,8 +121,11 @@ class CellList:
         return bool(moved_beyond(x, self.x_built, len(x), 0.5 * self.skin))
 
     def refresh(self, x: np.ndarray) -> None:
-        """With ``relative``: each particle's float32 offset from the corner of the cell it
-        was binned into at the last build."""
+        """New positions ``x`` on the cells of the last build. Without a record, ``near``
+        holds a symmetric pass's marks, made at the old positions, so they lapse. With
+        ``relative``: each particle's float32 offset from the corner of its cell."""
+        if self.listed_for == 0.0:
+            self.near_for = 0.0
         if self.relative:
             if self.xr.shape != x.shape:
                 self.xr = np.empty(x.shape, dtype=np.float32)

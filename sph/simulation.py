@@ -101,9 +101,9 @@ class Simulation:
         self.ids = np.arange(particles.n)
         self.state = make_state(particles, scheme.fields)
         pad = float(np.max(np.abs(particles.x - np.clip(particles.x, domain.lo, domain.hi))))
-        self.cells = CellList.for_domain(domain, scheme.reach, pad + scheme.reach)
-        self.cells.relative = scheme.cfg.position_precision == "float32"
-        self.cells.skin = scheme.reach - scheme.cutoff
+        self.cells = CellList.for_domain(
+            domain, scheme.reach, pad + scheme.reach, skin=scheme.reach - scheme.cutoff,
+            relative=scheme.cfg.position_precision == "float32")
         self._stages = scheme.stages(domain.dim)
         self._solvers = scheme.solver_stages(domain.dim)
         self.step_info: dict[str, float] = {}  # the integrator's figures of the last step
@@ -132,8 +132,6 @@ class Simulation:
             self.build_neighbours()
         else:
             self.cells.refresh(x)
-            if self.cells.listed_for == 0.0:
-                self.cells.near_for = 0.0  # marks from a symmetric pass at the last positions
         t1 = clock()
         tm["neighbours"] = tm.get("neighbours", 0.0) + t1 - t0
         for phase, stages in self._stages.items():
