@@ -101,6 +101,9 @@ class Term:
     needs: tuple = ("f",)  # kernel values the pair function reads: "w", "f", "lap"
     slots: tuple = ()  # ((kind, accumulator), ...)
     func: str = "pair"
+    # the term's xv is x_ij . (v_i - vt_j): against a dummy wall particle, the velocity
+    # that viscous terms see (vt_j = v_j for fluid)
+    wall_velocity: bool = False
 
     @property
     def params(self) -> tuple:
@@ -395,6 +398,13 @@ def _offset_code(dim: int) -> str:
     return " + ".join(f"(o{d} + {SPLIT}) * {width ** d}" for d in range(dim))
 
 
+def _index(expr: str) -> str:
+    """A neighbour's index as an unsigned integer: Numba then indexes the arrays without
+    its test for a negative (wrapped-around) index, one compare and select per array a
+    pair reads (measured: about 15% of the force pass)."""
+    return f"np.uint32({expr})"
+
+
 def _neighbour_lines(p: Pass, dim: int, mode: str, run_of_cells: bool = False) -> list[str]:
     """The first lines of the loop body: which j, its separation and the distance test.
     In "record" mode every neighbour j != i is stored before the pass's own source
@@ -404,7 +414,8 @@ def _neighbour_lines(p: Pass, dim: int, mode: str, run_of_cells: bool = False) -
     D = range(dim)
     fluid_only = ["if j >= nf:", "    continue"] if p.sources == "fluid" else []
     if mode == "read":
-        lines = ["j = i if k < 0 else nbr[i, k]" if p.include_self else "j = nbr[i, k]"]
+        lines = [f"j = {_index('i')} if k < 0 else {_index('nbr[i, k]')}" if p.include_self
+                 else f"j = {_index('nbr[i, k]')}"]
         lines += fluid_only
         if p.relative:
             centre = sum(SPLIT * (2 * SPLIT + 1) ** d for d in D)
@@ -420,7 +431,7 @@ def _neighbour_lines(p: Pass, dim: int, mode: str, run_of_cells: bool = False) -
                       f"        dx{d} += box[{d}]"]
         lines.append("r2 = " + " + ".join(f"dx{d} * dx{d}" for d in D))
         return lines + (["if r2 >= rc2:", "    continue"] if p.skin else [])
-    lines = ["j = order[k]"]
+    lines = [f"j = {_index('order[k]')}"]
     if not p.include_self:
         lines += ["if j == i:", "    continue"]
     if mode == "scan":
@@ -469,16 +480,19 @@ def _pair_body(p: Pass, dim: int, kernels: list, mode: str = "scan",
         "r = np.sqrt(r2)",
         "xv = " + " + ".join(f"dx{d} * (vi{d} - v[j, {d}])" for d in D),
     ]
-    if any(kind == TIMES_VIJ for term in p.terms for kind, _ in term.slots):
+    if any(kind == TIMES_VIJ for term in p.terms for kind, _ in term.slots) or any(
+            term.wall_velocity for term in p.terms):
         lines += [
             "if j < nf:",
             *[f"    vtj{d} = v[j, {d}]" for d in D],
             "else:",
             *[f"    vtj{d} = vt[j, {d}]" for d in D],
         ]
+    if any(term.wall_velocity for term in p.terms):
+        lines.append("xvt = " + " + ".join(f"dx{d} * (vi{d} - vtj{d})" for d in D))
     lines += kernel_lines(p, dim, kernels)
     for t, term in enumerate(p.terms):
-        lines.append(term_call(t, term, kernels))
+        lines.append(term_call(t, term, kernels, xv="xvt" if term.wall_velocity else "xv"))
         for slot, (kind, name) in enumerate(term.slots):
             lines += _accumulate(kind, name, f"out{t}[{slot}]", dim)
     return lines

@@ -25,6 +25,7 @@ from sph.loops import (
     TIMES_XIJ,
     _accumulate,
     _axis_block,
+    _index,
     _zero_lines,
     components,
     kernel_lines,
@@ -67,7 +68,7 @@ def _sum_into(kind: str, name: str, val: str, dim: int, target: str, cols: dict)
 def _pair_lines(p, dim: int, kernels: list, cols: dict) -> list:
     """The body for one candidate j of target i: distance, kernels, both pair calls."""
     D = range(dim)
-    lines = ["j = order[kb]", "if i >= nf and j >= nf:", "    continue"]
+    lines = [f"j = {_index('order[kb]')}", "if i >= nf and j >= nf:", "    continue"]
     if p.sources == "fluid":
         lines += ["if j >= nf:", "    continue"]
     lines += [f"dx{d} = xi{d} - x[j, {d}] - sh{d}" for d in D]
@@ -77,11 +78,15 @@ def _pair_lines(p, dim: int, kernels: list, cols: dict) -> list:
     lines += [f"vj{d} = v[j, {d}]" for d in D]
     lines.append("xv = " + " + ".join(f"dx{d} * (vi{d} - vj{d})" for d in D))
     lines += [f"vtj{d} = vj{d} if j < nf else vt[j, {d}]" for d in D]
+    if any(term.wall_velocity for term in p.terms):
+        lines += ["xvt_i = " + " + ".join(f"dx{d} * (vi{d} - vtj{d})" for d in D),
+                  "xvt_j = " + " + ".join(f"dx{d} * (vti{d} - vj{d})" for d in D)]
     lines += kernel_lines(p, dim, kernels)
     for who, a, b in (("i", "i", "j"), ("j", "j", "i")):
         lines.append(f"if {a} < nf:")
         for t, term in enumerate(p.terms):
-            lines.append(f"    {term_call(t, term, kernels, a, b)}")
+            xv = f"xvt_{who}" if term.wall_velocity else "xv"
+            lines.append(f"    {term_call(t, term, kernels, a, b, xv=xv)}")
             for slot, (kind, name) in enumerate(term.slots):
                 lines += [f"    {x}" for x in
                           _sum_into(kind, name, f"out{t}[{slot}]", dim, who, cols)]
@@ -164,7 +169,7 @@ def generate(p, dim: int, prelude: list, written: list, store) -> str:
         "                    for cr in range(layer):",
         "                        key = cl * layer + cr",
         "                        for ka in range(start[key], start[key + 1]):",
-        "                            i = order[ka]",
+        f"                            i = {_index('order[ka]')}",
     ]
     ind = " " * 28
     if p.sources == "fluid":

@@ -14,25 +14,19 @@ from sph.kernels import KERNELS, Kernel
 
 @njit(cache=True, inline="always")
 def w(r, h, norm, dim):
-    if r >= h:
-        return 0.0
-    d = h * h - r * r
+    d = max(h * h - r * r, 0.0)  # 0 beyond the support: no branch in the pair loop
     return norm * d * d * d
 
 
 @njit(cache=True, inline="always")
 def f(r, h, norm, dim):
-    if r >= h:
-        return 0.0
-    d = h * h - r * r
+    d = max(h * h - r * r, 0.0)  # 0 beyond the support: no branch in the pair loop
     return -6.0 * norm * d * d
 
 
 @njit(cache=True, inline="always")
 def lap(r, h, norm, dim):
-    if r >= h:
-        return 0.0
-    d = h * h - r * r
+    d = max(h * h - r * r, 0.0)  # 0 beyond the support: no branch in the pair loop
     return norm * d * ((24.0 + 6.0 * dim) * r * r - 6.0 * dim * h * h)
 
 

@@ -43,11 +43,10 @@ def f(r, h, norm, dim):
 
 @njit(cache=True, inline="always")
 def lap(r, h, norm, dim):
-    if r >= h:
-        return 0.0
+    u = max(h - r, 0.0)  # 0 beyond the support: no branch in the pair loop
     if dim == 2:
-        return norm * (h - r)
-    return 6.0 * norm / h**3 * (h - r)
+        return norm * u
+    return 6.0 * norm / h**3 * u
 
 
 KERNELS.add("viscosity")(

@@ -15,9 +15,7 @@ from sph.kernels import KERNELS, Kernel
 @njit(cache=True, inline="always")
 def w(r, h, norm, dim):
     q = r / h
-    if q >= 2.0:
-        return 0.0
-    u = 1.0 - 0.5 * q
+    u = max(1.0 - 0.5 * q, 0.0)  # 0 beyond the support: no branch in the pair loop
     u2 = u * u
     return norm * u2 * u2 * (2.0 * q + 1.0)
 
@@ -25,18 +23,14 @@ def w(r, h, norm, dim):
 @njit(cache=True, inline="always")
 def f(r, h, norm, dim):
     q = r / h
-    if q >= 2.0:
-        return 0.0
-    u = 1.0 - 0.5 * q
+    u = max(1.0 - 0.5 * q, 0.0)  # 0 beyond the support: no branch in the pair loop
     return -5.0 * norm * u * u * u / (h * h)
 
 
 @njit(cache=True, inline="always")
 def lap(r, h, norm, dim):
     q = r / h
-    if q >= 2.0:
-        return 0.0
-    u = 1.0 - 0.5 * q
+    u = max(1.0 - 0.5 * q, 0.0)  # 0 beyond the support: no branch in the pair loop
     return norm / (h * h) * u * u * ((10.0 * q - 5.0) - 5.0 * (dim - 1) * u)
 
 

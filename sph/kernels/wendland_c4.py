@@ -15,9 +15,7 @@ from sph.kernels import KERNELS, Kernel
 @njit(cache=True, inline="always")
 def w(r, h, norm, dim):
     q = r / h
-    if q >= 2.0:
-        return 0.0
-    u = 1.0 - 0.5 * q
+    u = max(1.0 - 0.5 * q, 0.0)  # 0 beyond the support: no branch in the pair loop
     u3 = u * u * u
     return norm * u3 * u3 * (35.0 / 12.0 * q * q + 3.0 * q + 1.0)
 
@@ -25,9 +23,7 @@ def w(r, h, norm, dim):
 @njit(cache=True, inline="always")
 def f(r, h, norm, dim):
     q = r / h
-    if q >= 2.0:
-        return 0.0
-    u = 1.0 - 0.5 * q
+    u = max(1.0 - 0.5 * q, 0.0)  # 0 beyond the support: no branch in the pair loop
     u2 = u * u
     return -14.0 / 3.0 * norm * (1.0 + 2.5 * q) * u2 * u2 * u / (h * h)
 
@@ -35,9 +31,7 @@ def f(r, h, norm, dim):
 @njit(cache=True, inline="always")
 def lap(r, h, norm, dim):
     q = r / h
-    if q >= 2.0:
-        return 0.0
-    u = 1.0 - 0.5 * q
+    u = max(1.0 - 0.5 * q, 0.0)  # 0 beyond the support: no branch in the pair loop
     u2 = u * u
     d2 = -14.0 / 3.0 * norm / (h * h) * u2 * u2 * (1.0 + 2.0 * q - 8.75 * q * q)
     return d2 + (dim - 1) * f(r, h, norm, dim)

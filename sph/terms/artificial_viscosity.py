@@ -18,10 +18,7 @@ from sph.terms import TERMS
 
 @njit(cache=True, inline="always")
 def pair(i, j, r, xv, w, f, lap, s, alpha, c0, h, eta2):
-    if s.kind[j] != 0:  # a wall particle: its velocity for viscous terms
-        xv = 0.0
-        for d in range(s.x.shape[1]):
-            xv += (s.x[i, d] - s.x[j, d]) * (s.v[i, d] - s.vt[j, d])
+    """xv is x_ij . (v_i - vt_j), from the loop (``Term.wall_velocity``)."""
     mu_ij = h * min(xv, 0.0) / (r * r + eta2)  # branch-free: 0 for separating pairs
     pi_ij = -alpha * c0 * mu_ij / (0.5 * (s.rho[i] + s.rho[j]))
     return (-s.m[j] * pi_ij * f,)
@@ -34,4 +31,5 @@ def build(cfg) -> Term:
         module=__name__,
         kernel=cfg.kernel,
         slots=((TIMES_XIJ, "acc"),),
+        wall_velocity=True,
     )
