@@ -104,6 +104,9 @@ class Term:
     # the term's xv is x_ij . (v_i - vt_j): against a dummy wall particle, the velocity
     # that viscous terms see (vt_j = v_j for fluid)
     wall_velocity: bool = False
+    # its values are 0 wherever its kernel values are (beyond the kernel's support), so a
+    # pair recorded beyond the cut-off adds exact zeros (``Pass.distance_test``)
+    compact: bool = False
 
     @property
     def params(self) -> tuple:
@@ -147,6 +150,14 @@ class Pass:
     skin: float = 0.0  # the record reaches (1 + skin) cut-offs and serves several builds
     relative: bool = False  # pair vectors from float32 offsets to each particle's cell
     symmetric: bool = False  # fluid targets: each pair once, both particles' sums from it
+
+    @property
+    def distance_test(self) -> bool:
+        """Whether a pass over a record with a skin skips the recorded pairs beyond the
+        cut-off. A pass whose terms are all ``compact`` does not: those pairs add exact
+        zeros, and the loop is rid of a branch taken at random for about a sixth of its
+        pairs (measured: density and force passes 1.4 to 1.6 times faster)."""
+        return bool(self.skin) and not all(t.compact and t.needs for t in self.terms)
 
     @property
     def reach_factor(self) -> float:
@@ -430,7 +441,7 @@ def _neighbour_lines(p: Pass, dim: int, mode: str, run_of_cells: bool = False) -
                       f"    elif dx{d} < -0.5 * box[{d}]:",
                       f"        dx{d} += box[{d}]"]
         lines.append("r2 = " + " + ".join(f"dx{d} * dx{d}" for d in D))
-        return lines + (["if r2 >= rc2:", "    continue"] if p.skin else [])
+        return lines + (["if r2 >= rc2:", "    continue"] if p.distance_test else [])
     lines = [f"j = {_index('order[k]')}"]
     if not p.include_self:
         lines += ["if j == i:", "    continue"]
@@ -449,7 +460,7 @@ def _neighbour_lines(p: Pass, dim: int, mode: str, run_of_cells: bool = False) -
                  "m_i += 1", "if j >= nf:", "    near[j] = 1"]
         lines += (["if j != i:"] + [f"    {x}" for x in store]) if p.include_self else store
         lines += fluid_only
-        if p.skin:
+        if p.distance_test:
             lines += ["if r2 >= rc2:", "    continue"]
     return lines
 
@@ -581,6 +592,12 @@ class CompiledPass:
         self.prm = np.array([float(consts[name]) for name in p.param_names()])
         self.cutoff = float(consts["cutoff"])
         self.reach = self.cutoff * p.reach_factor  # the radius of the record it reads
+        if p.skin and not p.distance_test:
+            for kname in p.kernel_names():
+                support = get_kernel(kname).support * float(consts[f"h:{kname}"])
+                if support > self.cutoff * (1.0 + 1e-12):
+                    raise ValueError(f"pass {p.name}: kernel {kname} reaches {support:g}, "
+                                     f"beyond the cut-off {self.cutoff:g}")
 
     def _run(self, mode: str):
         if mode not in self._runs:

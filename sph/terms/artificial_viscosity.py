@@ -32,4 +32,5 @@ def build(cfg) -> Term:
         kernel=cfg.kernel,
         slots=((TIMES_XIJ, "acc"),),
         wall_velocity=True,
+        compact=True,
     )

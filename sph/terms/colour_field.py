@@ -27,4 +27,5 @@ def build(cfg) -> Term:
         kernel=cfg.density_kernel,
         needs=("f", "lap"),
         slots=((TIMES_XIJ, "nrm"), (SCALAR, "curv")),
+        compact=True,
     )

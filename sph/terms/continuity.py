@@ -18,4 +18,5 @@ def pair(i, j, r, xv, w, f, lap, s):
 
 @TERMS.add("continuity")
 def build(cfg) -> Term:
-    return Term(name="continuity", module=__name__, kernel=cfg.kernel, slots=((SCALAR, "drho"),))
+    return Term(name="continuity", module=__name__, kernel=cfg.kernel, slots=((SCALAR, "drho"),),
+                compact=True)

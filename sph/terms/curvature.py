@@ -132,6 +132,7 @@ def build(cfg) -> Term:
         module=__name__,
         kernel=cfg.kernel,
         slots=slots,
+        compact=True,
     )
 
 

@@ -55,6 +55,7 @@ def build(cfg) -> Term:
         kernel=cfg.kernel,
         needs=("w",),
         slots=((SCALAR, "band_w"), (SCALAR, "band_k")),
+        compact=True,
     )
 
 

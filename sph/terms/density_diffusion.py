@@ -57,4 +57,5 @@ def build(cfg) -> Term:
         module=__name__,
         kernel=cfg.kernel,
         slots=((SCALAR, "drho"),),
+        compact=True,
     )

@@ -43,6 +43,7 @@ def build(cfg) -> Term:
         kernel=cfg.density_kernel,
         needs=("w", "f"),
         slots=((SCALAR, "rho"), (TIMES_XIJ, "dfsph_grad"), (SCALAR, "dfsph_squares")),
+        compact=True,
     )
 
 

@@ -29,4 +29,4 @@ def pair(i, j, r, xv, w, f, lap, s):
 @TERMS.add("dfsph_pressure")
 def build(cfg) -> Term:
     return Term(name="dfsph_pressure", module=__name__, kernel=cfg.pressure_kernel,
-                slots=((TIMES_XIJ, "dvp"),))
+                slots=((TIMES_XIJ, "dvp"),), compact=True)

@@ -23,4 +23,5 @@ def build(cfg) -> Term:
         module=__name__,
         kernel=cfg.kernel,
         slots=((TIMES_VIJ, "acc"),),
+        compact=True,
     )

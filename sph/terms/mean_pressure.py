@@ -34,4 +34,5 @@ def build(cfg) -> Term:
         module=__name__,
         kernel=cfg.pressure_kernel,
         slots=((TIMES_XIJ, "acc"),),
+        compact=True,
     )

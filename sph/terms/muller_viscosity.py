@@ -27,4 +27,5 @@ def build(cfg) -> Term:
         kernel=cfg.viscosity_kernel,
         needs=("lap",),
         slots=((TIMES_VIJ, "acc"),),
+        compact=True,
     )

@@ -18,4 +18,4 @@ def pair(i, j, r, xv, w, f, lap, s):
 @TERMS.add("pressure_gradient")
 def build(cfg) -> Term:
     return Term(name="pressure_gradient", module=__name__, kernel=cfg.kernel,
-                slots=((TIMES_XIJ, "acc"),))
+                slots=((TIMES_XIJ, "acc"),), compact=True)

@@ -22,4 +22,5 @@ def build(cfg) -> Term:
         kernel=cfg.density_kernel,
         needs=("w",),
         slots=((SCALAR, "rho"),),
+        compact=True,
     )

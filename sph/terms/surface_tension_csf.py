@@ -37,4 +37,5 @@ def build(cfg) -> Term:
         module=__name__,
         kernel=cfg.kernel,
         slots=((TIMES_XIJ, "acc"),),
+        compact=True,
     )

@@ -95,6 +95,6 @@ def velocity_pass(b) -> None:
     boundary particles' centres, half a spacing and more behind it."""
     term = Term(name="akinci_wall_velocity", module=__name__, kernel=b.cfg.kernel,
                 needs=("w",), func="velocity_pair",
-                slots=((SCALAR, "sumw"), (TIMES_VJ, "sumv")))
+                slots=((SCALAR, "sumw"), (TIMES_VJ, "sumv")), compact=True)
     b.add_term("walls", term)
     b.finisher("walls", Finisher(__name__, "velocity_finish", ("vt",)))

@@ -57,6 +57,7 @@ def contribute(b):
         kernel=b.cfg.kernel,
         needs=("w",),
         slots=((SCALAR, "sumw"), (SCALAR, "sump"), (TIMES_XIJ, "sumrx"), (TIMES_VJ, "sumv")),
+        compact=True,
     )
     b.add_term("walls", term)
     b.finisher("walls", Finisher(__name__, "finish", ("p", "rho", "vt")))

@@ -112,10 +112,12 @@ def run_pass(term, state, domain, consts, nf, dim, include_self=False, finisher=
              targets="fluid", sources="all"):
     p = Pass(name=f"test_{term.name}", terms=(term,), include_self=include_self,
              finisher=finisher, targets=targets, sources=sources, **LOOP)
-    cells = CellList.for_domain(domain, consts["cutoff"], pad=0.3)
-    cells.relative = p.relative
+    cells = CellList.for_domain(domain, consts["cutoff"], pad=0.3, skin=p.skin,
+                                relative=p.relative)
     cells.build(state.x)
-    CompiledPass(p, dim, consts)(state, cells, nf)
+    compiled = CompiledPass(p, dim, consts)
+    for _ in range(2 if p.skin else 1):  # with a skin: the record, then a read of it
+        compiled(state, cells, nf)
 
 
 def close(got, want, rtol=1e-12):

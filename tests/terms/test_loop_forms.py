@@ -1,6 +1,7 @@
 """The other forms of the pair loop against the same NumPy references as the default
 one-sided loop: symmetric pairs (each pair once, both particles' sums from it, cells
-coloured in slabs) and float32 positions relative to the cells. Every slot kind is
+coloured in slabs), float32 positions relative to the cells, and a record with a skin
+(pairs beyond the cut-off in it). Every slot kind is
 covered (x_ij, v_i - vt_j with wall velocities, x_ij x_ij^T), passes that include the
 particle itself, finishers, and the 3D half stencil."""
 
@@ -13,7 +14,9 @@ from terms import common
 
 pytestmark = pytest.mark.unit
 
-FORMS = {"symmetric": ({"symmetric": True}, 0.0), "float32": ({"relative": True}, 1e-5)}
+# a skin: the record reaches 1.1 cut-offs, and compact terms sum its far pairs as zeros
+FORMS = {"symmetric": ({"symmetric": True}, 0.0), "float32": ({"relative": True}, 1e-5),
+         "skin": ({"skin": 0.1}, 0.0)}
 # the terms whose test takes (dim, rng); the others are checked through these parts
 TERMS_2D = ("artificial_viscosity", "continuity", "curvature", "curvature_band",
             "density_diffusion", "dfsph_factor", "dfsph_pressure", "laminar_viscosity",
