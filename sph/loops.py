@@ -43,8 +43,9 @@ so sums may be reassociated but a NaN still reaches the step's health check.
 Three scheme options change the loops, not the sums (``make bench`` measures each):
 
 * ``skin`` (a Verlet list, Verlet 1967): the record reaches (1 + skin) cut-offs and
-  serves until a particle has moved half the skin; the passes skip recorded pairs beyond
-  the cut-off.
+  serves until a particle has moved half the skin; a pass of ``compact`` terms sums the
+  recorded pairs beyond the cut-off as the exact zeros they are, any other pass skips
+  them (``Pass.distance_test``).
 * ``relative``: the pair vector from float32 offsets of the particles to their cells and
   the cell offset between them, which the record keeps in one byte per neighbour.
 * ``symmetric``: each pair once for both particles, in cells coloured in slabs
