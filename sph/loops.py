@@ -492,15 +492,15 @@ def _pair_body(p: Pass, dim: int, kernels: list, mode: str = "scan",
         "r = np.sqrt(r2)",
         "xv = " + " + ".join(f"dx{d} * (vi{d} - v[j, {d}])" for d in D),
     ]
-    if any(kind == TIMES_VIJ for term in p.terms for kind, _ in term.slots) or any(
-            term.wall_velocity for term in p.terms):
+    wall_xv = any(term.wall_velocity for term in p.terms)
+    if wall_xv or any(kind == TIMES_VIJ for term in p.terms for kind, _ in term.slots):
         lines += [
             "if j < nf:",
             *[f"    vtj{d} = v[j, {d}]" for d in D],
             "else:",
             *[f"    vtj{d} = vt[j, {d}]" for d in D],
         ]
-    if any(term.wall_velocity for term in p.terms):
+    if wall_xv:
         lines.append("xvt = " + " + ".join(f"dx{d} * (vi{d} - vtj{d})" for d in D))
     lines += kernel_lines(p, dim, kernels)
     for t, term in enumerate(p.terms):

@@ -82,3 +82,19 @@ def test_a_move_beyond_half_the_skin_rebuilds_the_record():
     got, sim = _evaluated(case, "wcsph", opts, [far])
     _same(got[-1], want[-1], rtol, slice(None))
     assert sim.builds == 2
+
+
+def test_a_pass_that_sums_far_pairs_as_zeros_needs_kernels_within_the_cut_off():
+    """With a skin, compact terms add the record's pairs beyond the cut-off as zeros; a
+    kernel reaching past the cut-off would add real values there, so the pass refuses."""
+    from sph.loops import CompiledPass, Pass
+    from sph.schemes import make_scheme
+    from sph.terms import TERMS
+
+    term = TERMS.get("continuity")(make_scheme("wcsph", dim=2, dx=0.05).cfg)
+    p = Pass(name="far", terms=(term,), skin=0.1)
+    assert not p.distance_test
+    consts = {"cutoff": 0.1, "h:wendland_c2": 0.05, "norm:wendland_c2": 1.0}
+    CompiledPass(p, 2, consts)  # support 2 h = the cut-off: accepted
+    with pytest.raises(ValueError, match="kernel wendland_c2 reaches 0.12, beyond the cut-off"):
+        CompiledPass(p, 2, {**consts, "h:wendland_c2": 0.06})
