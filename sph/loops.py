@@ -258,11 +258,15 @@ def _prelude(p: Pass, dim: int, mode: str) -> tuple[list, list]:
         "",
         "",
         f"@njit(cache=True, parallel=True, fastmath={_fast_literal(p.fastmath)})",
-        ("def run(s, start, order, cc, nc, periodic, box, nf, prm, nbr, cnt, near, use_near, "
-         "xr, code, offs, cell, acc, nt):"),
+        ("def run(s, start, order, cc, nc, periodic, box, nf, prm, nbr, cnt, near, n_near, "
+         "wl, xr, code, offs, cell, acc, nt):"),
         "    x = s.x",
         "    v = s.v",
         "    vt = s.vt",
+        "    x_f = x.reshape(-1)",
+        "    v_f = v.reshape(-1)",
+        "    vt_f = vt.reshape(-1)",
+        "    xr_f = xr.reshape(-1)",
         "    n = x.shape[0]",
         f"    rc2 = prm[{idx['cutoff']}] * prm[{idx['cutoff']}]",
     ]
@@ -282,14 +286,17 @@ def _prelude(p: Pass, dim: int, mode: str) -> tuple[list, list]:
     return lines, written
 
 
-def generate_source(p: Pass, dim: int, mode: str = "scan") -> str:
+def generate_source(p: Pass, dim: int, mode: str = "scan", periodic=None) -> str:
     """Python source of the compiled pass ``run(s, start, order, cc, nc, periodic, box, nf,
-    prm, nbr, cnt, near, use_near)``. ``mode``: "scan" visits the cells around each
+    prm, nbr, cnt, near, n_near, wl, ...)``. ``mode``: "scan" visits the cells around each
     target; "record" does the same and stores each target's neighbours (j != i, within
     the cut-off, any source) in ``nbr[i, :cnt[i]]`` (up to its width; ``cnt`` says how
-    many there were); "read" visits the stored neighbours only. A wall-target pass run
-    after a record (``use_near``) visits only the walls some fluid particle recorded
-    (``near``)."""
+    many there were) and marks the walls among them in ``near``; "read" visits the stored
+    neighbours only. A wall-target pass scans the walls ``wl[:n_near]`` and gives the
+    rest of ``wl`` zero sums (after a record, ``wl`` lists the marked walls first).
+    ``periodic`` (read mode): which axes are periodic, fixed in the source, so that a
+    pair on a closed axis skips the nearest-image test (measured: 12% of the force
+    pass); None tests the cells' flags at run time."""
     if mode not in MODES:
         raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
     kernels = p.kernel_names()
@@ -300,8 +307,10 @@ def generate_source(p: Pass, dim: int, mode: str = "scan") -> str:
         from sph.loops_symmetric import generate
 
         return generate(p, dim, lines, written, _store)
-    lo, hi = ("0", "nf") if p.targets == "fluid" else ("nf", "n")
-    lines.append(f"    for i in prange({lo}, {hi}):")
+    if p.targets == "fluid":
+        lines.append("    for i in prange(0, nf):")
+    else:
+        lines += ["    for ii in prange(n_near):", "        i = wl[ii]"]
     ind = "        "
     lines += [f"{ind}{z}" for z in _zero_lines(accs, dim)]
     lines += [f"{ind}xi{d} = {'xr' if p.relative else 'x'}[i, {d}]" for d in D]
@@ -309,19 +318,14 @@ def generate_source(p: Pass, dim: int, mode: str = "scan") -> str:
     if mode == "read":
         first = "-1" if p.include_self else "0"
         lines.append(f"{ind}for k in range({first}, cnt[i]):")
-        lines += [f"{ind}    {line}" for line in _pair_body(p, dim, kernels, mode)]
-        lines += _store(p, accs, written, dim)
+        lines += [f"{ind}    {line}" for line in _pair_body(p, dim, kernels, mode,
+                                                         periodic=periodic)]
+        lines += _store(p, accs, written, dim) + _far_walls(p, accs, written, dim, mode)
         return "\n".join(lines) + "\n"
     if mode == "record":
         lines += [f"{ind}cap = nbr.shape[1]", f"{ind}m_i = 0"]
-    stop = str(SPLIT + 1)
-    if p.targets == "wall":
-        # a wall particle no fluid particle recorded as a neighbour has no fluid within
-        # the cut-off: its loop is empty (range(-1, -1)) and its sums stay 0
-        lines.append(f"{ind}stop = {SPLIT + 1} if use_near == 0 or near[i] != 0 else {-SPLIT}")
-        stop = "stop"
     for d in reversed(D[1:]):
-        lines += _axis_block(d, ind, stop if d == dim - 1 else str(SPLIT + 1))
+        lines += _axis_block(d, ind)
         ind += "    "
     strides = [" * ".join(f"nc[{e}]" for e in range(d)) for d in D[1:]]
     row = " + ".join(f"c{d + 1} * {st}" for d, st in enumerate(strides)) or "0"
@@ -343,8 +347,23 @@ def generate_source(p: Pass, dim: int, mode: str = "scan") -> str:
               *[f"{ind}            {line}" for line in body]]
     if mode == "record":
         lines.append("        cnt[i] = m_i")
-    lines += _store(p, accs, written, dim)
+    lines += _store(p, accs, written, dim) + _far_walls(p, accs, written, dim, mode)
     return "\n".join(lines) + "\n"
+
+
+def _far_walls(p: Pass, accs, written, dim: int, mode: str) -> list[str]:
+    """A wall pass's second loop: the walls no fluid particle recorded have no fluid
+    within the cut-off, so their sums are 0 (and their rows of a record are empty). They
+    run apart from the near walls so that each thread gets as many near walls to sum
+    over."""
+    if p.targets != "wall":
+        return []
+    lines = ["    if n_near < n - nf:", "        for ii in prange(n_near, n - nf):",
+             "            i = wl[ii]"]
+    if mode == "record":
+        lines.append("            cnt[i] = 0")
+    lines += [f"            {z}" for z in _zero_lines(accs, dim)]
+    return lines + [f"    {line}" for line in _store(p, accs, written, dim)]
 
 
 
@@ -399,15 +418,22 @@ def _relative_lines(p: Pass, dim: int, mode: str, run_of_cells: bool) -> list[st
     and a read takes o e from the table ``offs[code]``."""
     D = range(dim)
     if mode == "read":
-        return [f"dx{d} = (xi{d} - xr[j, {d}]) - offs[cd, {d}]" for d in D]
+        return [f"dx{d} = (xi{d} - {_of_j('xr', d, dim)}) - offs[cd, {d}]" for d in D]
     lines = ["o0 = cc[j, 0] - cc[i, 0]"] if run_of_cells else []
-    return lines + [f"dx{d} = (xi{d} - xr[j, {d}]) - o{d} * cell[{d}]" for d in D]
+    return lines + [f"dx{d} = (xi{d} - {_of_j('xr', d, dim)}) - o{d} * cell[{d}]" for d in D]
 
 
 def _offset_code(dim: int) -> str:
     """The record's code of a cell offset: sum over axes of (o_d + SPLIT) (2 SPLIT + 1)^d."""
     width = 2 * SPLIT + 1
     return " + ".join(f"(o{d} + {SPLIT}) * {width ** d}" for d in range(dim))
+
+
+def _of_j(arr: str, d: int, dim: int) -> str:
+    """Component d of neighbour j in the (n, dim) array ``arr``, read through its flat view
+    ``<arr>_f``: the row stride is then the constant dim, not a run-time value that
+    Numba multiplies by (measured: 7 to 17% of a pair pass)."""
+    return f"{arr}_f[{dim} * j + {d}]"
 
 
 def _index(expr: str) -> str:
@@ -417,7 +443,8 @@ def _index(expr: str) -> str:
     return f"np.uint32({expr})"
 
 
-def _neighbour_lines(p: Pass, dim: int, mode: str, run_of_cells: bool = False) -> list[str]:
+def _neighbour_lines(p: Pass, dim: int, mode: str, run_of_cells: bool = False,
+                     periodic=None) -> list[str]:
     """The first lines of the loop body: which j, its separation and the distance test.
     In "record" mode every neighbour j != i is stored before the pass's own source
     filter; in "read" mode slot k = -1 is the particle itself (passes that include it)
@@ -428,19 +455,22 @@ def _neighbour_lines(p: Pass, dim: int, mode: str, run_of_cells: bool = False) -
     if mode == "read":
         lines = [f"j = {_index('i')} if k < 0 else {_index('nbr[i, k]')}" if p.include_self
                  else f"j = {_index('nbr[i, k]')}"]
-        lines += fluid_only
+        lines += fluid_only if p.targets == "fluid" else []  # a wall recorded fluid only
         if p.relative:
             centre = sum(SPLIT * (2 * SPLIT + 1) ** d for d in D)
             lines.append(f"cd = {centre} if k < 0 else code[i, k]" if p.include_self
                          else "cd = code[i, k]")
             lines += _relative_lines(p, dim, mode, run_of_cells)
         for d in (() if p.relative else D):
-            lines += [f"dx{d} = xi{d} - x[j, {d}]",
-                      f"if periodic[{d}] != 0:",
-                      f"    if dx{d} > 0.5 * box[{d}]:",
-                      f"        dx{d} -= box[{d}]",
-                      f"    elif dx{d} < -0.5 * box[{d}]:",
-                      f"        dx{d} += box[{d}]"]
+            lines.append(f"dx{d} = xi{d} - {_of_j('x', d, dim)}")
+            if periodic is not None and not periodic[d]:
+                continue
+            test = [] if periodic is not None else [f"if periodic[{d}] != 0:"]
+            pad = "    " if test else ""
+            lines += test + [f"{pad}if dx{d} > 0.5 * box[{d}]:",
+                             f"{pad}    dx{d} -= box[{d}]",
+                             f"{pad}elif dx{d} < -0.5 * box[{d}]:",
+                             f"{pad}    dx{d} += box[{d}]"]
         lines.append("r2 = " + " + ".join(f"dx{d} * dx{d}" for d in D))
         return lines + (["if r2 >= rc2:", "    continue"] if p.distance_test else [])
     lines = [f"j = {_index('order[k]')}"]
@@ -451,16 +481,21 @@ def _neighbour_lines(p: Pass, dim: int, mode: str, run_of_cells: bool = False) -
     if p.relative:
         lines += _relative_lines(p, dim, mode, run_of_cells)
     else:
-        lines += [f"dx{d} = xi{d} - x[j, {d}] - sh{d}" for d in D]
+        lines += [f"dx{d} = xi{d} - {_of_j('x', d, dim)} - sh{d}" for d in D]
     reach = "rs2" if p.skin and mode == "record" else "rc2"
     lines += ["r2 = " + " + ".join(f"dx{d} * dx{d}" for d in D), f"if r2 >= {reach}:",
               "    continue"]
     if mode == "record":
         store = ["if m_i < cap:", "    nbr[i, m_i] = j",
                  *([f"    code[i, m_i] = {_offset_code(dim)}"] if p.relative else []),
-                 "m_i += 1", "if j >= nf:", "    near[j] = 1"]
-        lines += (["if j != i:"] + [f"    {x}" for x in store]) if p.include_self else store
-        lines += fluid_only
+                 "m_i += 1"]
+        if p.targets == "wall":  # a wall records its fluid neighbours only
+            lines += fluid_only + store
+        else:  # a fluid particle records every neighbour and marks the walls
+            store += ["if j >= nf:", "    near[j] = 1"]
+            lines += (["if j != i:"] + [f"    {x}" for x in store]) if p.include_self \
+                else store
+            lines += fluid_only
         if p.distance_test:
             lines += ["if r2 >= rc2:", "    continue"]
     return lines
@@ -476,29 +511,29 @@ def _accumulate(kind: str, name: str, val: str, dim: int) -> list[str]:
     if kind == TIMES_VIJ:
         return [f"a_{name}_{d} += {val} * (vi{d} - vtj{d})" for d in D]
     if kind == TIMES_VJ:
-        return [f"a_{name}_{d} += {val} * v[j, {d}]" for d in D]
+        return [f"a_{name}_{d} += {val} * {_of_j('v', d, dim)}" for d in D]
     return [f"a_{name}_{a}{b} += {val} * dx{a} * dx{b}" for a in D for b in D]
 
 
 def _pair_body(p: Pass, dim: int, kernels: list, mode: str = "scan",
-               run_of_cells: bool = False) -> list[str]:
+               run_of_cells: bool = False, periodic=None) -> list[str]:
     """The loop body for one candidate slot ``k``: the neighbour and distance test
     (:func:`_neighbour_lines`), the kernel values the terms need, the pair functions and
     the accumulation into their slots. ``run_of_cells``: the body of the loop over one
     row's run of cells, where j's cell offset along axis 0 is not a loop variable."""
     D = range(dim)
-    lines = _neighbour_lines(p, dim, mode, run_of_cells)
+    lines = _neighbour_lines(p, dim, mode, run_of_cells, periodic)
     lines += [
         "r = np.sqrt(r2)",
-        "xv = " + " + ".join(f"dx{d} * (vi{d} - v[j, {d}])" for d in D),
+        "xv = " + " + ".join(f"dx{d} * (vi{d} - {_of_j('v', d, dim)})" for d in D),
     ]
     wall_xv = any(term.wall_velocity for term in p.terms)
     if wall_xv or any(kind == TIMES_VIJ for term in p.terms for kind, _ in term.slots):
         lines += [
             "if j < nf:",
-            *[f"    vtj{d} = v[j, {d}]" for d in D],
+            *[f"    vtj{d} = {_of_j('v', d, dim)}" for d in D],
             "else:",
-            *[f"    vtj{d} = vt[j, {d}]" for d in D],
+            *[f"    vtj{d} = {_of_j('vt', d, dim)}" for d in D],
         ]
     if wall_xv:
         lines.append("xvt = " + " + ".join(f"dx{d} * (vi{d} - vtj{d})" for d in D))
@@ -544,9 +579,10 @@ def cache_dir() -> Path:
 _LOADED: dict[str, object] = {}
 
 
-def compile_pass(p: Pass, dim: int, mode: str = "scan"):
-    """The compiled ``run`` function of pass ``p`` in ``dim`` dimensions (memoised)."""
-    src = generate_source(p, dim, mode)
+def compile_pass(p: Pass, dim: int, mode: str = "scan", periodic=None):
+    """The compiled ``run`` function of pass ``p`` in ``dim`` dimensions (memoised);
+    ``periodic`` as for :func:`generate_source`."""
+    src = generate_source(p, dim, mode, periodic)
     digest = hashlib.sha1(src.encode()).hexdigest()[:16]
     if digest in _LOADED:
         return _LOADED[digest]
@@ -579,7 +615,8 @@ class CompiledPass:
 
         self.spec = p
         self.dim = dim
-        self.listed = p.targets == "fluid" and p.record
+        # walls record their neighbours only where a skin lets later evaluations read them
+        self.listed = p.record and (p.targets == "fluid" or p.skin > 0)
         self.symmetric = p.targets == "fluid" and p.symmetric
         self.acc = np.zeros((1, 1))
         self._runs = {}
@@ -600,10 +637,11 @@ class CompiledPass:
                     raise ValueError(f"pass {p.name}: kernel {kname} reaches {support:g}, "
                                      f"beyond the cut-off {self.cutoff:g}")
 
-    def _run(self, mode: str):
-        if mode not in self._runs:
-            self._runs[mode] = compile_pass(self.spec, self.dim, mode)
-        return self._runs[mode]
+    def _run(self, mode: str, periodic=None):
+        key = (mode, periodic) if periodic is not None else mode
+        if key not in self._runs:
+            self._runs[key] = compile_pass(self.spec, self.dim, mode, periodic)
+        return self._runs[key]
 
     def __call__(self, state, cells, n_fluid: int):
         if self.symmetric:
@@ -613,6 +651,8 @@ class CompiledPass:
             return None
         if not self.listed:
             return self._call("scan", state, cells, n_fluid, cells.near_for == self.reach)
+        if self.spec.targets == "wall":
+            return self._walls(state, cells, n_fluid)
         if cells.listed_for == self.reach:
             return self._call("read", state, cells, n_fluid)
         cells.ensure_list()
@@ -623,6 +663,22 @@ class CompiledPass:
             cells.ensure_list(need + need // 4 + 4)
             self._call("record", state, cells, n_fluid)
         cells.listed_for = cells.near_for = self.reach
+        return None
+
+    def _walls(self, state, cells, n_fluid: int) -> None:
+        """A wall pass with a record: the first one after a build scans the cells around
+        the walls some fluid particle marked and records their fluid neighbours in the
+        walls' rows of the record; the later ones read them."""
+        use_near = cells.near_for == self.reach
+        if cells.walls_listed_for == self.reach:
+            return self._call("read", state, cells, n_fluid, use_near)
+        cells.ensure_list()
+        self._call("record", state, cells, n_fluid, use_near)
+        need = int(cells.cnt[n_fluid:].max(initial=0))
+        if need > cells.nbr.shape[1]:
+            cells.ensure_list(need + need // 4 + 4)
+            self._call("record", state, cells, n_fluid, use_near)
+        cells.walls_listed_for = self.reach
         return None
 
     def _scratch(self, cells, n: int) -> None:
@@ -638,7 +694,11 @@ class CompiledPass:
     def _call(self, mode, state, cells, n_fluid, use_near=False):
         if cells.nbr is None:
             cells.ensure_list()
-        self._run(mode)(state, cells.start, cells.order, cells.cc, cells.nc, cells.periodic,
-                        cells.box, n_fluid, self.prm, cells.nbr, cells.cnt, cells.near,
-                        1 if use_near else 0, cells.xr, cells.code, cells.offs, cells.cell,
-                        self.acc, get_num_threads())
+        n_near = 0
+        if self.spec.targets == "wall":
+            n_near = cells.walls_near_first(n_fluid, use_near)
+        periodic = tuple(bool(a) for a in cells.periodic) if mode == "read" else None
+        run = self._run(mode, periodic)
+        run(state, cells.start, cells.order, cells.cc, cells.nc, cells.periodic, cells.box,
+            n_fluid, self.prm, cells.nbr, cells.cnt, cells.near, n_near, cells.wl, cells.xr,
+            cells.code, cells.offs, cells.cell, self.acc, get_num_threads())

@@ -26,6 +26,7 @@ from sph.loops import (
     _accumulate,
     _axis_block,
     _index,
+    _of_j,
     _zero_lines,
     components,
     kernel_lines,
@@ -71,13 +72,13 @@ def _pair_lines(p, dim: int, kernels: list, cols: dict) -> list:
     lines = [f"j = {_index('order[kb]')}", "if i >= nf and j >= nf:", "    continue"]
     if p.sources == "fluid":
         lines += ["if j >= nf:", "    continue"]
-    lines += [f"dx{d} = xi{d} - x[j, {d}] - sh{d}" for d in D]
+    lines += [f"dx{d} = xi{d} - {_of_j('x', d, dim)} - sh{d}" for d in D]
     lines += ["r2 = " + " + ".join(f"dx{d} * dx{d}" for d in D), "if r2 >= rc2:",
               "    continue", "if j >= nf:", "    near[j] = 1", "elif i >= nf:",
               "    near[i] = 1", "r = np.sqrt(r2)"]
-    lines += [f"vj{d} = v[j, {d}]" for d in D]
+    lines += [f"vj{d} = {_of_j('v', d, dim)}" for d in D]
     lines.append("xv = " + " + ".join(f"dx{d} * (vi{d} - vj{d})" for d in D))
-    lines += [f"vtj{d} = vj{d} if j < nf else vt[j, {d}]" for d in D]
+    lines += [f"vtj{d} = vj{d} if j < nf else {_of_j('vt', d, dim)}" for d in D]
     if any(term.wall_velocity for term in p.terms):
         lines += ["xvt_i = " + " + ".join(f"dx{d} * (vi{d} - vtj{d})" for d in D),
                   "xvt_j = " + " + ".join(f"dx{d} * (vti{d} - vj{d})" for d in D)]

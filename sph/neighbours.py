@@ -39,7 +39,9 @@ class CellList:
     nbr: np.ndarray = None  # (n, width) int32 neighbour record of the last build
     cnt: np.ndarray = None  # (n,) int32 neighbours found per particle (may exceed width)
     near: np.ndarray = None  # (n,) uint8: 1 where a fluid particle recorded it
+    wl: np.ndarray = None  # (n - n_fluid,) the walls, those marked in ``near`` first
     listed_for: float = 0.0  # the cut-off the record holds; 0 when there is none
+    walls_listed_for: float = 0.0  # the same for the walls' rows of the record
     near_for: float = 0.0  # the reach for which ``near`` marks the walls near fluid; 0: none
     skin: float = 0.0  # Verlet skin (a length): a build serves while no particle moved skin/2
     x_built: np.ndarray = None  # positions at the last build, kept when skin > 0
@@ -87,7 +89,7 @@ class CellList:
         offs = np.stack([(codes // width**d % width - SPLIT) * cell[d] for d in range(dim)], 1)
         return cls(lo=lo, cell=cell, nc=nc, periodic=per, box=box, offs=offs, skin=skin,
                    relative=relative, xr=np.zeros((1, dim), np.float32),
-                   code=np.zeros((1, 1), np.int8))
+                   code=np.zeros((1, 1), np.int8), wl=np.zeros(0, np.int64))
 
     @property
     def n_cells(self) -> int:
@@ -104,7 +106,7 @@ class CellList:
         build_cells(
             x, self.lo, self.cell, self.nc, self.periodic, self.cc, self.lin, self.buf, self.order
         )
-        self.listed_for = self.near_for = 0.0
+        self.listed_for = self.near_for = self.walls_listed_for = 0.0
         self.builds += 1
         if self.skin > 0:
             if self.x_built is None or self.x_built.shape != x.shape:
@@ -131,16 +133,50 @@ class CellList:
                 self.xr = np.empty(x.shape, dtype=np.float32)
             relative_positions(x, self.lo, self.cell, self.cc, self.xr)
 
+    def walls_near_first(self, nf: int, use_near: bool) -> int:
+        """Fill ``wl`` with the wall particles, in index order, those marked in ``near``
+        first when ``use_near`` (the marks are current); return how many come first (all
+        of them without marks). A wall pass splits ``wl[:count]`` evenly among threads."""
+        nw = len(self.order) - nf
+        if len(self.wl) != nw:
+            self.wl = np.empty(nw, dtype=np.int64)
+        return int(_near_first(self.near, nf, self.wl, use_near))
+
     def ensure_list(self, width: int = 0) -> None:
         """Room for ``width`` neighbours per particle in the record (kept if larger)."""
         n = len(self.order)
-        if self.nbr is None or len(self.nbr) != n or self.nbr.shape[1] < width:
-            old = 0 if self.nbr is None else self.nbr.shape[1]
-            self.nbr = np.zeros((n, max(width, old)), dtype=np.int32)
+        if self.nbr is not None and len(self.nbr) == n and self.nbr.shape[1] < width:
+            # wider, keeping what is recorded (the fluid's rows when the walls' overflow)
+            old = self.nbr.shape[1]
+            self.nbr = np.concatenate([self.nbr, np.zeros((n, width - old), np.int32)], 1)
+            if self.relative:
+                self.code = np.concatenate([self.code, np.zeros((n, width - old), np.int8)],
+                                           1)
+        elif self.nbr is None or len(self.nbr) != n:
+            self.nbr = np.zeros((n, width), dtype=np.int32)
             if self.relative:
                 self.code = np.zeros(self.nbr.shape, dtype=np.int8)
             self.cnt = np.zeros(n, dtype=np.int32)
             self.near = np.zeros(n, dtype=np.uint8)
+
+
+@njit(cache=True)
+def _near_first(near, nf, wl, use_near):
+    """The walls (indices nf..) marked in ``near`` into ``wl`` first, then the others,
+    each in index order; the number marked (every wall counts as marked without
+    ``use_near``)."""
+    count = 0
+    for i in range(nf, len(near)):
+        count += near[i] != 0 or not use_near
+    a, b = 0, count
+    for i in range(nf, len(near)):
+        if near[i] != 0 or not use_near:
+            wl[a] = i
+            a += 1
+        else:
+            wl[b] = i
+            b += 1
+    return count
 
 
 @njit(cache=True, parallel=True)

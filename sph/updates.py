@@ -6,6 +6,23 @@ import numpy as np
 from numba import njit, prange
 
 
+@njit(cache=True, inline="always")
+def power(x, gamma):
+    """x^gamma, by repeated squaring where gamma is a whole number from 1 to 16 (Tait's 7
+    takes four multiplications instead of a call to pow), by pow otherwise."""
+    n = int(gamma)
+    if n != gamma or n < 1 or n > 16:
+        return x**gamma
+    out = 1.0
+    base = x
+    while n > 0:
+        if n & 1:
+            out *= base
+        base *= base
+        n >>= 1
+    return out
+
+
 @njit(cache=True, parallel=True)
 def tait_pressure(rho, p, nf, rho0, b, gamma):
     """Tait EOS p = B ((rho / rho0)^gamma - 1) (Monaghan 1994; Batchelor 1967).
@@ -16,7 +33,7 @@ def tait_pressure(rho, p, nf, rho0, b, gamma):
         if gamma == 1.0:
             p[i] = b * (rho[i] / rho0 - 1.0)
         else:
-            p[i] = b * ((rho[i] / rho0) ** gamma - 1.0)
+            p[i] = b * (power(rho[i] / rho0, gamma) - 1.0)
 
 
 @njit(cache=True, parallel=True)

@@ -98,3 +98,33 @@ def test_a_pass_that_sums_far_pairs_as_zeros_needs_kernels_within_the_cut_off():
     CompiledPass(p, 2, consts)  # support 2 h = the cut-off: accepted
     with pytest.raises(ValueError, match="kernel wendland_c2 reaches 0.12, beyond the cut-off"):
         CompiledPass(p, 2, {**consts, "h:wendland_c2": 0.06})
+
+
+def test_walls_read_their_record_after_a_move_as_a_scan_finds_them():
+    """A wall pass records its fluid neighbours at a build and reads them until the next;
+    after a move under half the skin, the walls' pressures, densities and extrapolated
+    velocities equal those of a scan of the cells at the new positions."""
+    case = get_case("dam_break")
+    probe, _ = build_simulation(case, "wcsph", case.Params(dx=case.Params().dx * 2))
+    nf = probe.nf
+    reach = probe.scheme.cfg.neighbour_skin * probe.scheme.cutoff
+    small = np.random.default_rng(3).uniform(-1, 1, (nf, 2)) * 0.2 * reach
+    want, _ = _evaluated(case, "wcsph", {"neighbour_record": False}, [small])
+    got, sim = _evaluated(case, "wcsph", {}, [small])
+    assert sim.builds == 1 and sim.cells.walls_listed_for > 0, "the walls must read a record"
+    _same(got[-1], want[-1], 1e-9, slice(nf, None))
+    assert np.abs(want[-1]["p"][nf:]).max() > 0, "some wall must have fluid near it"
+
+
+def test_walls_near_fluid_come_first_in_index_order():
+    from sph.domain import Domain
+    from sph.neighbours import CellList
+
+    cells = CellList.for_domain(Domain(lo=[0, 0], hi=[1, 1]), 0.1, 0.1)
+    cells.build(np.random.default_rng(0).random((12, 2)))
+    cells.ensure_list()
+    cells.near[[5, 9, 10]] = 1
+    assert cells.walls_near_first(4, True) == 3
+    assert cells.wl.tolist() == [5, 9, 10, 4, 6, 7, 8, 11]
+    assert cells.walls_near_first(4, False) == 8
+    assert cells.wl.tolist() == list(range(4, 12))

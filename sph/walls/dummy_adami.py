@@ -36,7 +36,10 @@ def finish(i, s, p_out, rho_out, vt_out, sumw, sump, sumrx, sumv, gx, gy, gz, rh
         p = 0.0
     p_out[i] = p
     base = 1.0 + p / b_tait
-    rho_out[i] = rho0 * base**inv_gamma if base > 1e-3 else rho0 * 1e-3**inv_gamma
+    if base == 1.0:
+        rho_out[i] = rho0  # a wall without fluid near: no power to take
+    else:
+        rho_out[i] = rho0 * max(base, 1e-3) ** inv_gamma
     norm2 = 0.0
     un = 0.0
     for d in range(dim):
