@@ -615,8 +615,10 @@ class CompiledPass:
 
         self.spec = p
         self.dim = dim
-        # walls record their neighbours only where a skin lets later evaluations read them
-        self.listed = p.record and (p.targets == "fluid" or p.skin > 0)
+        # walls record their neighbours where a skin lets later evaluations read them and
+        # the fluid's record marks the walls within its reach (symmetric pairs mark those
+        # within the cut-off at each evaluation, which a wall record may not hold)
+        self.listed = p.record and (p.targets == "fluid" or (p.skin > 0 and not p.symmetric))
         self.symmetric = p.targets == "fluid" and p.symmetric
         self.acc = np.zeros((1, 1))
         self._runs = {}

@@ -128,3 +128,25 @@ def test_walls_near_fluid_come_first_in_index_order():
     assert cells.wl.tolist() == [5, 9, 10, 4, 6, 7, 8, 11]
     assert cells.walls_near_first(4, False) == 8
     assert cells.wl.tolist() == list(range(4, 12))
+
+
+@pytest.mark.parametrize("evaluation", ["one_sided", "symmetric"])
+def test_a_wall_fluid_reaches_between_builds_sums_it(evaluation):
+    """A fluid particle beyond a wall particle's cut-off at a build moves within it before
+    the next build (by less than half the skin, here a whole cut-off so that the lattice
+    has such a pair): the wall's sums include it, with either pair evaluation, as a scan
+    of the cells finds them."""
+    case = get_case("dam_break")
+    opts = {"pair_evaluation": evaluation, "neighbour_skin": 1.0}
+    probe, _ = build_simulation(case, "wcsph", case.Params(dx=case.Params().dx * 2),
+                                scheme_overrides=opts)
+    x, nf, rc = probe.state.x, probe.nf, probe.scheme.cutoff
+    half_skin = 0.5 * rc
+    d = np.linalg.norm(x[:nf, None, :] - x[None, nf:, :], axis=2)
+    f, w = np.argwhere((d > rc) & (d < rc + 0.8 * half_skin))[0]
+    move = np.zeros((nf, 2))
+    move[f] = (x[nf + w] - x[f]) / d[f, w] * 0.9 * half_skin  # towards the wall particle
+    want, _ = _evaluated(case, "wcsph", {**opts, "neighbour_record": False}, [move])
+    got, sim = _evaluated(case, "wcsph", opts, [move])
+    assert sim.builds == 1
+    _same(got[-1], want[-1], 1e-9, slice(nf, None))
