@@ -671,16 +671,16 @@ class CompiledPass:
         """A wall pass with a record: the first one after a build scans the cells around
         the walls some fluid particle marked and records their fluid neighbours in the
         walls' rows of the record; the later ones read them."""
-        use_near = cells.near_for == self.reach
-        if cells.walls_listed_for == self.reach:
-            return self._call("read", state, cells, n_fluid, use_near)
+        if cells.walls_listed_for == self.reach:  # the marks, and so wl, are the record's
+            return self._call("read", state, cells, n_fluid, n_near=cells.walls_near)
         cells.ensure_list()
-        self._call("record", state, cells, n_fluid, use_near)
+        n_near = cells.walls_near_first(n_fluid, cells.near_for == self.reach)
+        self._call("record", state, cells, n_fluid, n_near=n_near)
         need = int(cells.cnt[n_fluid:].max(initial=0))
         if need > cells.nbr.shape[1]:
             cells.ensure_list(need + need // 4 + 4)
-            self._call("record", state, cells, n_fluid, use_near)
-        cells.walls_listed_for = self.reach
+            self._call("record", state, cells, n_fluid, n_near=n_near)
+        cells.walls_listed_for, cells.walls_near = self.reach, n_near
         return None
 
     def _scratch(self, cells, n: int) -> None:
@@ -693,14 +693,15 @@ class CompiledPass:
         if self.acc.shape != (n, width):
             self.acc = np.zeros((n, width))
 
-    def _call(self, mode, state, cells, n_fluid, use_near=False):
+    def _call(self, mode, state, cells, n_fluid, use_near=False, n_near=None):
+        """Run ``mode``'s compiled loop; a wall pass scans ``cells.wl[:n_near]``, which
+        it orders now unless given ``n_near`` (``use_near``: the marks are current)."""
         if cells.nbr is None:
             cells.ensure_list()
-        n_near = 0
-        if self.spec.targets == "wall":
-            n_near = cells.walls_near_first(n_fluid, use_near)
-        periodic = tuple(bool(a) for a in cells.periodic) if mode == "read" else None
-        run = self._run(mode, periodic)
+        if n_near is None:
+            n_near = cells.walls_near_first(n_fluid, use_near) if self.spec.targets == "wall" \
+                else 0
+        run = self._run(mode, cells.periodic_axes if mode == "read" else None)
         run(state, cells.start, cells.order, cells.cc, cells.nc, cells.periodic, cells.box,
             n_fluid, self.prm, cells.nbr, cells.cnt, cells.near, n_near, cells.wl, cells.xr,
             cells.code, cells.offs, cells.cell, self.acc, get_num_threads())

@@ -11,6 +11,7 @@ the neighbour loops.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numba import njit, prange
@@ -42,6 +43,7 @@ class CellList:
     wl: np.ndarray = None  # (n - n_fluid,) the walls, those marked in ``near`` first
     listed_for: float = 0.0  # the cut-off the record holds; 0 when there is none
     walls_listed_for: float = 0.0  # the same for the walls' rows of the record
+    walls_near: int = 0  # how many walls lead ``wl`` for the walls' rows of the record
     near_for: float = 0.0  # the reach for which ``near`` marks the walls near fluid; 0: none
     skin: float = 0.0  # Verlet skin (a length): a build serves while no particle moved skin/2
     x_built: np.ndarray = None  # positions at the last build, kept when skin > 0
@@ -90,6 +92,12 @@ class CellList:
         return cls(lo=lo, cell=cell, nc=nc, periodic=per, box=box, offs=offs, skin=skin,
                    relative=relative, xr=np.zeros((1, dim), np.float32),
                    code=np.zeros((1, 1), np.int8), wl=np.zeros(0, np.int64))
+
+    @cached_property
+    def periodic_axes(self) -> tuple:
+        """Which axes are periodic, as a read pass's source fixes them (set once, with
+        the grid)."""
+        return tuple(bool(a) for a in self.periodic)
 
     @property
     def n_cells(self) -> int:
