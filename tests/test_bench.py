@@ -82,7 +82,7 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     tiny = Size(pysph_dx=(0.1,), threads=(1, 2), repeats=1, scaling=((2, 2e3), (2, 8e3)),
                 scaling_steps=2, startup_repeats=1, ceiling_t_end=0.01,
                 specialisation_steps=5, scene_dx=0.1, startup_schemes=("wcsph",),
-                fused_coarsen=3.0, cell_order=(2, 2e3))
+                fused_coarsen=3.0, cell_order=(2, 2e3), scaling_rounds=2)
     data = run_bench(out=tmp_path, size=tiny)
     assert "could not be installed" in capsys.readouterr().out
     on_disk = json.loads((tmp_path / "bench.json").read_text())
@@ -94,12 +94,22 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     assert set(roof["step_multiple"]) == {"1", "2"} and all(
         m > 1 for m in roof["step_multiple"].values())  # no step beats its machine's bound
     assert set(roof["phases"]["2"]) >= {"density", "forces", "walls", "neighbours"}
+    for t in ("1", "2"):  # each pair loop has the rate of its own kernel, finite and > 0
+        assert set(roof["pair_loop_flops_per_s"][t]) >= {"density", "forces"}
+        assert all(np.isfinite(f) and f > 0 for f in roof["pair_loop_flops_per_s"][t].values())
+        assert roof["phases"][t]["forces"]["flops_per_s"] == \
+            roof["pair_loop_flops_per_s"][t]["forces"]
+        assert roof["step_multiple_peak"][t] > 0
     assert "roofline_multiple" in data["verdicts"]
     row = on_disk["pysph"][0]
     assert row["pysph_s"] is None and row["speedup"] is None and row["ours_s"] > 0
     assert np.isfinite(row["ours_front_err"])
     assert set(on_disk["ceiling"]["phases"]) >= {"neighbours", "density", "forces", "walls"}
     assert len(on_disk["scaling"]["runs"]) == 2 and on_disk["scaling"]["exponent"] is not None
+    assert on_disk["scaling"]["exponent_fluid"] is not None
+    for r in on_disk["scaling"]["runs"]:  # the sizes took turns, a window each per round
+        assert len(r["runs_s_per_step"]) == 2 and 0 < r["fluid_particles"] < r["particles"], r
+        assert r["peak_rss_bytes"] > r["base_rss_bytes"] > 0, r
     assert [d["dim"] for d in on_disk["scaling"]["per_decade"]] == [2]
     order = on_disk["scaling"]["cell_order"]
     assert order["unordered_s_per_step"] > 0 and order["ordered_s_per_step"] > 0, order
@@ -160,3 +170,38 @@ def test_roofline_counts_and_bounds():
     a, b, c = np.empty(8), np.arange(8.0), np.ones(8)
     roofline.triad(a, b, c, 2.0)
     np.testing.assert_array_equal(a, b + 2.0)
+
+
+@pytest.mark.unit
+def test_shaped_kernel_matches_numpy():
+    """The pair-loop-shaped kernel sums, per target row, what a NumPy loop over the same
+    record computes: x_ij, r^2, the other gathered columns, then the multiply-add
+    chains; and its flop count is the phase's, to within one multiply-add per lane."""
+    from validation.bench import roofline, shaped
+
+    sim = _evaluated()
+    c, nf = sim.cells, sim.nf
+    values, chain = shaped.VALUES["forces"], 3
+    P = shaped.packed(sim.state, values)
+    rows = shaped.rows_of(sim, "forces")
+    out = np.empty(len(rows))
+    shaped.make_kernel(values, chain)(P, c.nbr, c.cnt, rows, out)
+    want = np.zeros(len(rows))
+    for ii, i in enumerate(rows):
+        j = c.nbr[i, : c.cnt[i]]
+        d = P[i, :2] - P[j, :2]
+        r2 = (d * d).sum(1)
+        g = P[j, 2:values].sum(1)
+        lanes = [r2, d[:, 0], d[:, 1], g]
+        for _ in range(chain):
+            lanes = [lanes[0] * 0.999 + g, lanes[1] * 0.999 + r2, lanes[2] * 0.999 + d[:, 0],
+                     lanes[3] * 0.999 + d[:, 1]]
+        want[ii] = sum(lane.sum() for lane in lanes)
+    np.testing.assert_allclose(out, want, rtol=1e-9, atol=1e-9 * np.abs(want).max())
+    assert len(rows) == nf and np.all(np.diff(rows) == 1)
+    for phase, v in shaped.VALUES.items():
+        fp = roofline.COUNTS[phase][2]
+        k = shaped.kernel_flops(v, shaped.chain_length(v, fp))
+        assert abs(k - fp) <= 2 * shaped.LANES, (phase, k, fp)
+    walls = shaped.rows_of(sim, "walls")
+    assert walls is None or np.all(walls >= nf)

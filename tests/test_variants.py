@@ -146,12 +146,14 @@ def test_the_speed_block_comes_from_bench_json(tmp_path):
              "targets": {"roofline_multiple": {"limit": 3.0, "bound": "<="}},
              "verdicts": {"roofline_multiple": {"value": 6.62, "met": False}},
              "roofline": {"step_multiple": {"2": 6.62}, "bandwidth_bytes_per_s": {"2": 18.5e9},
-                          "flops_per_s": {"2": 10.9e9}},
+                          "flops_per_s": {"2": 10.9e9}, "step_multiple_peak": {"2": 9.5},
+                          "pair_loop_flops_per_s": {"2": {"density": 4.2e9}}},
              "loop_trials": {"neighbour_skin": {
                  "options": {"neighbour_skin": 0.1}, "largest_relative_difference": 2e-12,
                  "speed": [{"threads": 1, "speedup": 1.1}, {"threads": 2, "speedup": 1.15}],
                  "is_default": True}},
-             "scaling": {"per_decade": [{"dim": 2, "from": 9938, "to": 99975, "exponent": 1.02}],
+             "scaling": {"exponent": 1.01, "exponent_fluid": 0.97, "rounds": 5,
+                         "per_decade": [{"dim": 2, "from": 9938, "to": 99975, "exponent": 1.02}],
                          "cell_order": {"dim": 2, "particles": 999554, "speedup": 2.0,
                                         "unordered_s_per_step": 0.5,
                                         "ordered_s_per_step": 0.25}}}
@@ -163,7 +165,8 @@ def test_the_speed_block_comes_from_bench_json(tmp_path):
     text = readme.read_text()
     assert "old" not in text and text.endswith(f"{SPEED[1]}\nb\n")
     assert "| roofline_multiple | 6.62 | <= 3 | no |" in text
-    assert "| 2 | 18.5 | 10.9 | 6.62 |" in text
+    assert "| 2 | 18.5 | 10.9 | density 4.2 | 6.62 | 9.5 |" in text
+    assert "exponent 1.01 against all particles, 0.97 against the fluid" in text
     assert "cpu-x, 2 cores" in text
     assert "| neighbour_skin=0.1 | 1.1 | 1.15 | 2e-12 | yes |" in text
     assert "2D, 9,938 to 99,975 particles: exponent 1.02." in text

@@ -73,7 +73,8 @@ def phases_plot(ceiling: dict, folder: Path) -> str:
 
 def roofline_plot(roof: dict, folder: Path) -> str:
     """The roofline min(F, I B) of each thread count against arithmetic intensity I
-    (flops per byte), with each phase at its measured flop rate."""
+    (flops per byte), with each phase at its measured flop rate and each pair loop's own
+    ceiling, the rate of a kernel of its shape, as a dashed bar at its intensity."""
     fig, ax = plt.subplots(figsize=(6, 4))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     intensity = np.geomspace(1e-2, 1e2, 200)
@@ -81,6 +82,10 @@ def roofline_plot(roof: dict, folder: Path) -> str:
         bw, rate = roof["bandwidth_bytes_per_s"][t], roof["flops_per_s"][t]
         ax.plot(intensity, np.minimum(rate, intensity * bw) / 1e9, "-", color=colours[k],
                 label=f"roofline, {t} thread(s)")
+        for name, rate_p in roof.get("pair_loop_flops_per_s", {}).get(t, {}).items():
+            ph = phases[name]
+            at = ph["flops"] / ph["bytes"]
+            ax.plot([at / 1.6, at * 1.6], [rate_p / 1e9] * 2, "--", color=colours[k], lw=1)
         for name, ph in phases.items():
             if ph["bytes"] <= 0 or ph["flops"] <= 0 or ph["time_s"] <= 0:
                 continue

@@ -4,9 +4,13 @@
 * B, the sustained memory bandwidth: the STREAM triad a_i = b_i + s c_i (McCalpin 1995)
   over arrays far larger than the caches, 24 bytes per element, in Numba at each thread
   count.
-* F, the attainable floating-point rate of a pair loop: the scene's own neighbour record,
-  each pair gathering x_j and v_j, then a fixed chain of multiply-adds on them, in
-  double precision as the step computes.
+* F, the attainable floating-point rate. For each pair loop (density, walls, forces) it
+  is that of a kernel of the loop's shape (:mod:`validation.bench.shaped`): the same
+  pairs of the scene's own record, the same numbers of the neighbour gathered, the same
+  flops per pair as multiply-adds. For the other phases it is the peak of a pair loop:
+  the record's pairs each gathering x_j and v_j, then a long chain of multiply-adds on
+  them (``flop_rate``), in double precision as the step computes. The step's multiple
+  against the peak rate for every phase is kept beside it (``step_multiple_peak``).
 * Each phase's bytes and flops per pair and per particle (``COUNTS``), counted from the
   formulas its code evaluates. The bytes are the least a phase must move: every
   particle's arrays read and written once, and the neighbour record's 4-byte index per
@@ -20,10 +24,13 @@ bound of zero and so adds to the multiple).
 from __future__ import annotations
 
 import time
+from functools import lru_cache
 
 import numba
 import numpy as np
 from numba import njit, prange
+
+from validation.bench import ceiling, shaped
 
 STREAM_N = 1 << 24  # 16 Mi doubles, 128 MiB per array: far beyond any cache here
 CHAIN = 16  # multiply-adds per accumulator and pair in the flop kernel
@@ -63,12 +70,15 @@ def triad(a, b, c, s):
         a[i] = b[i] + s * c[i]
 
 
+@lru_cache(maxsize=1)
+def _stream_arrays(n: int) -> tuple:
+    return (np.empty(n), np.random.default_rng(1).random(n), np.random.default_rng(2).random(n))
+
+
 def bandwidth(threads: int, n: int = STREAM_N, repeats: int = 5) -> float:
     """Sustained bytes per second of the triad on ``threads`` threads (median)."""
     numba.set_num_threads(threads)
-    b = np.random.default_rng(1).random(n)
-    c = np.random.default_rng(2).random(n)
-    a = np.empty(n)
+    a, b, c = _stream_arrays(n)
     triad(a, b, c, 3.0)
     times = []
     for _ in range(repeats):
@@ -130,44 +140,86 @@ def phase_work(fluid_pairs: int, wall_pairs: int, nf: int, nw: int) -> dict:
     return out
 
 
-def bounds(work: dict, times: dict, bw: float, rate: float) -> dict:
+def bounds(work: dict, times: dict, bw: float, rate: float, shaped: dict | None = None) -> dict:
     """Each phase's bound max(bytes / B, flops / F), its measured seconds per step and
-    their ratio, the multiple."""
+    their ratio, the multiple; F is ``shaped[phase]`` where given, else ``rate``."""
     out = {}
     for name, w in work.items():
-        bound = max(w["bytes"] / bw, w["flops"] / rate)
+        f = (shaped or {}).get(name, rate)
+        bound = max(w["bytes"] / bw, w["flops"] / f)
         t = times.get(name, 0.0)
         out[name] = {**w, "bound_s": bound, "time_s": t,
                      "multiple": t / bound if bound > 0 else None,
-                     "limited_by": "memory" if w["bytes"] / bw >= w["flops"] / rate
+                     "flops_per_s": f,
+                     "limited_by": "memory" if w["bytes"] / bw >= w["flops"] / f
                      else "compute"}
     return out
 
 
-def run(sim, ceilings: list, repeats: int, log=print) -> dict:
-    """The roofline part of ``make bench``: B and F at each thread count of
-    ``ceilings`` (``ceiling.measure`` results, whose phase times and pair counts it
-    uses), each phase's bound and multiple, and the step's (``step_multiple``)."""
-    out = {"bandwidth_bytes_per_s": {}, "flops_per_s": {}, "phases": {}, "step_multiple": {},
-           "step_bound_s": {}, "stream_elements": STREAM_N, "flops_per_pair_kernel":
-           FLOPS_PER_PAIR, "counts": {k: dict(zip(("bytes_per_pair", "bytes_per_particle",
-                                                    "flops_per_pair", "flops_per_particle",
-                                                    "pairs", "particles"), v, strict=True))
-                                      for k, v in COUNTS.items()}}
-    for c in ceilings:
-        t = str(c["threads"])
-        bw = bandwidth(c["threads"], repeats=repeats)
-        rate = flop_rate(sim, c["threads"], repeats=repeats)
-        work = phase_work(c["fluid_pairs"], c["wall_pairs"], c["fluid_particles"],
-                          c["particles"] - c["fluid_particles"])
-        times = {k: v / c["steps"] for k, v in c["phases"].items()}
-        phases = bounds(work, times, bw, rate)
-        bound = sum(p["bound_s"] for p in phases.values())
-        out["bandwidth_bytes_per_s"][t] = bw
-        out["flops_per_s"][t] = rate
-        out["phases"][t] = phases
-        out["step_bound_s"][t] = bound
-        out["step_multiple"][t] = c["step_s"] / bound
-        log(f"bench: roofline, {t} thread(s): B = {bw / 1e9:.2f} GB/s, "
-            f"F = {rate / 1e9:.2f} GFLOP/s, step = {out['step_multiple'][t]:.2f} x bound")
+def segment(sim, t_stop: float, threads: int, repeats: int) -> dict:
+    """Run ``sim`` on to ``t_stop``, then measure B, the peak F and the pair loops' F on
+    the state it reached: the step's phases against their bounds over that stretch."""
+    numba.set_num_threads(threads)
+    done = sim.step_count
+    res = sim.run(t_stop)
+    steps = sim.step_count - done
+    times = {k: v / steps for k, v in sim.phase_times().items()}
+    fluid, wall = ceiling.pair_counts(sim)
+    bw = bandwidth(threads, repeats=repeats)
+    rate = flop_rate(sim, threads, repeats=repeats)
+    loops = shaped.rates(sim, COUNTS, threads, repeats=repeats)
+    n = sim.state.x.shape[0]
+    work = phase_work(fluid, wall, sim.nf, n - sim.nf)
+    phases = bounds(work, times, bw, rate, loops)
+    bound = sum(p["bound_s"] for p in phases.values())
+    peak = sum(p["bound_s"] for p in bounds(work, times, bw, rate).values())
+    step_s = res.wall_s / steps
+    return {"t": sim.t, "steps": steps, "step_s": step_s, "bandwidth": bw, "rate": rate,
+            "loops": loops, "phases": phases, "bound": bound, "peak_bound": peak,
+            "multiple": step_s / bound, "peak_multiple": step_s / peak}
+
+
+def run(dx: float, threads: tuple, t_end: float, segments: int, repeats: int,
+        log=print) -> dict:
+    """The roofline part of ``make bench``. At each thread count the scene runs to
+    ``t_end`` in ``segments`` stretches, each followed by the measurement of B, the peak
+    F and each pair loop's F on the state it reached (:func:`segment`), so that the step
+    and its bound are timed in turns and a drift of the machine's speed falls on both.
+    Reported: the segment of the median step multiple, with its phases (each phase's
+    bound and multiple), and every segment's multiple (``step_multiples``);
+    ``step_multiple_peak`` is the multiple with the peak F for every phase."""
+    from validation.bench import scene
+
+    out = {"bandwidth_bytes_per_s": {}, "flops_per_s": {}, "pair_loop_flops_per_s": {},
+           "phases": {}, "step_multiple": {}, "step_bound_s": {}, "step_s": {},
+           "step_multiple_peak": {}, "step_bound_peak_s": {}, "step_multiples": {},
+           "segments": segments, "t_end": t_end, "stream_elements": STREAM_N,
+           "flops_per_pair_kernel": FLOPS_PER_PAIR, "gathered_values": shaped.VALUES,
+           "counts": {k: dict(zip(("bytes_per_pair", "bytes_per_particle", "flops_per_pair",
+                                   "flops_per_particle", "pairs", "particles"), v,
+                                  strict=True)) for k, v in COUNTS.items()}}
+    for th in threads:
+        numba.set_num_threads(th)
+        scene.simulation(dx).run(t_end / 20)  # compiled passes loaded before the timing
+        sim = scene.simulation(dx)
+        rows = [segment(sim, t_end * (k + 1) / segments, th, repeats)
+                for k in range(segments)]
+        mid = sorted(rows, key=lambda r: r["multiple"])[len(rows) // 2]
+        t = str(th)
+        out["bandwidth_bytes_per_s"][t] = mid["bandwidth"]
+        out["flops_per_s"][t] = mid["rate"]
+        out["pair_loop_flops_per_s"][t] = mid["loops"]
+        out["phases"][t] = mid["phases"]
+        out["step_s"][t] = mid["step_s"]
+        out["step_bound_s"][t] = mid["bound"]
+        out["step_multiple"][t] = mid["multiple"]
+        out["step_bound_peak_s"][t] = mid["peak_bound"]
+        out["step_multiple_peak"][t] = float(np.median([r["peak_multiple"] for r in rows]))
+        out["step_multiples"][t] = [r["multiple"] for r in rows]
+        rates = ", ".join(f"{k} {v / 1e9:.2f}" for k, v in mid["loops"].items())
+        log(f"bench: roofline, {t} thread(s): B = {mid['bandwidth'] / 1e9:.2f} GB/s, peak F "
+            f"= {mid['rate'] / 1e9:.2f} GFLOP/s, pair loops' F = {rates} GFLOP/s, step = "
+            f"{mid['multiple']:.2f} x bound (segments "
+            f"{', '.join(f'{m:.2f}' for m in out['step_multiples'][t])}; "
+            f"{out['step_multiple_peak'][t]:.2f} x the bound of the peak F)")
     return out

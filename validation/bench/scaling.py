@@ -1,18 +1,25 @@
 """Cost against particle count: the 2D dam-break scene and its 3D extrusion at about
-1e4, 1e5 and 1e6 particles, each a fixed number of steps.
+1e4, 1e5 and 1e6 particles, each a fixed number of steps per window.
 
 Each size runs in its own process, so its memory is its own: the baseline is the resident
 size after the compiled passes are loaded (on a tiny scene), when the peak is reset
 (``/proc/self/clear_refs``), and the peak after the run (``VmHWM``) less the baseline,
 over N, is the memory per particle (at small N a fixed few MB of first-run allocations
-dominate it, so the slope of peak memory against N over the 2D sizes is given too). The
-fitted exponent is the slope of log(time per step) against log N over the 2D sizes, and
-over each decade of each dimension.
+dominate it, so the slope of peak memory against N over the 2D sizes is given too).
+
+The processes of one dimension are started together and take turns, one window each,
+``ROUNDS`` times, each round starting one size later: the speed of a shared machine
+drifts over minutes, and sizes timed one after the other would take the drift as a
+dependence on N. A size's time per step is the median of its windows. The fitted
+exponent is the slope of log(time per step) against log N over the 2D sizes, and over
+each decade of each dimension. Against the fluid particles alone it is given too: the
+walls are a smaller part of the particles the larger the scene (their number grows as
+N^(1/2) in 2D), and a wall particle costs less than a fluid one.
 
 Cell order: the 2D 1e6 set is shuffled at random, as a long run that mixes the fluid
 leaves it, and run as it lies (``reorder_every=0``) and kept in cell order (the
 default, reordered every 25 steps), so that a block of consecutive targets reads one
-block of neighbour data.
+block of neighbour data; the two take turns in the same way.
 """
 
 from __future__ import annotations
@@ -23,6 +30,7 @@ import math
 import resource
 import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -30,6 +38,7 @@ import numpy as np
 SIZES = ((2, 1e4), (2, 1e5), (2, 1e6), (3, 1e4), (3, 1e5), (3, 1e6))
 SIZES_QUICK = ((2, 1e4), (2, 1e5), (3, 1e4), (3, 1e5))
 ORDER_SIZE = {"full": (2, 1e6), "quick": (2, 1e5)}
+ROUNDS = 5  # windows per size, the sizes of one dimension taking turns
 
 
 def dx_for(n: float, dim: int) -> float:
@@ -80,11 +89,76 @@ def _peak_bytes() -> int:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
 
 
-def worker(dim: int, n: float, steps: int, repeats: int = 3, shuffle: bool = False,
-           options: dict | None = None) -> dict:
-    """Run in a fresh process: the median over ``repeats`` windows of ``steps`` steps of
-    the scene at about ``n`` particles (``shuffle``: in a random order; ``options``:
-    scheme options)."""
+class Worker:
+    """One size in its own process (``--serve``): it builds the scene and runs its first
+    steps, then runs a window of ``steps`` steps each time it is asked, so that the
+    windows of several sizes can alternate while each keeps its own memory."""
+
+    def __init__(self, dim: int, n: float, steps: int, extra: tuple = ()):
+        self.dim, self.n = dim, n
+        cmd = [sys.executable, "-m", "validation.bench.scaling", "--serve", "--dim", str(dim),
+               "--n", str(n), "--steps", str(steps), *extra]
+        self.err = tempfile.TemporaryFile(mode="w+")
+        self.proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                     stderr=self.err, text=True)
+        self.error = None
+        self.info = self._reply()
+
+    def _reply(self):
+        if self.error:
+            return None
+        line = self.proc.stdout.readline()
+        if not line:
+            self.proc.wait()
+            self.err.seek(0)
+            tail = self.err.read().strip().splitlines()[-1:] or ["no output"]
+            self.error = tail[0]
+            return None
+        return json.loads(line)
+
+    def window(self) -> float | None:
+        """Seconds per step of one more window (None once the process has failed)."""
+        if self.error:
+            return None
+        self.proc.stdin.write("window\n")
+        self.proc.stdin.flush()
+        reply = self._reply()
+        return None if reply is None else reply["s_per_step"]
+
+    def finish(self, windows: list) -> dict:
+        """The size's row: its windows, their median and its memory."""
+        if not self.error:
+            self.proc.stdin.write("done\n")
+            self.proc.stdin.flush()
+            mem = self._reply()
+        self.proc.wait()
+        if self.error:
+            return {"dim": self.dim, "particles": int(self.n), "error": self.error}
+        s_step = float(np.median(windows))
+        return {**self.info, **mem, "runs_s_per_step": windows, "repeats": len(windows),
+                "s_per_step": s_step, "s_per_particle_step": s_step / self.info["particles"],
+                "bytes_per_particle": (mem["peak_rss_bytes"] - self.info["base_rss_bytes"])
+                / self.info["particles"]}
+
+
+def alternate(workers: list, rounds: int) -> list:
+    """``rounds`` windows of each worker, taken in turn (each round starting one worker
+    later), so that a drift of the machine's speed falls on every size alike."""
+    windows = [[] for _ in workers]
+    for r in range(rounds):
+        for k in range(len(workers)):
+            w = (k + r) % len(workers)
+            t = workers[w].window()
+            if t is not None:
+                windows[w].append(t)
+    return [wk.finish(win) for wk, win in zip(workers, windows, strict=True)]
+
+
+def serve(dim: int, n: float, steps: int, shuffle: bool = False,
+          options: dict | None = None) -> None:
+    """The process of one :class:`Worker`: a line of JSON when ready, one per window, one
+    with the peak memory when told ``done``. The baseline is the resident size after the
+    compiled passes are loaded (on a tiny scene), when the peak is reset."""
     from validation.bench import scene
 
     small = scene.simulation(0.1, dim, **(options or {}))
@@ -94,42 +168,34 @@ def worker(dim: int, n: float, steps: int, repeats: int = 3, shuffle: bool = Fal
     sim = scene.simulation(dx_for(n, dim), dim, shuffle=shuffle, **(options or {}))
     sim.health.max_steps = 2
     sim.run(1.0)  # the first steps, outside the timing (first touch of new memory)
-    per_step = []
-    for _ in range(repeats):
+    print(json.dumps({"dim": dim, "particles": sim.state.x.shape[0],
+                      "fluid_particles": int(sim.nf), "steps": steps, "shuffled": shuffle,
+                      "options": options or {}, "base_rss_bytes": base,
+                      "peak_reset": reset}), flush=True)
+    for line in sys.stdin:
+        if line.strip() != "window":
+            break
         done = sim.step_count
         sim.health.max_steps = done + steps
         t0 = time.perf_counter()
         sim.run(1.0)
-        per_step.append((time.perf_counter() - t0) / (sim.step_count - done))
-    peak = _peak_bytes()
-    np_ = sim.state.x.shape[0]
-    s_step = float(np.median(per_step))
-    return {"dim": dim, "particles": np_, "steps": steps, "repeats": repeats,
-            "runs_s_per_step": per_step, "s_per_step": s_step,
-            "s_per_particle_step": s_step / np_,
-            "bytes_per_particle": (peak - base) / np_, "peak_rss_bytes": peak,
-            "peak_reset": reset, "shuffled": shuffle, "options": options or {}}
+        print(json.dumps({"s_per_step": (time.perf_counter() - t0) / (sim.step_count - done)}),
+              flush=True)
+    print(json.dumps({"peak_rss_bytes": _peak_bytes()}), flush=True)
 
 
-def _process(dim: int, n: float, steps: int, extra: tuple = ()) -> dict:
-    cmd = [sys.executable, "-m", "validation.bench.scaling", "--dim", str(dim),
-           "--n", str(n), "--steps", str(steps), *extra]
-    res = subprocess.run(cmd, capture_output=True, text=True)
-    if res.returncode != 0:
-        tail = res.stderr.strip().splitlines()[-1:] or ["no output"]
-        return {"dim": dim, "particles": int(n), "error": tail[0]}
-    return json.loads(res.stdout.strip().splitlines()[-1])
-
-
-def _slope(rows: list) -> float:
-    n = [r["particles"] for r in rows]
+def _slope(rows: list, key: str = "particles") -> float:
+    n = [r[key] for r in rows]
     return float(np.polyfit(np.log(n), np.log([r["s_per_step"] for r in rows]), 1)[0])
 
 
-def cell_order(dim: int, n: float, steps: int, log=print) -> dict:
-    """The shuffled set run as it lies and kept in cell order, each in its own process."""
-    rows = {key: _process(dim, n, steps, ("--shuffle", "--options", json.dumps(opts)))
-            for key, opts in (("unordered", {"reorder_every": 0}), ("ordered", {}))}
+def cell_order(dim: int, n: float, steps: int, rounds: int, log=print) -> dict:
+    """The shuffled set run as it lies and kept in cell order, each in its own process,
+    their windows alternating."""
+    forms = (("unordered", {"reorder_every": 0}), ("ordered", {}))
+    workers = [Worker(dim, n, steps, ("--shuffle", "--options", json.dumps(o)))
+               for _, o in forms]
+    rows = dict(zip((k for k, _ in forms), alternate(workers, rounds), strict=True))
     bad = [r["error"] for r in rows.values() if "error" in r]
     if bad:
         log(f"bench: cell order {dim}D N~{n:.0e} failed: {bad[0]}")
@@ -143,21 +209,32 @@ def cell_order(dim: int, n: float, steps: int, log=print) -> dict:
     return out
 
 
-def run(sizes, steps: int, log=print, order_size: tuple = ORDER_SIZE["full"]) -> dict:
-    """Each (dim, particles) of ``sizes`` in its own process, ``steps`` steps each, and
-    the cell-order A/B at ``order_size``."""
+def _sized(sizes, steps: int, rounds: int, log) -> list:
+    """The rows of ``sizes``: the sizes of one dimension in their own processes at once,
+    their windows alternating; one dimension after the other."""
     rows = []
-    for dim, n in sizes:
-        rows.append(_process(dim, n, steps))
-        if "error" in rows[-1]:
-            log(f"bench: scaling {dim}D N~{n:.0e} failed: {rows[-1]['error']}")
-            continue
-        log(f"bench: scaling {dim}D N={rows[-1]['particles']}: "
-            f"{rows[-1]['s_per_particle_step'] * 1e9:.0f} ns per particle-step")
+    for dim in dict.fromkeys(d for d, _ in sizes):
+        workers = [Worker(d, n, steps) for d, n in sizes if d == dim]
+        rows += alternate(workers, rounds)
+    for r in rows:
+        if "error" in r:
+            log(f"bench: scaling {r['dim']}D N~{r['particles']:.0e} failed: {r['error']}")
+        else:
+            log(f"bench: scaling {r['dim']}D N={r['particles']}: "
+                f"{r['s_per_particle_step'] * 1e9:.0f} ns per particle-step")
+    return rows
+
+
+def run(sizes, steps: int, log=print, order_size: tuple = ORDER_SIZE["full"],
+        rounds: int = ROUNDS) -> dict:
+    """Each (dim, particles) of ``sizes`` in its own process, ``rounds`` alternating
+    windows of ``steps`` steps each, and the cell-order A/B at ``order_size``."""
+    rows = _sized(sizes, steps, rounds, log)
     two = [r for r in rows if r["dim"] == 2 and "error" not in r]
-    exponent = marginal = None
+    exponent = fluid = marginal = None
     if len(two) >= 2:
         exponent = _slope(two)
+        fluid = _slope(two, "fluid_particles")
         marginal = float(np.polyfit([r["particles"] for r in two],
                                     [r["peak_rss_bytes"] for r in two], 1)[0])
     decades = []
@@ -166,21 +243,21 @@ def run(sizes, steps: int, log=print, order_size: tuple = ORDER_SIZE["full"]) ->
         for a, b in zip(ok, ok[1:], strict=False):
             decades.append({"dim": dim, "from": a["particles"], "to": b["particles"],
                             "exponent": _slope([a, b])})
-    return {"runs": rows, "exponent": exponent, "marginal_bytes_per_particle": marginal,
-            "per_decade": decades, "steps": steps,
-            "cell_order": cell_order(*order_size, steps, log)}
+    return {"runs": rows, "exponent": exponent, "exponent_fluid": fluid,
+            "marginal_bytes_per_particle": marginal, "per_decade": decades, "steps": steps,
+            "rounds": rounds, "cell_order": cell_order(*order_size, steps, rounds, log)}
 
 
 def main():
     ap = argparse.ArgumentParser()
+    ap.add_argument("--serve", action="store_true", help="run windows when asked on stdin")
     ap.add_argument("--dim", type=int, required=True)
     ap.add_argument("--n", type=float, required=True)
     ap.add_argument("--steps", type=int, required=True)
     ap.add_argument("--shuffle", action="store_true")
     ap.add_argument("--options", default="{}", help="scheme options as JSON")
     a = ap.parse_args()
-    print(json.dumps(worker(a.dim, a.n, a.steps, shuffle=a.shuffle,
-                            options=json.loads(a.options))))
+    serve(a.dim, a.n, a.steps, shuffle=a.shuffle, options=json.loads(a.options))
 
 
 if __name__ == "__main__":

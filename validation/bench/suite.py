@@ -45,12 +45,15 @@ class Size:
     startup_schemes: tuple = ("wcsph", "muller")  # the schemes whose start-up is timed
     fused_coarsen: float = 1.0  # the fused pass's cases at this many times their dx
     cell_order: tuple = scaling.ORDER_SIZE["full"]  # (dim, particles) of the cell-order A/B
+    scaling_rounds: int = scaling.ROUNDS  # windows per size, the sizes taking turns
+    roofline_segments: int = 5  # stretches of the run, each followed by its bound
 
 
 FULL = Size(pysph_dx=(0.03, 0.015), threads=(1, 2), repeats=3, scaling=scaling.SIZES,
             scaling_steps=20, startup_repeats=3, ceiling_t_end=0.25)
 QUICK = Size(pysph_dx=(0.03,), threads=(1, 2), repeats=3, scaling=scaling.SIZES_QUICK,
-             scaling_steps=5, startup_repeats=1, ceiling_t_end=0.05,
+             scaling_steps=5, startup_repeats=1, ceiling_t_end=0.05, scaling_rounds=3,
+             roofline_segments=3,
              cell_order=scaling.ORDER_SIZE["quick"])
 
 # name: (limit, why); a name ending in "speedup" is a lower bound, the others upper bounds
@@ -60,7 +63,8 @@ TARGETS = {
     "ceiling_ratio": (2.0, "the full step within 2x of the hand-written loops"),
     "roofline_multiple": (3.0, "the full step within 3x of its roofline bound at the most "
                                "threads, max(bytes / bandwidth, flops / flop rate) summed "
-                               "over its phases"),
+                               "over its phases, a pair loop's flop rate that of a kernel "
+                               "gathering the same neighbour data"),
     "splishsplash_speedup": (1.0, "dfsph at least as fast as SPlisHSPlasH's DFSPH on the "
                                   "same scene at 2 threads, with a front error no worse"),
     "scaling_exponent": (1.05, "cost grows no faster than N^1.05"),
@@ -119,7 +123,8 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
     for c in ceil:
         log(f"bench: ceiling, {c['threads']} thread(s): step/ceiling = {c['ratio']:.2f}")
     top = max(ceil, key=lambda c: c["threads"])
-    roof = roofline.run(scene.simulation(size.scene_dx), ceil, size.repeats, log)
+    roof = roofline.run(size.scene_dx, size.threads, size.ceiling_t_end,
+                        size.roofline_segments, size.repeats, log)
     spec = specialisation.run(size.scene_dx, size.specialisation_steps, size.repeats,
                               max(size.threads))
     log(f"bench: all terms / scene terms per step = {spec['ratio']:.2f}")
@@ -139,7 +144,8 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
         "ceiling": {k: top[k] for k in ("pairs_per_s_ceiling", "pairs_per_s_step", "ratio",
                                         "phases", "threads")} | {"by_threads": ceil},
         "roofline": roof,
-        "scaling": scaling.run(size.scaling, size.scaling_steps, log, size.cell_order),
+        "scaling": scaling.run(size.scaling, size.scaling_steps, log, size.cell_order,
+                               size.scaling_rounds),
         "startup": startup.run(size.startup_schemes, size.startup_repeats, log),
         "specialisation": spec,
         "loop_options": loops,

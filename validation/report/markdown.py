@@ -193,11 +193,15 @@ def speed_block(bench: dict) -> str:
         lines.append(f"| {name} | {_num(v.get('value'))} | {limit} | {met} |")
     roof = bench.get("roofline")
     if roof:
-        lines += ["", "| threads | bandwidth (GB/s) | flop rate (GFLOP/s) | step / roofline "
-                  "bound |", "| --- | --- | --- | --- |"]
+        lines += ["", "| threads | bandwidth (GB/s) | peak flop rate (GFLOP/s) | pair loops' "
+                  "flop rates (GFLOP/s) | step / roofline bound | step / bound with the peak "
+                  "rate |", "| --- | --- | --- | --- | --- | --- |"]
         for t, mult in roof["step_multiple"].items():
+            loops = ", ".join(f"{k} {_num(v / 1e9)}"
+                              for k, v in roof.get("pair_loop_flops_per_s", {}).get(t, {}).items())
             lines.append(f"| {t} | {_num(roof['bandwidth_bytes_per_s'][t] / 1e9)} | "
-                         f"{_num(roof['flops_per_s'][t] / 1e9)} | {_num(mult)} |")
+                         f"{_num(roof['flops_per_s'][t] / 1e9)} | {loops or '—'} | {_num(mult)} | "
+                         f"{_num(roof.get('step_multiple_peak', {}).get(t))} |")
     fusion = bench.get("fused_pass")
     if fusion:
         lines += ["", "| fused pass, threads | two passes (s per step) | fused (s per step) | "
@@ -235,6 +239,11 @@ def _trials_lines(tried: dict) -> list:
 def _scaling_lines(scaling: dict) -> list:
     """The exponent of cost against N over each decade, and the cell-order A/B."""
     lines = []
+    if scaling.get("exponent") is not None:
+        lines.append(f"2D, fitted over every size: exponent {_num(scaling['exponent'])} against "
+                     f"all particles, {_num(scaling.get('exponent_fluid'))} against the fluid "
+                     f"particles (the sizes take turns, {scaling.get('rounds', 1)} windows "
+                     f"each, median).")
     for row in scaling.get("per_decade", []):
         lines.append(f"{row['dim']}D, {int(row['from']):,} to {int(row['to']):,} particles: "
                      f"exponent {_num(row['exponent'])}.")

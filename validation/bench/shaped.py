@@ -1,0 +1,123 @@
+"""The attainable flop rate of each pair loop of the step, from a kernel of its shape.
+
+A pair loop cannot run faster than the machine can load, for every recorded pair, the
+neighbour's values the loop needs, and do the loop's count of floating-point operations.
+A kernel of the phase's shape does exactly that and nothing else: over the scene's own
+neighbour record (the same targets, the same pairs, the same order), each pair gathers
+``VALUES[phase]`` numbers of the neighbour, forms x_ij and r^2, and spends the rest of the
+phase's flops per pair in chains of multiply-adds on four independent accumulators, in
+double precision. Its rate F = flops / time is the ceiling of that phase in the roofline
+(Williams, Waterman & Patterson 2009): a pair loop of few flops per gathered number is
+bound by the gathers, which the peak rate of a flop-heavy kernel (``roofline.flop_rate``)
+does not see.
+
+The neighbour's values are read from one packed row per particle, the fastest of the
+layouts measured on this machine: gathering five numbers from one (n, 5) array took 0.6
+of the time of gathering them from the step's separate arrays (x, v, m).
+"""
+
+from __future__ import annotations
+
+import time
+from functools import cache
+
+import numba
+import numpy as np
+from numba import njit, prange
+
+LANES = 4
+# the numbers of the neighbour each pair loop reads: density x_j (2), v_j (2), m_j;
+# walls x_j (2), v_j (2), p_j, rho_j; forces x_j (2), v_j or vt_j (2), m_j, rho_j, p_j
+VALUES = {"density": 5, "walls": 6, "forces": 7}
+
+
+def chain_length(values: int, flops_per_pair: int) -> int:
+    """Multiply-adds per accumulator so that the kernel does about ``flops_per_pair``:
+    5 for x_ij and r^2, values - 2 adds of the other numbers, 2 per multiply-add and the
+    sums of the accumulators."""
+    rest = flops_per_pair - 5 - (values - 2) - LANES
+    return max(1, round(rest / (2 * LANES)))
+
+
+def kernel_flops(values: int, chain: int) -> int:
+    """The flops per pair the kernel of ``values`` and ``chain`` does."""
+    return 5 + (values - 2) + 2 * LANES * chain + LANES
+
+
+@cache
+def make_kernel(values: int, chain: int):
+    """A parallel loop over ``rows`` of the record: for each pair, x_ij, r^2 from the
+    first two columns of the packed rows ``P``, the sum of its other ``values - 2``
+    columns, then ``chain`` multiply-adds on each of four accumulators."""
+
+    @njit(parallel=True, fastmath=True)
+    def kernel(P, nbr, cnt, rows, out):
+        for ii in prange(rows.shape[0]):
+            i = rows[ii]
+            total = 0.0
+            for k in range(cnt[i]):
+                j = nbr[i, k]
+                d0 = P[i, 0] - P[j, 0]
+                d1 = P[i, 1] - P[j, 1]
+                r2 = d0 * d0 + d1 * d1
+                g = 0.0
+                for c in range(2, values):
+                    g += P[j, c]
+                a0, a1, a2, a3 = r2, d0, d1, g
+                for _ in range(chain):
+                    a0 = a0 * 0.999 + g
+                    a1 = a1 * 0.999 + r2
+                    a2 = a2 * 0.999 + d0
+                    a3 = a3 * 0.999 + d1
+                total += a0 + a1 + a2 + a3
+            out[ii] = total
+
+    return kernel
+
+
+def packed(state, values: int) -> np.ndarray:
+    """One row per particle: x, then v, m, rho, p as far as ``values`` columns go."""
+    cols = [state.x[:, 0], state.x[:, 1], state.v[:, 0], state.v[:, 1], state.m,
+            state.rho, state.p]
+    return np.ascontiguousarray(np.stack(cols[:values], axis=1))
+
+
+def rows_of(sim, phase: str):
+    """The targets of ``phase`` in the record: the fluid, or the walls whose fluid
+    neighbours the record holds (None when it holds none)."""
+    c = sim.cells
+    if phase != "walls":
+        return np.arange(sim.nf, dtype=np.int64)
+    if c.walls_listed_for == 0.0:
+        return None
+    return np.ascontiguousarray(c.wl[: c.walls_near])
+
+
+def rates(sim, counts: dict, threads: int, repeats: int = 5) -> dict:
+    """{phase: attainable flops per second} of each pair loop of ``VALUES`` on ``sim``'s
+    record (after one evaluation) at ``threads`` threads: the phase's flops per pair
+    (``counts[phase][2]``) times the record's pairs over the median time of its kernel."""
+    if sim.state.x.shape[1] != 2:
+        raise ValueError("the shaped kernels are written for a 2D scene")
+    numba.set_num_threads(threads)
+    sim.evaluate()
+    c = sim.cells
+    out = {}
+    for phase, values in VALUES.items():
+        rows = rows_of(sim, phase)
+        if rows is None or len(rows) == 0:
+            continue
+        chain = chain_length(values, counts[phase][2])
+        kernel = make_kernel(values, chain)
+        P = packed(sim.state, values)
+        res = np.empty(len(rows))
+        kernel(P, c.nbr, c.cnt, rows, res)
+        times = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            for _ in range(10):
+                kernel(P, c.nbr, c.cnt, rows, res)
+            times.append((time.perf_counter() - t0) / 10)
+        pairs = int(c.cnt[rows].sum())
+        out[phase] = kernel_flops(values, chain) * pairs / float(np.median(times))
+    return out
