@@ -104,6 +104,9 @@ class SchemeConfig:
     reorder_every: int = option(25, "steps between permutations of the particles into "
                                 "cell order, for sets of 20,000 or more and for symmetric "
                                 "pairs (0: never)", lower=">=0")
+    reorder_tile: int = option(16, "at a reorder, order the particles by square tiles of "
+                               "this many cells a side, tile by tile (0: cell row by cell "
+                               "row)", lower=">=0")
     pair_evaluation: str = option("one_sided", "fluid passes: each target sums over all its "
                                   "neighbours, or each pair is evaluated once for both "
                                   "(cells coloured in slabs)", ("one_sided", "symmetric"))

@@ -150,6 +150,21 @@ class CellList:
             self.wl = np.empty(nw, dtype=np.int64)
         return int(_near_first(self.near, nf, self.wl, use_near))
 
+    def tiled_order(self, tile: int) -> np.ndarray:
+        """The particles of the last build sorted by tiles of ``tile``^dim cells (tile by
+        tile, row-major; within a tile cell by cell; within a cell by index): a block of
+        consecutive particles then lies in a compact patch of the domain, whose
+        neighbours' data is a compact block of memory (with rows of cells it is a band
+        five cells high across the whole domain)."""
+        n, dim = self.cc.shape
+        keys = np.empty(n, dtype=np.int64)
+        _tile_keys(self.cc, self.nc, tile, keys)
+        tiles = int(np.prod((self.nc + tile - 1) // tile))
+        buf = np.empty(tiles * tile**dim + 2, dtype=np.int32)
+        order = np.empty(n, dtype=np.int64)
+        _counting_sort(keys, buf, order)
+        return order
+
     def ensure_list(self, width: int = 0) -> None:
         """Room for ``width`` neighbours per particle in the record (kept if larger)."""
         n = len(self.order)
@@ -166,6 +181,25 @@ class CellList:
                 self.code = np.zeros(self.nbr.shape, dtype=np.int8)
             self.cnt = np.zeros(n, dtype=np.int32)
             self.near = np.zeros(n, dtype=np.uint8)
+
+
+@njit(cache=True)
+def _tile_keys(cc, nc, tile, keys):
+    """keys_i: the tile of particle i's cell, row-major over the tiles of ``tile``^dim
+    cells, then its cell within the tile, row-major (axis 0 fastest)."""
+    dim = cc.shape[1]
+    for i in range(cc.shape[0]):
+        t = 0
+        c = 0
+        stride = 1
+        for d in range(dim):
+            t += (cc[i, d] // tile) * stride
+            stride *= (nc[d] + tile - 1) // tile
+        local = 1
+        for d in range(dim):
+            c += (cc[i, d] % tile) * local
+            local *= tile
+        keys[i] = t * local + c
 
 
 @njit(cache=True)

@@ -75,7 +75,9 @@ class Simulation:
 
     Every ``reorder_every`` steps of the scheme (and before the first) the particles are
     permuted into cell order, fluid first and walls after, so that neighbours are near in
-    memory and a block of consecutive targets reads one block of neighbour data; ``ids``
+    memory and a block of consecutive targets reads one block of neighbour data: by tiles
+    of ``reorder_tile`` cells a side (a thread's targets then lie in a compact patch, not
+    in a band of cell rows across the domain), or by rows of cells with 0; ``ids``
     holds each particle's index in the set-up, and snapshots carry it as ``id``. Sets of
     fewer than ``REORDER_MIN`` particles, whose arrays sit in cache anyway, are reordered
     only when the scheme's passes need it (:attr:`sph.builder.Scheme.cell_ordered`);
@@ -96,6 +98,7 @@ class Simulation:
         self.health = health or Health()
         self.stop_reason = ""  # set (by a signal handler) to end the run as interrupted
         self.reorder_every = int(scheme.cfg.reorder_every)
+        self.reorder_tile = int(scheme.cfg.reorder_tile)
         self._reorders = scheme.cell_ordered or particles.n >= self.REORDER_MIN
         self.nf = particles.n_fluid
         self.ids = np.arange(particles.n)
@@ -156,9 +159,12 @@ class Simulation:
         self._add_time(f"solver_{name}", t0)
 
     def reorder(self) -> None:
-        """Permute every per-particle array into cell order (a stable counting sort, so
-        the same state always gives the same order), fluid before walls."""
+        """Permute every per-particle array into cell order, or by tiles of cells with
+        ``reorder_tile`` (a stable counting sort, so the same state always gives the same
+        order), fluid before walls."""
         order = self.cells.build(self.state.x).order
+        if self.reorder_tile:
+            order = self.cells.tiled_order(self.reorder_tile)
         self.cells.x_built = None  # the record and the cells are of the order before
         perm = np.concatenate([order[order < self.nf], order[order >= self.nf]])
         n = len(perm)

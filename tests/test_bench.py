@@ -82,7 +82,8 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     tiny = Size(pysph_dx=(0.1,), threads=(1, 2), repeats=1, scaling=((2, 2e3), (2, 8e3)),
                 scaling_steps=2, startup_repeats=1, ceiling_t_end=0.01,
                 specialisation_steps=5, scene_dx=0.1, startup_schemes=("wcsph",),
-                fused_coarsen=3.0, cell_order=(2, 2e3), scaling_rounds=2)
+                fused_coarsen=3.0, cell_order=(2, 2e3), scaling_rounds=2,
+                tile_size=(3, 3e3), blocking_sizes=((2, 2e3), (2, 8e3)))
     data = run_bench(out=tmp_path, size=tiny)
     assert "could not be installed" in capsys.readouterr().out
     on_disk = json.loads((tmp_path / "bench.json").read_text())
@@ -113,6 +114,12 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     assert [d["dim"] for d in on_disk["scaling"]["per_decade"]] == [2]
     order = on_disk["scaling"]["cell_order"]
     assert order["unordered_s_per_step"] > 0 and order["ordered_s_per_step"] > 0, order
+    assert order["rows_s_per_step"] > 0 and order["tiles_over_rows"] > 0, order
+    assert order["tiles"]["dim"] == 3 and order["tiles"]["speedup"] > 0, order
+    blocked = on_disk["record_blocking"]
+    assert [r["particles"] < 1e4 for r in blocked["sizes"]] == [True, True]
+    assert set(blocked["cost_ratio"]) == {"density", "forces"}
+    assert np.isfinite(blocked["bound_share_of_step"]), blocked
     tried = on_disk["loop_trials"]
     assert set(tried) == {"neighbour_skin", "position_precision", "pair_evaluation"}
     for name, t in tried.items():
@@ -142,7 +149,7 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     html = (tmp_path / "bench.html").read_text()
     for section in ("Side by side with PySPH", "roofline", "hand-written loops", "Scaling",
                     "Start-up", "costs nothing", "One fused pass", "interFoam",
-                    "Loop options tried", "Cell order"):
+                    "Loop options tried", "Cell order", "Record blocking, bounded"):
         assert section in html
     for img in ("bench_front.png", "bench_scaling.png", "bench_phases.png",
                 "bench_roofline.png"):

@@ -74,15 +74,28 @@ def test_particles_outside_the_grid_are_clamped_not_lost(rng):
     np.testing.assert_array_equal(got[0], want[0])
 
 
-def test_reorder_keeps_each_particle_whole_and_changes_no_force():
-    """Cell-order permutation: every per-particle array moves with its particle (``ids``
-    says where each came from), fluid stays first, and the forces evaluated after it are
-    the forces before it, permuted, to round-off."""
+def _tile_key(cc, nc, tile):
+    """The order of tiles of ``tile`` cells a side, row-major over the tiles and over the
+    cells within each; plain rows of cells with ``tile = 0``."""
+    if tile == 0:
+        return np.ravel_multi_index(tuple(cc.T[::-1]), tuple(nc[::-1]))
+    tiles = np.ravel_multi_index(tuple((cc // tile).T[::-1]), tuple(-(-nc // tile))[::-1])
+    local = np.ravel_multi_index(tuple((cc % tile).T[::-1]), (tile,) * cc.shape[1])
+    return tiles * tile ** cc.shape[1] + local
+
+
+@pytest.mark.parametrize("tile", [0, 16, 3])
+def test_reorder_keeps_each_particle_whole_and_changes_no_force(tile):
+    """Cell-order permutation, by rows of cells or by tiles: every per-particle array
+    moves with its particle (``ids`` says where each came from), fluid stays first and in
+    the order of the tiles, and the forces evaluated after it are the forces before it,
+    permuted, to round-off."""
     from cases import dam_break
     from validation.runner import build_simulation
 
     p = dam_break.Params(dx=dam_break.Params().dx * 2)
     sim, _ = build_simulation(dam_break, "wcsph", p)
+    sim.reorder_tile = tile
     sim.state.v[:] = np.random.default_rng(3).standard_normal(sim.state.v.shape)
     sim.evaluate()
     before = {k: getattr(sim.state, k).copy() for k in sim.state._fields}
@@ -93,8 +106,9 @@ def test_reorder_keeps_each_particle_whole_and_changes_no_force():
         if len(old) == len(perm):
             np.testing.assert_array_equal(getattr(sim.state, k), old[perm], err_msg=k)
     assert np.all(sim.state.kind[: sim.nf] == 0) and np.all(sim.state.kind[sim.nf:] == 1)
-    lin = sim.cells.build(sim.state.x).lin
-    assert np.all(np.diff(lin[: sim.nf]) >= 0)
+    c = sim.cells.build(sim.state.x)
+    key = _tile_key(c.cc, c.nc, tile)
+    assert np.all(np.diff(key[: sim.nf]) >= 0) and np.all(np.diff(key[sim.nf:]) >= 0)
     sim.evaluate()
     scale = np.abs(before["acc"]).max()
     np.testing.assert_allclose(sim.state.acc, before["acc"][perm], rtol=0, atol=1e-10 * scale)

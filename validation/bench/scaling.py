@@ -17,9 +17,11 @@ walls are a smaller part of the particles the larger the scene (their number gro
 N^(1/2) in 2D), and a wall particle costs less than a fluid one.
 
 Cell order: the 2D 1e6 set is shuffled at random, as a long run that mixes the fluid
-leaves it, and run as it lies (``reorder_every=0``) and kept in cell order (the
-default, reordered every 25 steps), so that a block of consecutive targets reads one
-block of neighbour data; the two take turns in the same way.
+leaves it, and run as it lies (``reorder_every=0``), kept in order of cell rows
+(``reorder_tile=0``) and kept in order of tiles of 16 x 16 cells (the default), each
+reordered every 25 steps, so that a block of consecutive targets reads one block of
+neighbour data; and the 3D 1e6 scene, where a band of cell rows five cells thick is
+five planes of the domain, in rows and in tiles. The forms take turns in the same way.
 """
 
 from __future__ import annotations
@@ -38,6 +40,7 @@ import numpy as np
 SIZES = ((2, 1e4), (2, 1e5), (2, 1e6), (3, 1e4), (3, 1e5), (3, 1e6))
 SIZES_QUICK = ((2, 1e4), (2, 1e5), (3, 1e4), (3, 1e5))
 ORDER_SIZE = {"full": (2, 1e6), "quick": (2, 1e5)}
+TILE_SIZE = {"full": (3, 1e6), "quick": (3, 1e5)}
 ROUNDS = 5  # windows per size, the sizes of one dimension taking turns
 
 
@@ -189,23 +192,48 @@ def _slope(rows: list, key: str = "particles") -> float:
     return float(np.polyfit(np.log(n), np.log([r["s_per_step"] for r in rows]), 1)[0])
 
 
-def cell_order(dim: int, n: float, steps: int, rounds: int, log=print) -> dict:
-    """The shuffled set run as it lies and kept in cell order, each in its own process,
-    their windows alternating."""
-    forms = (("unordered", {"reorder_every": 0}), ("ordered", {}))
-    workers = [Worker(dim, n, steps, ("--shuffle", "--options", json.dumps(o)))
-               for _, o in forms]
-    rows = dict(zip((k for k, _ in forms), alternate(workers, rounds), strict=True))
+def _forms(dim: int, n: float, forms: dict, steps: int, rounds: int, shuffle: bool) -> dict:
+    """{form: row} of the scene at ``n`` particles under each form's scheme options, each
+    in its own process, their windows alternating; {"error": ...} if one failed."""
+    extra = ("--shuffle",) if shuffle else ()
+    workers = [Worker(dim, n, steps, (*extra, "--options", json.dumps(o)))
+               for o in forms.values()]
+    rows = dict(zip(forms, alternate(workers, rounds), strict=True))
     bad = [r["error"] for r in rows.values() if "error" in r]
-    if bad:
-        log(f"bench: cell order {dim}D N~{n:.0e} failed: {bad[0]}")
-        return {"dim": dim, "particles": int(n), "error": bad[0]}
+    return {"error": bad[0]} if bad else rows
+
+
+def cell_order(order_size: tuple, tile_size: tuple, steps: int, rounds: int,
+               log=print) -> dict:
+    """The shuffled set at ``order_size`` run as it lies, kept in order of cell rows and
+    kept in order of tiles (the default); and the scene at ``tile_size`` in rows and in
+    tiles."""
+    dim, n = order_size
+    rows = _forms(dim, n, {"unordered": {"reorder_every": 0}, "rows": {"reorder_tile": 0},
+                           "ordered": {}}, steps, rounds, shuffle=True)
+    if "error" in rows:
+        log(f"bench: cell order {dim}D N~{n:.0e} failed: {rows['error']}")
+        return {"dim": dim, "particles": int(n), "error": rows["error"]}
     out = {"dim": dim, "particles": rows["ordered"]["particles"], "steps": steps,
            "unordered_s_per_step": rows["unordered"]["s_per_step"],
+           "rows_s_per_step": rows["rows"]["s_per_step"],
            "ordered_s_per_step": rows["ordered"]["s_per_step"]}
     out["speedup"] = out["unordered_s_per_step"] / out["ordered_s_per_step"]
+    out["tiles_over_rows"] = out["rows_s_per_step"] / out["ordered_s_per_step"]
     log(f"bench: cell order {dim}D N={out['particles']}: shuffled / ordered per step = "
-        f"{out['speedup']:.2f}")
+        f"{out['speedup']:.2f}, rows / tiles = {out['tiles_over_rows']:.2f}")
+    dim, n = tile_size
+    tiles = _forms(dim, n, {"rows": {"reorder_tile": 0}, "tiles": {}}, steps, rounds, False)
+    if "error" in tiles:
+        out["tiles"] = {"dim": dim, "particles": int(n), "error": tiles["error"]}
+        log(f"bench: tiles {dim}D N~{n:.0e} failed: {tiles['error']}")
+        return out
+    out["tiles"] = {"dim": dim, "particles": tiles["tiles"]["particles"],
+                    "rows_s_per_step": tiles["rows"]["s_per_step"],
+                    "tiles_s_per_step": tiles["tiles"]["s_per_step"]}
+    out["tiles"]["speedup"] = out["tiles"]["rows_s_per_step"] / out["tiles"]["tiles_s_per_step"]
+    log(f"bench: tiles {dim}D N={out['tiles']['particles']}: rows / tiles per step = "
+        f"{out['tiles']['speedup']:.2f}")
     return out
 
 
@@ -226,9 +254,10 @@ def _sized(sizes, steps: int, rounds: int, log) -> list:
 
 
 def run(sizes, steps: int, log=print, order_size: tuple = ORDER_SIZE["full"],
-        rounds: int = ROUNDS) -> dict:
+        rounds: int = ROUNDS, tile_size: tuple = TILE_SIZE["full"]) -> dict:
     """Each (dim, particles) of ``sizes`` in its own process, ``rounds`` alternating
-    windows of ``steps`` steps each, and the cell-order A/B at ``order_size``."""
+    windows of ``steps`` steps each, and the cell-order A/Bs at ``order_size`` and
+    ``tile_size``."""
     rows = _sized(sizes, steps, rounds, log)
     two = [r for r in rows if r["dim"] == 2 and "error" not in r]
     exponent = fluid = marginal = None
@@ -245,7 +274,7 @@ def run(sizes, steps: int, log=print, order_size: tuple = ORDER_SIZE["full"],
                             "exponent": _slope([a, b])})
     return {"runs": rows, "exponent": exponent, "exponent_fluid": fluid,
             "marginal_bytes_per_particle": marginal, "per_decade": decades, "steps": steps,
-            "rounds": rounds, "cell_order": cell_order(*order_size, steps, rounds, log)}
+            "rounds": rounds, "cell_order": cell_order(order_size, tile_size, steps, rounds, log)}
 
 
 def main():

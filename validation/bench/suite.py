@@ -1,4 +1,4 @@
-"""``make bench``: its nine parts, run side by side in one call, written to
+"""``make bench``: its parts, run side by side in one call, written to
 ``reports/bench.json`` and ``reports/bench.html``.
 
 Every figure is a median over ``repeats`` runs after a warm-up; every ratio comes from
@@ -16,6 +16,7 @@ from pathlib import Path
 import numba
 
 from validation.bench import (
+    blocking,
     ceiling,
     fused,
     pysph_side,
@@ -45,16 +46,18 @@ class Size:
     startup_schemes: tuple = ("wcsph", "muller")  # the schemes whose start-up is timed
     fused_coarsen: float = 1.0  # the fused pass's cases at this many times their dx
     cell_order: tuple = scaling.ORDER_SIZE["full"]  # (dim, particles) of the cell-order A/B
+    tile_size: tuple = scaling.TILE_SIZE["full"]  # (dim, particles) of rows against tiles
     scaling_rounds: int = scaling.ROUNDS  # windows per size, the sizes taking turns
     roofline_segments: int = 5  # stretches of the run, each followed by its bound
+    blocking_sizes: tuple = (blocking.SMALL, blocking.LARGE)  # record in cache, and not
 
 
 FULL = Size(pysph_dx=(0.03, 0.015), threads=(1, 2), repeats=3, scaling=scaling.SIZES,
             scaling_steps=20, startup_repeats=3, ceiling_t_end=0.25)
 QUICK = Size(pysph_dx=(0.03,), threads=(1, 2), repeats=3, scaling=scaling.SIZES_QUICK,
              scaling_steps=5, startup_repeats=1, ceiling_t_end=0.05, scaling_rounds=3,
-             roofline_segments=3,
-             cell_order=scaling.ORDER_SIZE["quick"])
+             roofline_segments=3, blocking_sizes=(blocking.SMALL, (2, 1e5)),
+             cell_order=scaling.ORDER_SIZE["quick"], tile_size=scaling.TILE_SIZE["quick"])
 
 # name: (limit, why); a name ending in "speedup" is a lower bound, the others upper bounds
 TARGETS = {
@@ -145,7 +148,8 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
                                         "phases", "threads")} | {"by_threads": ceil},
         "roofline": roof,
         "scaling": scaling.run(size.scaling, size.scaling_steps, log, size.cell_order,
-                               size.scaling_rounds),
+                               size.scaling_rounds, size.tile_size),
+        "record_blocking": blocking.run(max(size.threads), sizes=size.blocking_sizes, log=log),
         "startup": startup.run(size.startup_schemes, size.startup_repeats, log),
         "specialisation": spec,
         "loop_options": loops,

@@ -215,6 +215,7 @@ def speed_block(bench: dict) -> str:
                   + "; ".join(diffs) + "."]
     lines += _trials_lines(bench.get("loop_trials") or {})
     lines += _scaling_lines(bench.get("scaling") or {})
+    lines += _blocking_lines(bench.get("record_blocking") or {})
     return "\n".join(lines)
 
 
@@ -251,9 +252,29 @@ def _scaling_lines(scaling: dict) -> list:
     if order and "error" not in order:
         lines.append(f"{order['dim']}D, {order['particles']:,} particles in a shuffled order: "
                      f"{_num(order['unordered_s_per_step'])} s per step as they lie, "
-                     f"{_num(order['ordered_s_per_step'])} s kept in cell order "
-                     f"(speed-up {_num(order['speedup'])}).")
+                     f"{_num(order.get('rows_s_per_step'))} s kept in order of cell rows, "
+                     f"{_num(order['ordered_s_per_step'])} s in order of tiles of cells "
+                     f"(speed-up {_num(order['speedup'])}; tiles over rows "
+                     f"{_num(order.get('tiles_over_rows'))}).")
+        tiles = order.get("tiles") or {}
+        if tiles and "error" not in tiles:
+            lines.append(f"{tiles['dim']}D, {tiles['particles']:,} particles: "
+                         f"{_num(tiles['rows_s_per_step'])} s per step in rows of cells, "
+                         f"{_num(tiles['tiles_s_per_step'])} s in tiles (speed-up "
+                         f"{_num(tiles['speedup'])}).")
     return [""] + [f"- {x}" for x in lines] if lines else []
+
+
+def _blocking_lines(b: dict) -> list:
+    """What a finer blocking of the record could save at the largest size."""
+    if not b:
+        return []
+    lo, hi = b["sizes"][0], b["sizes"][-1]
+    ratios = " and ".join(f"{_num(v)}x ({k})" for k, v in b["cost_ratio"].items())
+    return ["", f"- Record blocking, bounded: the density and force passes cost {ratios} as "
+                f"much per recorded pair at {hi['particles']:,} particles as at "
+                f"{lo['particles']:,}, whose record fits in the caches; a finer blocking could "
+                f"save at most {_num(100 * b['bound_share_of_step'])}% of the larger step."]
 
 
 def replace_block(text: str, markers: tuple, body: str) -> str:
