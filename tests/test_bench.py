@@ -149,7 +149,7 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     html = (tmp_path / "bench.html").read_text()
     for section in ("Side by side with PySPH", "roofline", "hand-written loops", "Scaling",
                     "Start-up", "costs nothing", "One fused pass", "interFoam",
-                    "Loop options tried", "Cell order", "Record blocking, bounded"):
+                    "Loop options tried", "Cell order", "Record blocking, bounded (2D)"):
         assert section in html
     for img in ("bench_front.png", "bench_scaling.png", "bench_phases.png",
                 "bench_roofline.png"):

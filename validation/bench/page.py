@@ -82,10 +82,11 @@ def roofline_plot(roof: dict, folder: Path) -> str:
         bw, rate = roof["bandwidth_bytes_per_s"][t], roof["flops_per_s"][t]
         ax.plot(intensity, np.minimum(rate, intensity * bw) / 1e9, "-", color=colours[k],
                 label=f"roofline, {t} thread(s)")
-        for name, rate_p in roof.get("pair_loop_flops_per_s", {}).get(t, {}).items():
-            ph = phases[name]
-            at = ph["flops"] / ph["bytes"]
-            ax.plot([at / 1.6, at * 1.6], [rate_p / 1e9] * 2, "--", color=colours[k], lw=1)
+        loops = roof.get("pair_loop_flops_per_s", {}).get(t, {})
+        for m, (name, rate_p) in enumerate(loops.items()):
+            at = phases[name]["flops"] / phases[name]["bytes"]
+            ax.plot([at / 1.6, at * 1.6], [rate_p / 1e9] * 2, "--", color=colours[k], lw=1,
+                    label=f"pair loops' own ceilings, {t} thread(s)" if m == 0 else None)
         for name, ph in phases.items():
             if ph["bytes"] <= 0 or ph["flops"] <= 0 or ph["time_s"] <= 0:
                 continue

@@ -99,16 +99,7 @@ def pair_chain(x, v, nbr, cnt, nf, out):
             d0 = x[i, 0] - x[j, 0]
             d1 = x[i, 1] - x[j, 1]
             r2 = d0 * d0 + d1 * d1
-            a0 = v[j, 0]
-            a1 = v[j, 1]
-            a2 = r2
-            a3 = d0
-            for _ in range(CHAIN):
-                a0 = a0 * 0.999 + r2
-                a1 = a1 * 0.999 + d0
-                a2 = a2 * 0.999 + d1
-                a3 = a3 * 0.999 + r2
-            total += a0 + a1 + a2 + a3
+            total += shaped.chains(v[j, 0], v[j, 1], r2, d0, r2, d0, d1, r2, CHAIN)
         out[i] = total
 
 

@@ -44,6 +44,17 @@ def kernel_flops(values: int, chain: int) -> int:
     return 5 + (values - 2) + 2 * LANES * chain + LANES
 
 
+@njit(cache=True, inline="always")
+def chains(a0, a1, a2, a3, b0, b1, b2, b3, n):
+    """Four independent chains of ``n`` multiply-adds a = 0.999 a + b, and their sum."""
+    for _ in range(n):
+        a0 = a0 * 0.999 + b0
+        a1 = a1 * 0.999 + b1
+        a2 = a2 * 0.999 + b2
+        a3 = a3 * 0.999 + b3
+    return a0 + a1 + a2 + a3
+
+
 @cache
 def make_kernel(values: int, chain: int):
     """A parallel loop over ``rows`` of the record: for each pair, x_ij, r^2 from the
@@ -63,13 +74,7 @@ def make_kernel(values: int, chain: int):
                 g = 0.0
                 for c in range(2, values):
                     g += P[j, c]
-                a0, a1, a2, a3 = r2, d0, d1, g
-                for _ in range(chain):
-                    a0 = a0 * 0.999 + g
-                    a1 = a1 * 0.999 + r2
-                    a2 = a2 * 0.999 + d0
-                    a3 = a3 * 0.999 + d1
-                total += a0 + a1 + a2 + a3
+                total += chains(r2, d0, d1, g, g, r2, d0, d1, chain)
             out[ii] = total
 
     return kernel

@@ -271,8 +271,8 @@ def _blocking_lines(b: dict) -> list:
         return []
     lo, hi = b["sizes"][0], b["sizes"][-1]
     ratios = " and ".join(f"{_num(v)}x ({k})" for k, v in b["cost_ratio"].items())
-    return ["", f"- Record blocking, bounded: the density and force passes cost {ratios} as "
-                f"much per recorded pair at {hi['particles']:,} particles as at "
+    return ["", f"- Record blocking, bounded ({hi['dim']}D): the density and force passes "
+                f"cost {ratios} as much per recorded pair at {hi['particles']:,} particles as at "
                 f"{lo['particles']:,}, whose record fits in the caches; a finer blocking could "
                 f"save at most {_num(100 * b['bound_share_of_step'])}% of the larger step."]
 
