@@ -112,6 +112,7 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
         assert len(r["runs_s_per_step"]) == 2 and 0 < r["fluid_particles"] < r["particles"], r
         assert r["peak_rss_bytes"] > r["base_rss_bytes"] > 0, r
     assert [d["dim"] for d in on_disk["scaling"]["per_decade"]] == [2]
+    assert np.isfinite(on_disk["scaling"]["per_decade"][0]["exponent_fluid"])
     order = on_disk["scaling"]["cell_order"]
     assert order["unordered_s_per_step"] > 0 and order["ordered_s_per_step"] > 0, order
     assert order["rows_s_per_step"] > 0 and order["tiles_over_rows"] > 0, order

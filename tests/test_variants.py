@@ -156,7 +156,16 @@ def test_the_speed_block_comes_from_bench_json(tmp_path):
                          "per_decade": [{"dim": 2, "from": 9938, "to": 99975, "exponent": 1.02}],
                          "cell_order": {"dim": 2, "particles": 999554, "speedup": 2.0,
                                         "unordered_s_per_step": 0.5,
-                                        "ordered_s_per_step": 0.25}}}
+                                        "ordered_s_per_step": 0.25,
+                                        "rows_s_per_step": 0.3, "tiles_over_rows": 1.2,
+                                        "tiles": {"dim": 3, "particles": 1014324,
+                                                  "rows_s_per_step": 0.26,
+                                                  "tiles_s_per_step": 0.2,
+                                                  "speedup": 1.3}}},
+             "record_blocking": {"sizes": [{"dim": 2, "particles": 9938},
+                                           {"dim": 2, "particles": 999554}],
+                                 "cost_ratio": {"density": 0.98, "forces": 1.04},
+                                 "bound_share_of_step": 0.015}}
     (tmp_path / "bench.json").write_text(json.dumps(bench))
     readme = tmp_path / "README.md"
     readme.write_text(f"a\n{SPEED[0]}\nold\n{SPEED[1]}\nb\n")
@@ -170,4 +179,7 @@ def test_the_speed_block_comes_from_bench_json(tmp_path):
     assert "cpu-x, 2 cores" in text
     assert "| neighbour_skin=0.1 | 1.1 | 1.15 | 2e-12 | yes |" in text
     assert "2D, 9,938 to 99,975 particles: exponent 1.02." in text
-    assert "speed-up 2)" in text
+    assert "speed-up 2; tiles over rows 1.2)" in text
+    assert "3D, 1,014,324 particles: 0.26 s per step in rows of cells, 0.2 s in tiles " \
+        "(speed-up 1.3)." in text
+    assert "bounded (2D)" in text and "at most 1.5% of the larger step" in text

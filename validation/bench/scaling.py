@@ -271,7 +271,8 @@ def run(sizes, steps: int, log=print, order_size: tuple = ORDER_SIZE["full"],
         ok = [r for r in rows if r["dim"] == dim and "error" not in r]
         for a, b in zip(ok, ok[1:], strict=False):
             decades.append({"dim": dim, "from": a["particles"], "to": b["particles"],
-                            "exponent": _slope([a, b])})
+                            "exponent": _slope([a, b]),
+                            "exponent_fluid": _slope([a, b], "fluid_particles")})
     return {"runs": rows, "exponent": exponent, "exponent_fluid": fluid,
             "marginal_bytes_per_particle": marginal, "per_decade": decades, "steps": steps,
             "rounds": rounds, "cell_order": cell_order(order_size, tile_size, steps, rounds, log)}

@@ -246,8 +246,10 @@ def _scaling_lines(scaling: dict) -> list:
                      f"particles (the sizes take turns, {scaling.get('rounds', 1)} windows "
                      f"each, median).")
     for row in scaling.get("per_decade", []):
+        fluid = (f" ({_num(row['exponent_fluid'])} against the fluid particles)"
+                 if "exponent_fluid" in row else "")
         lines.append(f"{row['dim']}D, {int(row['from']):,} to {int(row['to']):,} particles: "
-                     f"exponent {_num(row['exponent'])}.")
+                     f"exponent {_num(row['exponent'])}{fluid}.")
     order = scaling.get("cell_order")
     if order and "error" not in order:
         lines.append(f"{order['dim']}D, {order['particles']:,} particles in a shuffled order: "
