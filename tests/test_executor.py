@@ -2,6 +2,7 @@
 on a scheduler started by hand, a lost worker's run retried once, and a run whose
 workers are all lost twice marked failed without hanging."""
 
+import contextlib
 import json
 import os
 import signal
@@ -88,18 +89,30 @@ def test_a_scheduler_started_by_hand_gives_the_same_results(scheduler, tmp_path)
     assert a["metrics"] == b["metrics"] and a["status"] == b["status"] == "ok"
 
 
-def _kill_the_worker_running_it(client, timeout=120.0, avoid=()):
-    """SIGKILL the worker process that is running the suite's job; its address."""
+def _starts(folder: Path) -> int:
+    """The starts the job in ``folder`` has counted so far (0 before its first)."""
+    for path in folder.rglob(".attempts"):
+        with contextlib.suppress(OSError, ValueError):
+            return int(path.read_text() or 0)
+    return 0
+
+
+def _kill_the_worker_running_it(client, folder: Path, start: int = 1, timeout=120.0,
+                                avoid=()):
+    """SIGKILL the worker process that is running the suite's job once the job has
+    counted its ``start``-th start in ``folder`` (so the kill falls inside that run, not
+    before or after it); the worker's address."""
     end = time.monotonic() + timeout
     while time.monotonic() < end:
-        for worker, keys in client.processing().items():
-            if worker not in avoid and any(str(k).startswith("run-") for k in keys):
-                pid = client.run(os.getpid, workers=[worker])[worker]
-                time.sleep(1.5)  # into the run, past its start
-                os.kill(pid, signal.SIGKILL)
-                return worker
-        time.sleep(0.1)
-    raise AssertionError("the job never started on a worker")
+        busy = [w for w, keys in client.processing().items()
+                if w not in avoid and any(str(k).startswith("run-") for k in keys)]
+        if busy and _starts(folder) >= start:
+            pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
+            time.sleep(0.3)  # into the run (about 5 s), past its start
+            os.kill(pid, signal.SIGKILL)
+            return busy[0]
+        time.sleep(0.02)
+    raise AssertionError(f"the job never counted start {start} on a worker")
 
 
 def test_a_lost_worker_is_replaced_and_its_run_retried(scheduler, tmp_path):
@@ -108,7 +121,7 @@ def test_a_lost_worker_is_replaced_and_its_run_retried(scheduler, tmp_path):
     (tmp_path / "undisturbed").mkdir()
     proc = _sweep(tmp_path / "killed", LONG_RUN[0], "--dx", LONG_RUN[1], "--scheduler",
                   address)
-    _kill_the_worker_running_it(client)
+    _kill_the_worker_running_it(client, tmp_path / "killed")
     out, _ = proc.communicate(timeout=600)
     assert proc.returncode == 0, out[-2000:]
     calm = _sweep(tmp_path / "undisturbed", LONG_RUN[0], "--dx", LONG_RUN[1])
@@ -124,8 +137,8 @@ def test_a_run_whose_workers_die_twice_fails_and_the_command_ends(scheduler, tmp
     address, client = scheduler
     start = time.monotonic()
     proc = _sweep(tmp_path, LONG_RUN[0], "--dx", LONG_RUN[1], "--scheduler", address)
-    first = _kill_the_worker_running_it(client)
-    _kill_the_worker_running_it(client, avoid=(first,))
+    first = _kill_the_worker_running_it(client, tmp_path)
+    _kill_the_worker_running_it(client, tmp_path, start=2, avoid=(first,))
     out, _ = proc.communicate(timeout=300)
     assert proc.returncode == 1, out[-2000:]
     assert "failed" in out and time.monotonic() - start < 300
