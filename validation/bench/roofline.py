@@ -157,7 +157,7 @@ def segment(sim, t_stop: float, threads: int, repeats: int) -> dict:
     times = {k: v / steps for k, v in sim.phase_times().items()}
     fluid, wall = ceiling.pair_counts(sim)
     bw = bandwidth(threads, repeats=repeats)
-    rate = flop_rate(sim, threads, repeats=repeats)
+    rate = flop_rate(sim, threads, repeats=repeats)  # evaluates: the record both read
     loops = shaped.rates(sim, COUNTS, threads, repeats=repeats)
     n = sim.state.x.shape[0]
     work = phase_work(fluid, wall, sim.nf, n - sim.nf)
@@ -205,7 +205,7 @@ def run(dx: float, threads: tuple, t_end: float, segments: int, repeats: int,
         out["step_bound_s"][t] = mid["bound"]
         out["step_multiple"][t] = mid["multiple"]
         out["step_bound_peak_s"][t] = mid["peak_bound"]
-        out["step_multiple_peak"][t] = float(np.median([r["peak_multiple"] for r in rows]))
+        out["step_multiple_peak"][t] = mid["peak_multiple"]
         out["step_multiples"][t] = [r["multiple"] for r in rows]
         rates = ", ".join(f"{k} {v / 1e9:.2f}" for k, v in mid["loops"].items())
         log(f"bench: roofline, {t} thread(s): B = {mid['bandwidth'] / 1e9:.2f} GB/s, peak F "

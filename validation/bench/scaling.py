@@ -135,6 +135,7 @@ class Worker:
             self.proc.stdin.flush()
             mem = self._reply()
         self.proc.wait()
+        self.err.close()
         if self.error:
             return {"dim": self.dim, "particles": int(self.n), "error": self.error}
         s_step = float(np.median(windows))

@@ -99,13 +99,13 @@ def rows_of(sim, phase: str):
 
 
 def rates(sim, counts: dict, threads: int, repeats: int = 5) -> dict:
-    """{phase: attainable flops per second} of each pair loop of ``VALUES`` on ``sim``'s
-    record (after one evaluation) at ``threads`` threads: the phase's flops per pair
-    (``counts[phase][2]``) times the record's pairs over the median time of its kernel."""
+    """{phase: attainable flops per second} of each pair loop of ``VALUES`` on the record
+    of ``sim``'s last evaluation, at ``threads`` threads: the flops per pair of the kernel
+    shaped to the phase (``counts[phase][2]`` flops per pair) times the record's pairs
+    over the kernel's median time."""
     if sim.state.x.shape[1] != 2:
         raise ValueError("the shaped kernels are written for a 2D scene")
     numba.set_num_threads(threads)
-    sim.evaluate()
     c = sim.cells
     out = {}
     for phase, values in VALUES.items():
