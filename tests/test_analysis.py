@@ -24,29 +24,40 @@ def _run(across, error, wall=1.0, status="ok", scheme="wcsph"):
 def test_observed_order_of_a_synthetic_sweep(order):
     runs = [_run(n, 3.0 * n ** -order) for n in (10, 20, 40, 80)]
     conv = A.observed_order(runs)
-    assert conv["order"] == pytest.approx(order, abs=1e-9)
+    assert conv["order"] == pytest.approx(order, abs=1e-9) and conv["reason"] == ""
     assert conv["converges"] and conv["points"] == 4
+    assert conv["stderr"] == pytest.approx(0.0, abs=1e-9)
 
 
-def test_observed_order_with_noise_and_failures():
+def test_the_order_carries_the_standard_error_of_its_fit():
     rng = np.random.default_rng(3)
-    runs = [_run(n, n ** -2.0 * (1 + 0.05 * rng.standard_normal())) for n in (10, 20, 40)]
-    runs.append(_run(80, 0.1, status="diverged"))  # a diverged run has no error
+    runs = [_run(n, n ** -2.0 * (1 + 0.05 * rng.standard_normal())) for n in (10, 20, 40, 80)]
     conv = A.observed_order(runs)
-    assert conv["points"] == 3 and conv["order"] == pytest.approx(2.0, abs=0.15)
-    flat = A.observed_order([_run(n, 0.05) for n in (10, 20, 40)])
-    assert not flat["converges"] and flat["order"] == pytest.approx(0.0, abs=1e-12)
-    assert not A.observed_order([_run(10, 0.1)])["converges"]
+    x, y = np.log([10, 20, 40, 80]), np.log([A.error(r) for r in runs])
+    _, cov = np.polyfit(x, y, 1, cov="unscaled")
+    resid = y - np.polyval(np.polyfit(x, y, 1), x)
+    assert conv["order"] == pytest.approx(2.0, abs=0.15)
+    assert conv["stderr"] == pytest.approx(math.sqrt(cov[0, 0] * resid @ resid / 2), rel=1e-9)
 
 
-def test_the_fit_leaves_out_levels_before_the_asymptotic_range():
-    # the coarsest level is luckily accurate; from 20 across on the error halves each time
-    runs = [_run(10, 0.01)] + [_run(n, 20.0 / n) for n in (20, 40, 80)]
-    conv = A.observed_order(runs)
-    assert conv["points"] == 3 and conv["span"] == pytest.approx(4.0)
-    assert conv["order"] == pytest.approx(1.0, abs=1e-9)
-    kept = A.asymptotic(np.array([10, 20, 40.0]), np.array([0.3, 0.1, 0.2]))
-    assert kept.tolist() == [False, True, True]  # no falling run: the two finest
+@pytest.mark.parametrize("errors, why", [
+    ((0.2, 0.1), "2 finished level(s) of 2"),
+    ((0.3, 0.1, 0.2), "does not fall from 20 to 40"),
+    ((0.4, 0.45, 0.1), "does not fall from 10 to 20"),
+    ((0.05, 0.05, 0.05), "does not fall"),
+    ((2.9e-8, 3.8e-6, 2.7e-8), "does not fall"),
+])
+def test_no_order_without_three_falling_levels(errors, why):
+    conv = A.observed_order([_run(10 * 2 ** k, e) for k, e in enumerate(errors)])
+    assert math.isnan(conv["order"]) and not conv["converges"] and why in conv["reason"]
+
+
+def test_no_order_with_a_diverged_level_or_below_the_noise_floor():
+    runs = [_run(n, n ** -1.0) for n in (10, 20, 40)] + [_run(80, 0.1, status="diverged")]
+    assert "3 finished level(s) of 4" in A.observed_order(runs)["reason"]
+    low = [_run(n, 1e-6 * n ** -1.0) for n in (10, 20, 40)]
+    assert "noise floor" in A.observed_order(low, floor=1e-7)["reason"]
+    assert A.observed_order(low, floor=1e-9)["order"] == pytest.approx(1.0)
 
 
 def test_pareto_front():
@@ -122,16 +133,40 @@ def test_stability_axes_in_scene_units_and_thinned_for_quick():
     assert len(smap.jobs(quick=True)) == 2 * 2
 
 
-@pytest.mark.parametrize("gerris_error, agree", [(0.17, True), (0.004, False)])
-def test_grid_solvers_cross_check_within_the_gate_limit(gerris_error, agree):
-    def grid(solver, error, across):
-        return {"case": "droplet_oscillation", "solver": solver, "scheme": solver,
-                "group": "sweep", "gated": True, "status": "ok", "cells_across": across,
-                "metrics": {"period_error": error}}
+def _grid(solver, t, y, **metrics):
+    return {"case": "dam_break", "solver": solver, "scheme": solver, "group": "sweep",
+            "gated": True, "status": "ok", "cells_across": 40, "metrics": metrics,
+            "series": {"front": {"t": list(t), "y": list(y)}}}
 
-    rows = A.cross_check([grid("interfoam", 0.18, 40), grid("gerris", gerris_error, 25.6),
-                          _run(10, 0.1)])
-    [row] = [r for r in rows if r["metric"] == "period_error"]
-    assert row["agree"] is agree and row["difference"] == pytest.approx(
-        abs(0.18 - gerris_error))
-    assert A.cross_check([grid("interfoam", 0.18, 40)]) == []  # one grid solver: no row
+
+def test_equal_and_opposite_errors_are_not_cross_checked():
+    """Two solvers 4% either side of one exact front have errors of equal size, but their
+    fronts are 8% apart: they do not confirm each other on a 5% limit."""
+    from validation.rescore import agreement
+
+    t = np.linspace(0.0, 0.2, 41)
+    exact = 0.06 + 0.5 * t
+    a, b = _grid("interfoam", t, 1.04 * exact), _grid("gerris", t, 0.96 * exact)
+    row = agreement(a, b, "front_vs_reference", {"series": "front"}, 0.05)
+    assert row["difference"] == pytest.approx(0.08 / 0.96) and not row["agree"]
+    same = agreement(a, _grid("gerris", t, 1.03 * exact), "m", {"series": "front"}, 0.05)
+    assert same["agree"] and same["difference"] == pytest.approx(0.01 / 1.03)
+    a["metrics"], b["metrics"] = {"front_speed": 0.52}, {"front_speed": 0.48}
+    scalar = agreement(a, b, "front_speed_error", {"metric": "front_speed"}, 0.05)
+    assert scalar["difference"] == pytest.approx(0.08) and not scalar["agree"]
+    a["metrics"], b["metrics"] = {"e": 0.03}, {"e": 0.03}
+    assert not agreement(a, b, "e", {"triangle": True}, 0.05)["agree"]
+
+
+def test_the_cross_check_compares_solutions_within_the_stricter_limit():
+    from validation.rescore import cross_check
+
+    t = np.linspace(0.0, 0.2, 41)
+    front = 0.06 + 0.5 * t
+    rows = cross_check([_grid("interfoam", t, front, front_speed=0.5),
+                        _grid("gerris", t, 1.01 * front, front_speed=0.5),
+                        _run(10, 0.1)])
+    by = {r["metric"]: r for r in rows}
+    assert by["front_vs_reference"]["agree"] and by["front_speed_error"]["agree"]
+    assert by["front_vs_reference"]["difference"] == pytest.approx(0.01 / 1.01, rel=1e-3)
+    assert cross_check([_grid("interfoam", t, front)]) == []  # one grid solver: no row

@@ -2,47 +2,60 @@
 defaults), against the references only. The regression tier (``test_regression.py``)
 compares against stored results and is kept apart from these.
 
-A gate the method is known to fail is a strict expected failure that names its
-exception, and it carries a bound: the measured value plus a stated margin, asserted
-before the gate, so that a known failure that gets worse fails loudly.
+The known failures are those of each case's ledger (``cases/<case>/known_failures.toml``,
+:mod:`validation.ledger`) at the gate resolution: each is a strict expected failure, and
+its bound (the measured value plus its measured spread) is checked before the gate, so
+that a known failure that gets worse, or ends with another status, fails loudly, and one
+that passes fails as an unexpected pass until the ledger loses it.
 """
 
 import pytest
 
 from validation.case import case_names, get_case
+from validation.ledger import case_verdict
 from validation.params import build_params
 from validation.runner import run_sph
 
 pytestmark = pytest.mark.gates
-# case: (reason, {metric: bound}); each bound is the value measured at the gate
-# resolution plus a margin of about 15% of it
-KNOWN_FAILURES = {
-    "dam_break_impact": ("the mean pressure at P1 after the run-up is 56% above Lobovsky et "
-                         "al.'s at dx = H/60 with free-slip walls (0.93 against 0.59 rho g "
-                         "H); with no-slip walls it is within 3% at H/30: the load after "
-                         "the run-up depends on dissipation at the walls that the 2D "
-                         "model does not have", {"p1_plateau_error": 0.65,
-                                                 "p1_impact_time_error": 0.03}),
-}
+
+
+def known_here(name: str, method: str) -> list:
+    """[(metric, level, cause)] of the ledger of case ``name`` for ``method`` at the
+    case's default resolution."""
+    case = get_case(name)
+    p = case.Params()
+    across = getattr(p, case.SCALE) / p.dx
+    return [(k.metric, k.level(across), k.cause) for k in case_verdict(name).known
+            if k.method == method and k.level(across) is not None]
+
+
+def param(name: str, method: str, *rest):
+    """A test parameter, a strict expected failure when the ledger knows one here."""
+    known = known_here(name, method)
+    if not known:
+        return pytest.param(name, *rest)
+    why = "; ".join(f"{m}: {cause}" for m, _, cause in known)
+    return pytest.param(name, *rest, marks=pytest.mark.xfail(reason=why, strict=True,
+                                                             raises=AssertionError))
+
+
+def _within_known_bounds(name: str, method: str, result: dict) -> None:
+    """A known failure beyond its bound, or with another status than the ledger's, raises
+    a RuntimeError: not an AssertionError, so that a strict expected failure cannot
+    absorb it; so does a run that did not finish where the ledger expects it to."""
+    known = known_here(name, method)
+    statuses = {level.status for _, level, _ in known} or {"ok"}
+    if result["status"] not in statuses:
+        raise RuntimeError(f"{name} {method}: {result['status']} {result['reason']}; the "
+                           f"ledger expects {', '.join(sorted(statuses))}")
+    worse = {m: level.quantity(result, m) for m, level, _ in known
+             if not level.quantity(result, m) <= level.bound}
+    if worse:
+        raise RuntimeError(f"{name} {method}: beyond the bound of a known failure: {worse}")
+
+
 GATED = [n for n in case_names() if any("wcsph" in g.schemes for g in get_case(n).GATES)]
-CASES = [
-    pytest.param(name, marks=pytest.mark.xfail(reason=KNOWN_FAILURES[name][0], strict=True,
-                                               raises=AssertionError))
-    if name in KNOWN_FAILURES else name
-    for name in GATED
-]
-
-
-def _finished_within_known_bounds(name: str, result: dict, known: dict) -> None:
-    """A run that did not finish, or a known failure beyond its bound, raises a
-    RuntimeError: not an AssertionError, so that a strict expected failure cannot absorb
-    it."""
-    bounds = known.get(name, ("", {}))[1]
-    worse = {m: result["metrics"].get(m) for m, b in bounds.items()
-             if not result["metrics"].get(m, float("inf")) <= b}
-    if result["status"] != "ok" or worse:
-        raise RuntimeError(f"{name}: {result['status']} {result['reason']}; beyond the "
-                           f"bound of a known failure: {worse}")
+CASES = [param(name, "sph-wcsph") for name in GATED]
 
 
 @pytest.mark.parametrize("name", CASES)
@@ -52,7 +65,7 @@ def test_wcsph_gates(name, tmp_path, record_property):
     result = run_sph(case, "wcsph", params, tmp_path, show_progress=False)
     for gate in result["gates"]:
         record_property(gate["metric"], gate["value"])
-    _finished_within_known_bounds(name, result, KNOWN_FAILURES)
+    _within_known_bounds(name, "sph-wcsph", result)
     assert result["gates"], "every case here has at least one wcsph gate"
     failed = [g for g in result["gates"] if not g["pass"]]
     assert not failed, failed
@@ -71,8 +84,9 @@ def test_wcsph_hydrostatic_column_from_uniform_density_settles(tmp_path):
     assert result["metrics"]["pressure_l2"] <= gate.limit, result["metrics"]
 
 
-MULLER_GATED = sorted({(n, g.variant or "plain") for n in case_names()
-                       for g in get_case(n).GATES if "muller" in g.schemes})
+MULLER_GATED = [param(n, f"sph-muller+{v}", v) if v != "plain" else param(n, "sph-muller", v)
+                for n, v in sorted({(n, g.variant or "plain") for n in case_names()
+                                    for g in get_case(n).GATES if "muller" in g.schemes})]
 
 
 @pytest.mark.parametrize("name, variant", MULLER_GATED)
@@ -86,27 +100,17 @@ def test_muller_gates_in_the_variant_they_name(name, variant, tmp_path):
     result = run_sph(case, "muller", params, tmp_path, show_progress=False,
                      scheme_overrides=variant_options("muller", variant))
     assert result["variant"] == variant
+    _within_known_bounds(name, "sph-muller" + ("" if variant == "plain" else f"+{variant}"),
+                         result)
     gates = [g for g in result["gates"] if g.get("variant", "plain") == variant]
     assert gates, "every pair here has a gate"
     failed = [g for g in gates if not g["pass"]]
     assert not failed, (result["status"], result["reason"], failed)
 
 
-# dfsph meets the engineering gates on the Poiseuille channel and the dam break; on the
-# column at rest it is known to fail
-DFSPH_KNOWN = {
-    "hydrostatic_column": ("the pressure of the column at rest scatters from particle to "
-                           "particle and grows too steep with depth: pressure_l2 0.23 at "
-                           "H/30; the constant-density system barely sees a particle-scale "
-                           "pattern of stiffness", {"pressure_l2": 0.27}),
-}
 # the impact and the drop take 30 s and more with dfsph: make validate scores them
-DFSPH_CASES = [
-    pytest.param(name, marks=pytest.mark.xfail(reason=DFSPH_KNOWN[name][0], strict=True,
-                                               raises=AssertionError))
-    if name in DFSPH_KNOWN else name
-    for name in ("hydrostatic_column", "poiseuille", "dam_break")
-]
+DFSPH_CASES = [param(name, "sph-dfsph") for name in ("hydrostatic_column", "poiseuille",
+                                                      "dam_break")]
 
 
 @pytest.mark.parametrize("name", DFSPH_CASES)
@@ -114,7 +118,7 @@ def test_dfsph_meets_the_engineering_gates(name, tmp_path):
     case = get_case(name)
     params = build_params(case.Params, {})
     result = run_sph(case, "dfsph", params, tmp_path, show_progress=False)
-    _finished_within_known_bounds(name, result, DFSPH_KNOWN)
+    _within_known_bounds(name, "sph-dfsph", result)
     assert result["gates"], "every case here gates dfsph"
     failed = [g for g in result["gates"] if not g["pass"]]
     assert not failed, failed

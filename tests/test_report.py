@@ -20,15 +20,14 @@ pytestmark = pytest.mark.smoke
 def test_validate_writes_results_and_exits_by_the_gates(quick_report):
     work, proc = quick_report
     data = json.loads((work / "reports" / "results.json").read_text())
-    assert set(data) == {"runs", "summary"}
+    assert set(data) == {"runs", "summary", "cross_check"}
     summary = data["summary"]
     assert summary["runs"] == len(data["runs"]) > 100
     cases = {r["case"] for r in data["runs"]}
     assert cases == set(case_names())
     assert {r["solver"] for r in data["runs"]} == {"sph", "interfoam", "gerris"}
-    assert proc.returncode == (1 if summary["gates_failed"] else 0), proc.stderr[-2000:]
-    if summary["gates_failed"]:
-        assert "failed gates:" in proc.stdout
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-2000:]
+    assert summary["gates_red"] == 0 and summary["gates"] == sum(summary["verdicts"].values())
 
 
 def _local_refs(html: str) -> list:

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from sph.schemes import variant_of, variant_options
-from validation.case import Gate, check_gates, counts
+from validation.case import Gate, check_gates
 from validation.diagnosis import closest_pair, diagnose, sentence
 from validation.plan import sweep_jobs, variants
 from validation.report.analysis import method, variants_table
@@ -48,10 +48,6 @@ def test_a_gate_naming_a_variant_scores_only_that_variant():
     assert check_gates([gate], {"unfinished": 0.0}, "wcsph", "clamped") == []
     [checked] = check_gates([gate], {"unfinished": 0.3}, "muller", "clamped")
     assert not checked["pass"] and checked["every_level"] and checked["variant"] == "clamped"
-    coarse = {"gated": False, "group": "sweep"}
-    assert counts(coarse, checked) and not counts(coarse, {"pass": True})
-    assert not counts({"gated": False, "group": "stability:m"}, checked)
-    assert counts({"gated": True, "group": "sweep"}, {"pass": True})
 
 
 def test_unfinished_is_zero_only_for_a_run_that_ended_ok():

@@ -41,6 +41,11 @@ class CaseModule(Protocol):
     report), ``REFERENCES`` (names of tables in ``validation/reference`` the page cites),
     ``FREE_SURFACE`` (True: the page shows particle snapshots), ``ORDER`` (an integer
     placing the case in lists; default 100, then by name).
+
+    Beside the module, ``verdict.toml`` (optional, :mod:`validation.ledger`) holds the
+    case's known-failure ledger, the solution behind each gated metric on which two
+    solvers are compared, the metrics measured against a solver's own output, and the
+    noise floor of its convergence.
     """
 
     NAME: str
@@ -65,8 +70,9 @@ RUN_METRICS = {
 class Gate:
     """An accuracy gate: ``metric <= limit`` for the listed schemes, with where the limit
     comes from. ``variant`` (a named variant of the scheme, ``sph.schemes.variant_of``)
-    restricts it to the runs of that variant; ``every_level`` makes it count at every
-    resolution of the sweep, not only at the gated one."""
+    restricts it to the runs of that variant. A gate counts at the gate resolution and at
+    every finer one (``validation.verdict``); ``every_level`` makes it count at the coarser
+    resolutions of the sweep too."""
 
     metric: str
     limit: float
@@ -85,10 +91,12 @@ class Gate:
             return True
         return scheme in self.schemes and self.variant in (None, variant or "plain")
 
-    def check(self, value: float) -> dict:
-        ok = bool(value == value and value <= self.limit)
+    def check(self, value: float, status: str = "ok") -> dict:
+        """The gate checked against ``value`` of a run that ended with ``status``: a run
+        that did not end ``ok`` fails every gate, whatever its value."""
+        ok = bool(status == "ok" and value == value and value <= self.limit)
         out = {"metric": self.metric, "value": value, "limit": self.limit, "pass": ok,
-               "why": self.why}
+               "why": self.why, "status": status}
         if self.variant:
             out["variant"] = self.variant
         if self.every_level:
@@ -97,21 +105,16 @@ class Gate:
 
 
 def check_gates(gates, metrics: dict, scheme: str | None = None,
-                variant: str | None = None) -> list:
+                variant: str | None = None, status: str = "ok") -> list:
     """Each gate of ``gates`` that applies to ``scheme`` in ``variant`` (all of them when
-    ``scheme`` is None), checked against ``metrics``; a metric that is missing or null
-    (NaN as stored in JSON) counts as NaN and fails."""
+    ``scheme`` is None), checked against ``metrics`` of a run that ended with ``status``;
+    a metric that is missing or null (NaN as stored in JSON) counts as NaN and fails, and
+    so does every gate of a run that did not end ``ok``."""
     def value(name):
         v = metrics.get(name)
         return math.nan if v is None else v
 
-    return [g.check(value(g.metric)) for g in gates if g.applies(scheme, variant)]
-
-
-def counts(run: dict, gate: dict) -> bool:
-    """Whether ``gate`` (as checked) of ``run`` counts toward the suite's verdict: at the
-    gated resolution, and at every resolution of the sweep for an ``every_level`` gate."""
-    return bool(run.get("gated") or (gate.get("every_level") and run.get("group") == "sweep"))
+    return [g.check(value(g.metric), status) for g in gates if g.applies(scheme, variant)]
 
 
 @dataclass

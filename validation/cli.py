@@ -127,6 +127,10 @@ def _parser() -> argparse.ArgumentParser:
     rep.add_argument("--readme", metavar="FILE",
                      help="with --markdown: also rewrite the measured block of the scheme "
                           "variants in FILE (between its markers)")
+    led = sub.add_parser("ledger", help="rewrite each case's known_failures.toml from the "
+                         "failing gates of reports/results.json, spreads measured")
+    led.add_argument("--results", default="reports/results.json", metavar="FILE",
+                     help="the judged results of a validate (default: reports/results.json)")
     sw = sub.add_parser("sweep", help="one case at several resolutions, with the order "
                         "of convergence")
     _case_arg(sw)
@@ -236,7 +240,9 @@ def cmd_run(args, argv) -> int:
     for name, value in result["metrics"].items():
         print(f"  {name} = {value:.6g}")
     for g in result["gates"]:
-        print(f"  gate {g['metric']} <= {g['limit']:g}: {'pass' if g['pass'] else 'FAIL'}")
+        status = "" if result["status"] == "ok" else f" (the run {result['status']})"
+        print(f"  gate {g['metric']} <= {g['limit']:g}: "
+              f"{'pass' if g['pass'] else 'FAIL'}{status}")
     print(f"  wrote {out}/result.json")
     return 0 if result["status"] == "ok" else 1
 
@@ -310,11 +316,29 @@ def cmd_report(folder: Path = Path("reports"), markdown: str | None = None,
         data = json.loads(path.read_text())
     except (OSError, json.JSONDecodeError) as exc:
         raise InputError(f"{path}: cannot read it ({exc}); run make validate first") from None
-    print(f"wrote {write_report(data['runs'], data['summary'], folder)}")
+    index = write_report(data["runs"], data["summary"], folder, data.get("cross_check", []))
+    print(f"wrote {index}")
     if markdown:
         from validation.report.markdown import write_markdown
 
         print(f"wrote {write_markdown(data, Path(markdown), Path(readme) if readme else None)}")
+    return 0
+
+
+def cmd_ledger(path: Path) -> int:
+    """Every case's ledger rewritten from the failing counted gates of ``path``, each
+    level's spread measured by running the failing SPH runs in the other builds."""
+    import json
+
+    from validation.ledger import measure_spreads, write_ledgers
+
+    try:
+        results = json.loads(path.read_text())["runs"]
+    except (OSError, json.JSONDecodeError, KeyError) as exc:
+        raise InputError(f"{path}: cannot read its runs ({exc}); run make validate "
+                         "first") from None
+    for written in write_ledgers(results, measure_spreads(results)):
+        print(f"wrote {written}")
     return 0
 
 
@@ -363,6 +387,8 @@ def _dispatch(args, argv) -> int:
         from validation.gerris.refs import regenerate as gerris_regenerate
 
         return gerris_regenerate(cases=args.case or None)
+    if args.command == "ledger":
+        return cmd_ledger(Path(args.results))
     if args.command == "regression-update":
         from validation.regression import update
 

@@ -3,13 +3,20 @@
 from the accuracy gates: a gate asks whether a method is accurate enough, this asks
 whether the code still gives what it gave.
 
-Tolerances come from a measurement, not a guess. The runs are deterministic (the suite
-finds them bitwise identical on 1 and 2 threads), so what can move a metric without a
-change of the method is the order of floating-point operations: a new compiler, CPU or
-summation order. ``make regression-update`` therefore runs each case twice, once as
-usual (LLVM fast-math, which may reassociate sums) and once with strict IEEE arithmetic
-(``fastmath=False``), and sets each metric's tolerance to ``MARGIN`` times the difference
-between the two, with a floor of ``REL_FLOOR`` of the value.
+Tolerances come from a measurement, not a guess. What moves a metric without a change of
+the method is the order and kind of floating-point operations, which differ between
+processors: Numba compiles for the host, so another processor vectorises and fuses
+differently. ``make regression-update`` therefore runs each case in three builds that
+differ as processors do (:data:`BUILDS`): the host with LLVM fast-math, strict IEEE
+arithmetic (``fastmath=False``), and a generic processor target
+(``NUMBA_CPU_NAME=generic``, no vector extensions). A metric's spread is its largest
+distance from the host build's value; its tolerance is the smallest of ``MARGIN`` times
+that spread, ``REL_CAP`` of the value and half of the gate's margin on that metric.
+
+A run is chaotic when its status differs between builds, or when a metric's spread is
+beyond that tolerance's caps: its value then depends on the processor. A chaotic run
+whose status holds in every build is compared on its status only; one whose status does
+not is left out of the tier. The file lists both, with the measured reason.
 """
 
 from __future__ import annotations
@@ -18,13 +25,21 @@ import dataclasses
 import json
 import math
 import os
+from contextlib import contextmanager
 
 from validation.case import CASES_DIR, case_names
 from validation.result import write_json
 
 MARGIN = 10.0
-REL_FLOOR = 1e-9
+REL_CAP = 0.01
 FILE = "regression.json"
+# build: (scheme options, environment of the worker processes, folder suffix)
+BUILDS = {
+    "host_fastmath": ({}, {}, ""),
+    "strict_ieee": ({"fastmath": False}, {}, "-strict-ieee"),
+    "generic_cpu": ({}, {"NUMBA_CPU_NAME": "generic", "NUMBA_CPU_FEATURES": ""},
+                    "-generic-cpu"),
+}
 
 
 def regression_jobs(cases=None) -> list:
@@ -41,43 +56,101 @@ def run_key(r: dict) -> str:
     return r["scheme"] + ("" if variant == "plain" else f"+{variant}")
 
 
-def _tolerance(value, strict) -> float | None:
-    if value is None or not math.isfinite(value):
-        return None  # a NaN must stay NaN
-    if strict is None or not math.isfinite(strict):
-        return abs(value)  # round-off alone decides whether it is finite: 100%
-    return max(MARGIN * abs(value - strict), REL_FLOOR * abs(value), 1e-300)
+@contextmanager
+def environment(values: dict):
+    """``os.environ`` with ``values`` set while the block runs (worker processes started
+    inside it inherit them)."""
+    before = {k: os.environ.get(k) for k in values}
+    os.environ.update(values)
+    try:
+        yield
+    finally:
+        for k, v in before.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
 
 
-def _entry(r: dict, strict: dict) -> dict:
-    metrics = {}
-    for name, value in sorted(r.get("metrics", {}).items()):
-        other = strict.get("metrics", {}).get(name)
-        metrics[name] = {"value": value, "tolerance": _tolerance(value, other),
-                         "strict_ieee": other}
-    return {"dx": r["params"]["dx"], "status": r["status"], "metrics": metrics}
+def run_builds(jobs: list, workers: int = 0) -> dict:
+    """{build: results of ``jobs``, in order} for every build of :data:`BUILDS`, each
+    build's runs in folders of their own (reused when finished)."""
+    from validation.suite import code_digest, run_all
+
+    digest, out = code_digest(), {}
+    for build, (options, env, suffix) in BUILDS.items():
+        mine = [dataclasses.replace(j, out=j.out + suffix,
+                                    scheme_overrides={**j.scheme_overrides, **options})
+                for j in jobs]
+        with environment(env):
+            out[build] = run_all(mine, digest, "", workers or os.cpu_count() or 1)
+    return out
+
+
+def spread(values: list) -> float:
+    """The largest distance of a build's value from the first (host) build's; inf when
+    only some are finite, 0 when none is."""
+    finite = [v is not None and math.isfinite(v) for v in values]
+    if not any(finite):
+        return 0.0
+    if not all(finite):
+        return math.inf
+    return max(abs(v - values[0]) for v in values)
+
+
+def cap(value: float, margin: float | None) -> float:
+    """The most a tolerance may be: ``REL_CAP`` of the value and half the gate's margin."""
+    out = REL_CAP * abs(value)
+    return min(out, 0.5 * abs(margin)) if margin is not None else out
+
+
+def gate_margins(r: dict) -> dict:
+    """{metric: limit - value} of the gates of run ``r``."""
+    return {g["metric"]: g["limit"] - g["value"] for g in r.get("gates", [])
+            if g.get("value") is not None and math.isfinite(g["value"])}
+
+
+def entry(runs: list) -> dict:
+    """The stored entry of one run measured in every build (host first)."""
+    host = runs[0]
+    statuses = {r["status"] for r in runs}
+    margins, metrics, wild = gate_margins(host), {}, []
+    for name, value in sorted(host.get("metrics", {}).items()):
+        values = [r.get("metrics", {}).get(name) for r in runs]
+        s = spread(values)
+        finite = value is not None and math.isfinite(value)
+        limit = cap(value, margins.get(name)) if finite else 0.0
+        if s > limit:
+            wild.append(f"{name} spreads {s:.3g} between builds, beyond {limit:.3g}")
+        metrics[name] = {"value": value, "spread": s,
+                         "tolerance": min(MARGIN * s, limit) if finite else None,
+                         "builds": dict(zip(BUILDS, values, strict=True))}
+    out = {"dx": host["params"]["dx"], "status": host["status"], "metrics": metrics}
+    if len(statuses) > 1:
+        return dict(out, chaotic="left out: its status differs between builds ("
+                    + ", ".join(f"{b} {r['status']}" for b, r in zip(BUILDS, runs,
+                                                                     strict=True)) + ")")
+    if wild:
+        return dict(out, chaotic="compared on its status only: " + "; ".join(wild))
+    return out
 
 
 def update(cases=None) -> int:
-    """Run the regression runs with and without fast-math and rewrite each case's file."""
-    from validation.suite import code_digest, run_all
+    """Run the regression runs in every build and rewrite each case's file."""
+    from validation.suite import code_digest
 
     jobs = regression_jobs(cases)
-    strict_jobs = [dataclasses.replace(j, out=j.out + "-strict-ieee", scheme_overrides={
-        **j.scheme_overrides, "fastmath": False}) for j in jobs]
-    workers = os.cpu_count() or 1
-    digest = code_digest()
-    results = run_all(jobs + strict_jobs, digest, "", workers)
-    base, strict = results[: len(jobs)], results[len(jobs):]
+    builds = run_builds(jobs)
     for name in cases or case_names():
-        entries = {run_key(r): _entry(r, s) for r, s in zip(base, strict, strict=True)
-                   if r["case"] == name}
+        entries = {run_key(rs[0]): entry(list(rs))
+                   for rs in zip(*builds.values(), strict=True) if rs[0]["case"] == name}
         write_json(CASES_DIR / name / FILE, {
-            "about": "metrics of the quick suite's gated SPH runs; tolerance = "
-                     f"{MARGIN:g} x |fast-math - strict IEEE|, at least {REL_FLOOR:g} "
-                     "relative (validation/regression.py); rewritten by "
-                     "make regression-update",
-            "code": digest, "runs": entries})
+            "about": f"metrics of the quick suite's gated SPH runs in the builds "
+                     f"{', '.join(BUILDS)}; tolerance = the least of {MARGIN:g} x the "
+                     f"spread between builds, {REL_CAP:g} of the value and half the gate's "
+                     "margin (validation/regression.py); rewritten by make "
+                     "regression-update",
+            "code": code_digest(), "runs": entries})
         print(f"wrote {CASES_DIR / name / FILE}")
     return 0
 
@@ -85,6 +158,13 @@ def update(cases=None) -> int:
 def stored(name: str) -> dict | None:
     path = CASES_DIR / name / FILE
     return json.loads(path.read_text()) if path.exists() else None
+
+
+def chaotic(name: str) -> dict:
+    """{run: why} of the runs of case ``name`` that the tier compares on status or leaves
+    out."""
+    data = stored(name) or {"runs": {}}
+    return {k: v["chaotic"] for k, v in data["runs"].items() if v.get("chaotic")}
 
 
 def drift(name: str, results: list) -> list[str]:
@@ -95,6 +175,8 @@ def drift(name: str, results: list) -> list[str]:
         return [f"{name}: no {FILE}; run make regression-update"]
     out = []
     for scheme, want in data["runs"].items():
+        if want.get("chaotic", "").startswith("left out"):
+            continue
         got = next((r for r in results if r["case"] == name and r["solver"] == "sph"
                     and run_key(r) == scheme and math.isclose(r["params"]["dx"], want["dx"])),
                    None)
@@ -104,9 +186,10 @@ def drift(name: str, results: list) -> list[str]:
         if got["status"] != want["status"]:
             out.append(f"{name} {scheme}: status expected {want['status']}, got "
                        f"{got['status']}")
+        if want.get("chaotic"):
+            continue
         for metric, w in want["metrics"].items():
-            value = got.get("metrics", {}).get(metric)
-            out += _check(f"{name} {scheme} {metric}", w, value)
+            out += _check(f"{name} {scheme} {metric}", w, got.get("metrics", {}).get(metric))
     return out
 
 
@@ -117,4 +200,3 @@ def _check(label: str, want: dict, value) -> list[str]:
     else:
         ok = value is not None and math.isfinite(value) and abs(value - exp) <= tol
     return [] if ok else [f"{label}: expected {exp!r}, got {value!r}, tolerance {tol!r}"]
-

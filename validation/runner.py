@@ -140,7 +140,7 @@ def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progr
     variant = variant_of(scheme_name, scheme_overrides)
     result = envelope(
         case, "sph", scheme_name, params, status, reason, metrics,
-        check_gates(case.GATES, metrics, scheme_name, variant), argv, variant=variant,
+        check_gates(case.GATES, metrics, scheme_name, variant, status), argv, variant=variant,
         scheme_parts=sim.scheme.describe(), scheme_overrides=dict(scheme_overrides or {}),
         particles=int(sim.state.x.shape[0]), fluid_particles=int(sim.nf), steps=res.steps,
         t_end=params.t_end, t_reached=res.t, wall_s=res.wall_s,

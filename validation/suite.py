@@ -14,28 +14,28 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import sys
 import time
 from dataclasses import replace
 from pathlib import Path
 
 from sph.loops import cache_dir
-from validation.case import counts, get_case
+from validation.case import get_case
 from validation.params import as_dict, build_params
 from validation.plan import Job, sweep_jobs, thread_jobs
-from validation.result import write_json
 from validation.stability import stability_jobs
 
 ROOT = Path(__file__).resolve().parents[1]
 FINISHED = ("ok", "diverged", "failed", "over_budget")
 
 
-# Code that cannot change a run's result: the report, the benchmark, the interFoam summary.
 # what no run's numbers depend on: the report, the benchmark, the grid solvers' summaries,
-# where runs execute, and the scoring against a grid reference (redone on every validate)
+# where runs execute, the command line, and what is redone on every validate from the
+# results (the scoring against a grid reference, the verdicts and their ledgers, the
+# regression tier's comparison)
 NOT_INPUTS = ("validation/report/", "validation/bench/", "validation/reference/interfoam",
               "validation/reference/gerris", "validation/executor.py",
-              "validation/rescore.py")
+              "validation/rescore.py", "validation/verdict.py", "validation/ledger.py",
+              "validation/regression.py", "validation/cli.py")
 
 
 def code_digest() -> str:
@@ -234,8 +234,9 @@ def _crashed(job: Job, exc: Exception) -> dict:
 def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: int = 0,
              stability: bool = True, cases=None, max_wall=None, max_memory=None,
              dry_run: bool = False, scheduler: str | None = None) -> int:
-    """Every run of the plan (only those of ``cases`` when given), the gates checked and
-    the report written; 1 when a gate fails."""
+    """Every run of the plan (only those of ``cases`` when given), the gates judged against
+    the known-failure ledgers and the report written; 1 on a new failure, a known failure
+    beyond its bound or a ledger entry that now passes (:mod:`validation.verdict`)."""
     from validation.foam.refs import foam_results
     from validation.foam.runner import foam_version, missing_tools
 
@@ -282,30 +283,6 @@ def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: i
         foam_note = f"{foam_note}; {note}" if foam_note else note
         results += [r for r in gerris_results() if cases is None or r["case"] in cases]
     from validation.rescore import against_grid_runs
+    from validation.verdict import finish
 
     return finish(against_grid_runs(results), digest, quick, report_dir, foam_note)
-
-
-def finish(results: list, digest: str, quick: bool, report_dir: Path, foam_note: str) -> int:
-    from validation.report import write_report
-
-    counted = [(r, g) for r in results for g in r.get("gates", []) if counts(r, g)]
-    failed = [(r, g) for r, g in counted if not g["pass"]]
-    summary = {"code": digest, "quick": quick, "runs": len(results),
-               "gates": len(counted),
-               "gates_failed": len(failed), "interfoam_source": foam_note or "runs",
-               "command": " ".join(sys.argv)}
-    write_json(Path(report_dir) / "results.json", {"runs": results, "summary": summary})
-    index = write_report(results, summary, Path(report_dir))
-    print(f"wrote {Path(report_dir) / 'results.json'} and {index}")
-    if failed:
-        print("\nfailed gates:")
-        print(f"  {'case':20s} {'solver':9s} {'scheme':9s} {'size':>10s} {'metric':18s} "
-              f"{'value':>9s} {'limit':>7s}")
-        for r, g in failed:
-            size = r.get("cells_across") or r["params"]["dx"]
-            value = "nan" if g["value"] is None else f"{g['value']:.4g}"
-            print(f"  {r['case']:20s} {r['solver']:9s} {r['scheme']:9s} {size:>10.4g} "
-                  f"{g['metric']:18s} {value:>9s} {g['limit']:7.4g}")
-        return 1
-    return 0

@@ -13,7 +13,7 @@ import os
 from validation.case import get_case
 from validation.params import InputError, build_params
 from validation.plan import foam_job, gerris_job, sph_job
-from validation.report.analysis import across, error, observed_order
+from validation.report.analysis import across, error, noise_floor, observed_order
 
 
 def sweep_jobs(case_name: str, solver: str, scheme: str, sizes: list,
@@ -87,9 +87,9 @@ def run_sweep(case_name: str, solver: str, scheme: str, dx: list, cells: list,
     for r in results:
         print(f"  {across(r):8.3g} {r['status']:>10} {error(r):20.5g} "
               f"{r.get('wall_s') or 0.0:9.2f} {r.get('steps') or 0:7d}")
-    conv = observed_order(results)
-    verdict = (f"observed order {conv['order']:.2f}" if conv["converges"] else
-               f"does not converge (fitted order {conv['order']:.2f} over "
-               f"{conv['points']} finite errors)")
+    conv = observed_order(sorted(results, key=across), noise_floor(case)[0])
+    verdict = (f"order not shown: {conv['reason']}" if conv["reason"] else
+               f"observed order {conv['order']:.2f} ± {conv['stderr']:.2f}"
+               + ("" if conv["converges"] else ", too low to call convergence"))
     print(f"  {verdict}")
     return 0 if all(r["status"] == "ok" for r in results) else 1

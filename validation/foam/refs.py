@@ -79,7 +79,8 @@ def committed_results(folder: Path, part: str, sizes: str, size: str, tool: str)
         for r in data["runs"]:
             r = rescored(case, r)
             metrics = {k: math.nan if v is None else v for k, v in r["metrics"].items()}
-            out.append(dict(r, reused=True, group="sweep", gates=check_gates(gates, metrics),
+            out.append(dict(r, reused=True, group="sweep",
+                            gates=check_gates(gates, metrics, status=r["status"]),
                             gated=r[size] == max(data["header"][sizes]),
                             source=f"committed summary {path.name} "
                                    f"({data['header'][tool]})"))

@@ -154,7 +154,7 @@ def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv
         foam, params, spec, files, case_dir, nprocs, timeout)
     result = envelope(
         case, "interfoam", "interfoam", params, status, reason, metrics,
-        check_gates(getattr(foam, "GATES", []), metrics), argv,
+        check_gates(getattr(foam, "GATES", []), metrics, status=status), argv,
         cells_across=cells, cells=spec.n_cells, nprocs=nprocs, steps=_steps(case_dir),
         t_end=spec.t_end, wall_s=wall, series=series, profiles=profiles, openfoam=version,
         post_key=post_key(case), case_dir="case", input_key=key, **(extra or {}))
@@ -225,7 +225,8 @@ def with_companions(case, params, result: dict, out_dir: Path, timeout=None) -> 
     if not changed:
         return result
     result = dict(result, metrics=metrics, metric_notes=notes, companions=done,
-                  gates=check_gates(getattr(foam, "GATES", []), metrics))
+                  gates=check_gates(getattr(foam, "GATES", []), metrics,
+                                    status=result["status"]))
     write_json(Path(out_dir) / "result.json", result)
     return result
 
@@ -261,7 +262,7 @@ def refresh(case, params, result: dict, out_dir: Path) -> dict:
     notes = metrics.pop("_why", {})
     result = dict(result, metrics=metrics, metric_notes=notes, series=series, profiles=profiles,
                   post_key=post_key(case),
-                  gates=check_gates(getattr(foam, "GATES", []), metrics))
+                  gates=check_gates(getattr(foam, "GATES", []), metrics, status="ok"))
     write_json(Path(out_dir) / "result.json", result)
     return with_companions(case, params, result, Path(out_dir))
 

@@ -181,7 +181,7 @@ def run_gerris(case, params, level: int, out_dir: Path, argv=None, timeout=None,
                                                      timeout)
     result = envelope(
         case, "gerris", "gerris", params, status, reason, metrics,
-        check_gates(getattr(part, "GATES", []), metrics), argv, level=level,
+        check_gates(getattr(part, "GATES", []), metrics, status=status), argv, level=level,
         cells_across=part.cells_across(params, level), t_end=params.t_end, wall_s=wall,
         series=series, gerris=version, input_key=input_key(files, version),
         post_key=post_key(case), case_dir="case", **(extra or {}))

@@ -12,13 +12,15 @@ from pathlib import Path
 import jinja2
 import numpy as np
 
-from validation.case import case_names, counts, get_case, optional_part
+from validation.case import case_names, get_case, optional_part
 from validation.diagnosis import sentence
 from validation.references import source_of
+from validation.regression import chaotic
 from validation.report import analysis as A
 from validation.report import plots as P
 from validation.report.snapshots import snapshot_figure
 from validation.stability import stability_maps
+from validation.verdict import RED
 
 TEMPLATES = Path(__file__).with_name("templates")
 
@@ -30,11 +32,20 @@ def _num(v) -> str:
     return "—" if missing or (isinstance(v, float) and not math.isfinite(v)) else f"{v:.4g}"
 
 
+def verdict_class(g: dict) -> str:
+    """The colour class of a gate's verdict: red for what fails the suite, amber for a
+    known failure, green for a pass, none for a gate that does not count."""
+    verdict = g.get("verdict")
+    if verdict in RED:
+        return "fail"
+    return {"pass": "pass", "known failure": "known"}.get(verdict, "")
+
+
 def _env():
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
                              autoescape=jinja2.select_autoescape(["html"]))
     env.filters["num"] = _num
-    env.globals.update(method=A.method, across=A.across, counts=counts)
+    env.globals.update(method=A.method, across=A.across, verdict_class=verdict_class)
     return env
 
 
@@ -54,7 +65,8 @@ def findings(case, runs: list) -> list:
 def case_page(name: str, runs: list, folder: Path) -> dict:
     case = get_case(name)
     groups = A.by_method(runs)
-    conv = {m: dict(A.observed_order(rs), expected=A.expected_order(case, m))
+    floor, floor_why = A.noise_floor(case)
+    conv = {m: dict(A.observed_order(rs, floor), expected=A.expected_order(case, m))
             for m, rs in groups.items()}
     finite = [A.error(r) for r in runs if math.isfinite(A.error(r))]
     targets = sorted({float(f"{t:.2g}") for t in
@@ -68,6 +80,8 @@ def case_page(name: str, runs: list, folder: Path) -> dict:
         "gates": case.GATES,
         "groups": groups,
         "convergence": conv,
+        "noise_floor": (floor, floor_why),
+        "chaotic": chaotic(name),
         "cheapest": cheapest,
         "conv_png": P.convergence(runs, case.PRIMARY, folder / f"{name}_convergence.png"),
         "cost_png": P.accuracy_cost(runs, case.PRIMARY, folder / f"{name}_cost.png"),
@@ -119,7 +133,9 @@ def stability_pages(results: list, folder: Path, quick: bool = False) -> list:
     return out
 
 
-def write_report(results: list, summary: dict, folder: Path) -> Path:
+def write_report(results: list, summary: dict, folder: Path, cross: list) -> Path:
+    """The summary page and the case pages of judged ``results``
+    (:func:`validation.verdict.judge`), with the grid solvers' ``cross`` check."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     env = _env()
@@ -140,7 +156,10 @@ def write_report(results: list, summary: dict, folder: Path) -> Path:
     index.write_text(env.get_template("index.html.j2").render(
         pages=pages, runs=sweep, summary=summary,
         stability=stability_pages(results, folder, summary.get("quick", False)),
-        threads=A.thread_differences(results), cross=A.cross_check(sweep),
+        threads=A.thread_differences(results), cross=cross,
+        by_verdict={v: [(r, g) for r in sweep for g in r["gates"]
+                        if g.get("counts") and g["verdict"] == v]
+                    for v in ("new failure", "beyond bound", "fixed", "known failure")},
         variants=A.variants_table(results, folder),
         time_to_accuracy=A.time_to_accuracy(sweep),
         provenance=prov))

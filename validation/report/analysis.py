@@ -9,26 +9,10 @@ from pathlib import Path
 import numpy as np
 
 from validation.case import case_names, get_case
+from validation.ledger import case_verdict
+from validation.verdict import GRID_SOLVERS, across, method
 
-GRID_SOLVERS = ("interfoam", "gerris")
 CLASSES = ("stable, accurate", "stable, inaccurate", "unstable", "too slow")
-
-
-def method(r: dict) -> str:
-    """A run's method: the grid solver, or ``sph-<scheme>`` with ``+<variant>`` for a
-    named variant of the scheme other than ``plain``."""
-    if r["solver"] in GRID_SOLVERS:
-        return r["solver"]
-    variant = r.get("variant") or "plain"
-    return f"sph-{r['scheme']}" + ("" if variant == "plain" else f"+{variant}")
-
-
-def across(r: dict) -> float:
-    """Resolution: particles or cells across the case's length scale."""
-    if r["solver"] in GRID_SOLVERS:
-        return float(r["cells_across"])
-    case = get_case(r["case"])
-    return float(r["params"][case.SCALE] / r["params"]["dx"])
 
 
 def error(r: dict) -> float:
@@ -70,39 +54,46 @@ def expected_order(case, method_name: str) -> tuple:
     return own.get(method_name, own.get(key, EXPECTED_ORDER[key]))
 
 
-def asymptotic(n, e) -> np.ndarray:
-    """The finest run of levels over which the error falls with every refinement (at
-    least two): coarser levels that do not continue the trend are before the asymptotic
-    range and are left out of the fit."""
-    keep = np.zeros(len(n), bool)
-    good = [k for k in np.argsort(n) if math.isfinite(e[k]) and e[k] > 0]
-    if len(good) < 2:
-        keep[good] = True
-        return keep
-    run = [good[-1]]
-    for k in reversed(good[:-1]):
-        if e[k] > e[run[-1]]:
-            run.append(k)
-        else:
-            break
-    keep[run if len(run) >= 2 else good[-2:]] = True
-    return keep
+MIN_LEVELS = 3  # an order needs at least three levels
 
 
-def observed_order(runs: list) -> dict:
-    """Least-squares slope p of log(error) against log(1 / resolution) over the asymptotic
-    levels (:func:`asymptotic`): error ~ N^-p. ``converges`` is False when p <= 0.3 or
-    fewer than two finite errors exist; ``span`` is the finest over the coarsest
-    resolution of the fit."""
+def noise_floor(case) -> tuple:
+    """(floor, reason): the error below which a case's refinement shows nothing, from its
+    ``verdict.toml`` (the larger of the fast-math spread and the reference's own error)."""
+    v = case_verdict(case.NAME)
+    return v.noise_floor, v.noise_why
+
+
+def observed_order(runs: list, floor: float = 0.0) -> dict:
+    """Least-squares slope p of log(error) against log(1 / resolution) over every level
+    with its standard error: error ~ N^-p. The order is shown only with at least
+    :data:`MIN_LEVELS` finished levels whose error falls at each refinement and stays
+    above the noise ``floor``; otherwise ``reason`` says why not. ``span`` is the finest
+    over the coarsest resolution."""
     n = np.array([across(r) for r in runs])
     e = np.array([error(r) for r in runs])
-    keep = asymptotic(n, e)
-    if keep.sum() < 2:
-        return {"order": math.nan, "converges": False, "points": int(keep.sum()),
-                "span": math.nan}
-    slope = np.polyfit(np.log(n[keep]), np.log(e[keep]), 1)[0]
-    return {"order": float(-slope), "converges": bool(-slope > 0.3), "points": int(keep.sum()),
-            "span": float(n[keep].max() / n[keep].min())}
+    order = np.argsort(n)
+    n, e = n[order], e[order]
+    out = {"order": math.nan, "stderr": math.nan, "converges": False,
+           "points": int(np.isfinite(e).sum()), "span": math.nan, "reason": ""}
+    if not np.isfinite(e).all() or len(e) < MIN_LEVELS:
+        return dict(out, reason=f"{out['points']} finished level(s) of {len(e)}; an order "
+                                f"needs {MIN_LEVELS}")
+    rising = [k for k in range(1, len(e)) if not e[k] < e[k - 1]]
+    if rising:
+        k = rising[0]
+        return dict(out, reason=f"the error does not fall from {n[k - 1]:.3g} to {n[k]:.3g} "
+                                f"across ({e[k - 1]:.3g} to {e[k]:.3g})")
+    if e.min() <= floor:
+        return dict(out, reason=f"an error of {e.min():.3g} is at or below the noise floor "
+                                f"{floor:.3g}")
+    x, y = np.log(n), np.log(e)
+    slope, icpt = np.polyfit(x, y, 1)
+    resid = y - (slope * x + icpt)
+    se = math.sqrt(float(resid @ resid) / (len(x) - 2) / float(((x - x.mean()) ** 2).sum())) \
+        if len(x) > 2 else math.nan
+    return dict(out, order=float(-slope), stderr=se, converges=bool(-slope > 0.3),
+                span=float(n.max() / n.min()))
 
 
 def pareto(points: list) -> list:
@@ -208,34 +199,6 @@ def thread_differences(results: list) -> list:
                         "identical": threads[0] != threads[1] and metric_diff == 0 and
                         series_diff == 0 and base["steps"] == other["steps"]})
     return out
-
-
-def cross_check(results: list) -> list:
-    """interFoam against Gerris on each gated metric of every case that both ran, at
-    their finest meshes: the two agree when their values differ by no more than the
-    gate's limit, and the grid reference then counts as cross-checked."""
-    from validation.case import optional_part
-
-    rows = []
-    for name in sorted({r["case"] for r in results}):
-        finest = {}
-        for solver in GRID_SOLVERS:
-            done = [r for r in results if r["case"] == name and r["solver"] == solver
-                    and r.get("group") == "sweep" and r.get("gated")]
-            finest[solver] = done[0] if done else None
-        if not all(finest.values()):
-            continue
-        part = optional_part(get_case(name), "gerris")
-        for gate in getattr(part, "GATES", []):
-            a, b = (finest[s].get("metrics", {}).get(gate.metric) for s in GRID_SOLVERS)
-            ok = a is not None and b is not None and math.isfinite(a) and math.isfinite(b)
-            diff = abs(a - b) if ok else math.nan
-            rows.append({"case": name, "metric": gate.metric, "interfoam": a, "gerris": b,
-                         "across": (finest["interfoam"]["cells_across"],
-                                    finest["gerris"]["cells_across"]),
-                         "difference": diff, "limit": gate.limit,
-                         "agree": bool(ok and diff <= gate.limit)})
-    return rows
 
 
 def variants_table(results: list, folder) -> list:

@@ -1,0 +1,163 @@
+"""The suite's verdict (validation.verdict, validation.ledger) on hand-made results with
+known answers: a run that did not finish passes no gate, gates count at every finer
+level, the ledger turns a failure known within its bound into a pass of the suite and
+anything else into a failure, a solver is not scored against itself."""
+
+import math
+
+import pytest
+
+from sph.simulation import Health
+from validation import verdict as V
+from validation.case import Gate, check_gates, get_case
+from validation.ledger import CaseVerdict, KnownFailure, Level, case_verdict, parse
+from validation.params import InputError, build_params
+from validation.runner import run_sph
+
+pytestmark = pytest.mark.unit
+L = 1e-3  # the Poiseuille channel's gap, its length scale
+GATE = Gate("u_l2_steady", 0.02, "why")
+
+
+def _run(across, error, status="ok", gated=False, scheme="wcsph", gate=GATE):
+    metrics = {"u_l2_steady": error, "unfinished": 0.0 if status == "ok" else 0.4}
+    return {"case": "poiseuille", "solver": "sph", "scheme": scheme, "status": status,
+            "reason": "" if status == "ok" else "kinetic energy beyond its bound",
+            "params": {"L": L, "dx": L / across}, "metrics": metrics, "group": "sweep",
+            "gated": gated, "out": f"runs/poiseuille/sph-{scheme}-{L / across:.6g}",
+            "gates": check_gates([gate], metrics, scheme, None, status)}
+
+
+def _ledger(monkeypatch, *levels, method="sph-wcsph"):
+    known = KnownFailure(method, "u_l2_steady", "a cause", "a measurement", tuple(levels))
+    monkeypatch.setattr(V, "case_verdict", lambda name: CaseVerdict(known=(known,)))
+
+
+def _verdicts(results):
+    judged, _ = V.judge(results)
+    return [(V.across(r), g["verdict"]) for r in judged for g in r["gates"] if g["counts"]]
+
+
+def test_a_gate_on_a_run_that_did_not_finish_fails_and_names_its_status():
+    [g] = _run(30, 0.001, status="diverged", gated=True)["gates"]
+    assert g["value"] <= g["limit"] and not g["pass"] and g["status"] == "diverged"
+    judged, _ = V.judge([_run(30, 0.001, status="diverged", gated=True)])
+    [g] = judged[0]["gates"]
+    assert g["verdict"] == "new failure" and "diverged" in g["note"]
+    assert "diverged" in V.failure_table([(judged[0], g)])
+
+
+def test_a_forced_divergence_fails_a_gate_its_value_would_pass(tmp_path):
+    """The column starts at the exact hydrostatic pressure, so its pressure error is
+    small from the first step; a kinetic-energy bound no run can meet ends it at once."""
+    case = get_case("hydrostatic_column")
+    params = build_params(case.Params, {"dx": str(case.Params().H / 10), "t_end": "0.05"})
+    result = run_sph(case, "wcsph", params, tmp_path, show_progress=False,
+                     health=Health(max_kinetic_energy=1e-300))
+    assert result["status"] == "diverged" and result["steps"] < 5
+    [gate] = [g for g in result["gates"] if g["metric"] == "pressure_l2"]
+    assert gate["value"] <= gate["limit"] and not gate["pass"]
+    assert gate["status"] == "diverged"
+
+
+def test_every_finer_level_counts_and_a_coarser_one_does_not():
+    runs = [_run(15, 0.05), _run(30, 0.01, gated=True), _run(60, 0.03)]
+    assert _verdicts(runs) == [(30, "pass"), (60, "new failure")]
+    every = Gate("u_l2_steady", 0.02, "why", every_level=True)
+    runs = [_run(15, 0.05, gate=every), _run(30, 0.01, gated=True, gate=every)]
+    assert _verdicts(runs) == [(15, "new failure"), (30, "pass")]
+    stability = dict(_run(60, 0.5), group="stability:m")
+    assert _verdicts([_run(30, 0.01, gated=True), stability]) == [(30, "pass")]
+
+
+def test_a_known_failure_within_its_bound_passes_the_suite(monkeypatch):
+    _ledger(monkeypatch, Level(30, "ok", 0.030, 0.001, "builds"))
+    judged, _ = V.judge([_run(30, 0.0305, gated=True)])
+    [g] = judged[0]["gates"]
+    assert g["verdict"] == "known failure" and g["bound"] == pytest.approx(0.031)
+    assert g["cause"] == "a cause" and not V.counted(judged, V.RED)
+
+
+@pytest.mark.parametrize("level, error, verdict", [
+    (Level(30, "ok", 0.030, 0.001, "builds"), 0.0312, "beyond bound"),  # worse
+    (Level(30, "ok", 0.030, 0.001, "builds"), 0.015, "fixed"),  # now passes
+    (Level(60, "ok", 0.030, 0.001, "builds"), 0.0305, "new failure"),  # another level
+    (Level(30, "diverged", 0.4, 0.01, "builds"), 0.0305, "new failure"),  # other status
+])
+def test_the_suite_fails_on_what_the_ledger_does_not_account_for(monkeypatch, level,
+                                                                 error, verdict):
+    _ledger(monkeypatch, level)
+    judged, _ = V.judge([_run(30, error, gated=True)])
+    [g] = judged[0]["gates"]
+    assert g["verdict"] == verdict and V.counted(judged, V.RED)
+
+
+def test_a_ledger_bound_tightened_below_its_failure_fails_the_suite(monkeypatch):
+    _ledger(monkeypatch, Level(30, "ok", 0.029, 0.0005, "builds"))
+    judged, _ = V.judge([_run(30, 0.0300, gated=True)])
+    assert [g["verdict"] for g in judged[0]["gates"]] == ["beyond bound"]
+
+
+def test_a_gate_tightened_below_a_passing_value_fails_the_suite():
+    tight = Gate("u_l2_steady", 0.005, "tightened")
+    judged, _ = V.judge([_run(30, 0.01, gated=True, gate=tight)])
+    assert [g["verdict"] for g in judged[0]["gates"]] == ["new failure"]
+
+
+def test_a_diverged_run_is_bounded_on_how_early_it_stopped(monkeypatch):
+    _ledger(monkeypatch, Level(30, "diverged", 0.4, 0.01, "builds"))
+    run = _run(30, 0.001, status="diverged", gated=True)
+    assert [g["verdict"] for g in V.judge([run])[0][0]["gates"]] == ["known failure"]
+    run["metrics"]["unfinished"] = 0.6  # it now stops earlier
+    assert [g["verdict"] for g in V.judge([run])[0][0]["gates"]] == ["beyond bound"]
+
+
+def _grid(solver, front_gap):
+    return {"case": "dam_break", "solver": solver, "scheme": solver, "status": "ok",
+            "group": "sweep", "gated": True, "cells_across": 40, "params": {},
+            "metrics": {"front_vs_reference": front_gap, "front_speed": 1.3},
+            "series": {"front": {"t": [0.0, 0.1, 0.2], "y": [0.06, 0.1, 0.15]}},
+            "gates": check_gates([Gate("front_vs_reference", 0.03, "why")],
+                                 {"front_vs_reference": front_gap})}
+
+
+def test_a_solver_is_not_scored_against_its_own_output():
+    assert case_verdict("dam_break").measured_against["front_vs_reference"] == "interfoam"
+    judged, _ = V.judge([_grid("interfoam", 0.0), _grid("gerris", 0.01)])
+    foam = next(r for r in judged if r["solver"] == "interfoam")
+    assert foam["metrics"]["front_vs_reference"] is None
+    assert not any(g["metric"] == "front_vs_reference" for g in foam["gates"])
+    assert "own output" in foam["metric_notes"]["front_vs_reference"]
+
+
+def test_an_unconfirmed_grid_reference_is_reported_but_is_not_a_gate():
+    foam, gerris = _grid("interfoam", 0.0), _grid("gerris", 0.05)
+    gerris["series"]["front"]["y"] = [0.07, 0.12, 0.18]  # a front far from interFoam's
+    judged, cross = V.judge([foam, gerris])
+    [row] = [c for c in cross if c["metric"] == "front_vs_reference"]
+    assert not row["agree"]
+    [g] = next(r for r in judged if r["solver"] == "gerris")["gates"]
+    assert not g["counts"] and g["verdict"] == "not a gate" and "not confirmed" in g["note"]
+
+
+@pytest.mark.parametrize("entry, message", [
+    ({"metric": "m", "cause": "c", "established": "e"}, "known_failure 1: missing 'method'"),
+    ({"method": "sph-wcsph", "metric": "m", "cause": "c", "established": "e",
+      "level": [{"across": 30, "status": "blown", "value": 1, "spread": 0,
+                 "spread_from": "x"}]}, "level 1: status must be one of ok, diverged"),
+    ({"method": "sph-wcsph", "metric": "m", "cause": "c", "established": "e",
+      "level": [{"across": 30, "status": "ok", "value": 1, "spread": -1,
+                 "spread_from": "x"}]}, "spread must be a number >= 0"),
+])
+def test_a_bad_ledger_entry_is_a_one_line_error_naming_its_field(entry, message):
+    with pytest.raises(InputError, match=message):
+        parse({}, "poiseuille", {"known_failure": [entry]})
+
+
+def test_every_case_ledger_reads_and_every_sph_entry_names_its_cause():
+    from validation.case import case_names
+
+    for name in case_names():
+        for known in case_verdict(name).known:
+            assert known.cause and known.established, (name, known.method, known.metric)
+            assert all(math.isfinite(lv.spread) for lv in known.levels)
