@@ -9,7 +9,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 export WM_PROJECT_DIR ?= /usr/share/openfoam
 
-.PHONY: test validate bench openfoam-refs gerris-refs regression-update lint clean tools
+.PHONY: test validate bench openfoam-refs gerris-refs regression-update ledger lint clean tools
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -46,6 +46,11 @@ gerris-refs: $(STAMP) tools
 # cases/<case>/regression.json (git diff shows what moved)
 regression-update: $(STAMP)
 	$(PY) -m validation regression-update
+
+# after a validate whose failures are understood: rewrite each case's known_failures.toml
+# from reports/results.json, the spreads measured in the other builds
+ledger: $(STAMP)
+	$(PY) -m validation ledger
 
 lint: $(STAMP)
 	$(PY) -m ruff check sph validation cases tests

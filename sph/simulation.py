@@ -22,6 +22,16 @@ from sph.updates import fluid_stats
 LOG_COLUMNS = ("step", "t", "dt", "limiter", "kinetic_energy", "max_density_deviation")
 
 
+TIME_ROUNDOFF = 1e-12
+
+
+def reached(t: float, target: float) -> bool:
+    """Whether simulated time ``t`` has reached ``target``, to a round-off of 1e-12 of
+    max(1, |target|): the run loop stops at ``t_end (1 - 1e-12)``, so a probe or output at
+    ``t_end`` is always taken, whatever the size of ``t_end``."""
+    return t >= target - TIME_ROUNDOFF * max(1.0, abs(target))
+
+
 @dataclass
 class Health:
     """Bounds that end a run with status ``diverged``. Compression is bounded, not the
@@ -272,7 +282,7 @@ class Simulation:
             cb(self)
         self._add_time("probes", t0)
         t0 = time.perf_counter()
-        while writer is not None and pending and self.t >= pending[0] - 1e-12:
+        while writer is not None and pending and reached(self.t, pending[0]):
             writer.write(self)
             pending.pop(0)
         self._add_time("output", t0)

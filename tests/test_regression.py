@@ -9,7 +9,7 @@ import json
 import pytest
 
 from validation.case import case_names
-from validation.regression import _check, drift
+from validation.regression import _check, drift, entry
 
 pytestmark = pytest.mark.regression
 
@@ -29,3 +29,40 @@ def test_the_check_fails_on_drift_and_on_a_lost_nan():
     assert _check("m", want, float("nan"))
     assert _check("m", {"value": None, "tolerance": None}, float("nan")) == []
     assert _check("m", {"value": None, "tolerance": None}, 0.1)
+
+
+def _built(status="ok", value=0.05, gate_value=None):
+    metrics = {"m": value, "unfinished": 0.0}
+    gates = [] if gate_value is None else [{"metric": "m", "limit": 0.1, "value": gate_value}]
+    return {"params": {"dx": 0.1}, "status": status, "metrics": metrics, "gates": gates}
+
+
+def test_tolerances_are_the_least_of_ten_spreads_one_percent_and_half_the_margin():
+    e = entry([_built(value=0.05), _built(value=0.05 + 1e-9), _built(value=0.05 - 2e-9)])
+    assert e["metrics"]["m"]["spread"] == pytest.approx(2e-9)
+    assert e["metrics"]["m"]["tolerance"] == pytest.approx(2e-8) and "chaotic" not in e
+    wide = entry([_built(value=0.05), _built(value=0.0502), _built(value=0.05)])
+    assert wide["metrics"]["m"]["tolerance"] == pytest.approx(5e-4)  # 1% of the value
+    near = entry([_built(value=0.099, gate_value=0.099), _built(value=0.0993),
+                  _built(value=0.099)])
+    assert near["metrics"]["m"]["tolerance"] == pytest.approx(5e-4)  # half the margin
+
+
+def test_a_run_that_moves_between_builds_is_chaotic():
+    moved = entry([_built(value=0.05), _built(value=0.07), _built(value=0.05)])
+    assert moved["chaotic"].startswith("compared on its status only")
+    split = entry([_built(), _built(status="diverged"), _built()])
+    assert split["chaotic"].startswith("left out")
+    results = [{"case": "c", "solver": "sph", "scheme": "wcsph", "params": {"dx": 0.1},
+                "status": "ok", "metrics": {"m": 0.09, "unfinished": 0.0}}]
+    assert not _compare("c", {"wcsph": moved}, results)  # status only: 0.09 is not checked
+    assert _compare("c", {"wcsph": dict(moved, status="diverged")}, results)
+    assert _compare("c", {"wcsph": entry([_built(), _built(), _built()])}, results)
+    assert not _compare("c", {"wcsph": split}, [])  # left out: not even looked for
+
+
+def _compare(name, runs, results):
+    from unittest import mock
+
+    with mock.patch("validation.regression.stored", return_value={"runs": runs}):
+        return drift(name, results)

@@ -161,3 +161,29 @@ def test_every_case_ledger_reads_and_every_sph_entry_names_its_cause():
         for known in case_verdict(name).known:
             assert known.cause and known.established, (name, known.method, known.metric)
             assert all(math.isfinite(lv.spread) for lv in known.levels)
+
+
+def test_the_ledger_is_rewritten_from_results_keeping_what_was_written_by_hand(
+        tmp_path, monkeypatch):
+    import tomllib
+
+    from validation import ledger as LG
+    from validation.case import case_names
+
+    for name in case_names():
+        (tmp_path / name).mkdir()
+    monkeypatch.setattr(LG, "CASES_DIR", tmp_path)
+    (tmp_path / "poiseuille" / LG.LEDGER).write_text(LG.render_ledger([{
+        "method": "sph-wcsph", "metric": "u_l2_steady", "cause": "walls", "established": "x",
+        "level": [{"suite": "quick", "across": 12.0, "status": "ok", "value": 0.05,
+                   "spread": 0.0, "spread_from": "y"},
+                  {"suite": "full", "across": 30.0, "status": "ok", "value": 0.09,
+                   "spread": 0.0, "spread_from": "y"}]}]))
+    judged, _ = V.judge([_run(15, 0.5), _run(30, 0.01, gated=True), _run(60, 0.03)])
+    out = judged[2]["out"]
+    LG.write_ledgers(judged, {(out, "u_l2_steady"): (2e-4, "builds")}, "full")
+    data = tomllib.loads((tmp_path / "poiseuille" / LG.LEDGER).read_text())
+    [entry] = data["known_failure"]
+    assert entry["cause"] == "walls" and entry["established"] == "x"
+    assert [(lv["suite"], lv["across"], lv["value"], lv["spread"]) for lv in entry["level"]] \
+        == [("full", 60.0, 0.03, 2e-4), ("quick", 12.0, 0.05, 0.0)]

@@ -333,11 +333,13 @@ def cmd_ledger(path: Path) -> int:
     from validation.ledger import measure_spreads, write_ledgers
 
     try:
-        results = json.loads(path.read_text())["runs"]
+        data = json.loads(path.read_text())
+        results, quick = data["runs"], data["summary"]["quick"]
     except (OSError, json.JSONDecodeError, KeyError) as exc:
         raise InputError(f"{path}: cannot read its runs ({exc}); run make validate "
                          "first") from None
-    for written in write_ledgers(results, measure_spreads(results)):
+    suite = "quick" if quick else "full"
+    for written in write_ledgers(results, measure_spreads(results), suite):
         print(f"wrote {written}")
     return 0
 

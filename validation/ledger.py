@@ -25,6 +25,7 @@ from validation.params import InputError
 
 FILE = "verdict.toml"
 LEDGER = "known_failures.toml"
+SUITES = ("full", "quick")
 SAME_LEVEL = 1e-3  # resolutions within this relative gap are the same level
 
 
@@ -41,6 +42,7 @@ class Level:
     value: float
     spread: float
     spread_from: str
+    suite: str = "full"  # the suite whose runs it was measured in: full or quick
 
     @property
     def bound(self) -> float:
@@ -64,8 +66,9 @@ class KnownFailure:
     levels: tuple = ()
     peer: str = ""
 
-    def level(self, across: float) -> Level | None:
-        return next((lv for lv in self.levels if same_level(lv.across, across)), None)
+    def level(self, across: float, suite: str = "full") -> Level | None:
+        return next((lv for lv in self.levels if same_level(lv.across, across)
+                     and lv.suite == suite), None)
 
 
 @dataclass(frozen=True)
@@ -97,9 +100,12 @@ def _level(entry: dict, where: str) -> Level:
     spread = float(_need(entry, "spread", where))
     if not spread >= 0:
         raise InputError(f"{where}: spread must be a number >= 0, got {spread!r}")
+    suite = entry.get("suite", "full")
+    if suite not in SUITES:
+        raise InputError(f"{where}: suite must be one of {', '.join(SUITES)}; got {suite!r}")
     return Level(float(_need(entry, "across", where)), status,
                  float(_need(entry, "value", where)), spread,
-                 str(_need(entry, "spread_from", where)))
+                 str(_need(entry, "spread_from", where)), suite)
 
 
 def parse(data: dict, name: str, ledger: dict | None = None) -> CaseVerdict:
@@ -186,12 +192,12 @@ def _ran(results: list) -> dict:
     return out
 
 
-def write_ledgers(results: list, spreads: dict) -> list:
+def write_ledgers(results: list, spreads: dict, suite: str) -> list:
     """Rewrite every case's ledger from the failing counted gates of judged ``results``:
     one level per failing resolution, its spread from ``spreads`` ({(run folder,
     quantity): (spread, how it was measured)}), the hand-written fields of an existing
-    entry kept, and its levels at resolutions these results did not run (the other suite
-    size's) kept as they are. Returns the paths written."""
+    entry kept, and its levels of the other ``suite`` (full or quick) and at resolutions
+    these results did not run kept as they are. Returns the paths written."""
     from validation.case import case_names
     from validation.verdict import across
 
@@ -205,17 +211,20 @@ def write_ledgers(results: list, spreads: dict) -> list:
         for meth, metric in keys:
             e = dict(old.get((meth, metric), {"cause": "", "established": ""}),
                      method=meth, metric=metric)
-            levels = [lv for lv in e.get("level", []) if not any(
-                same_level(lv["across"], a) for a in ran.get((name, meth), []))]
+            levels = [lv for lv in e.get("level", []) if lv.get("suite", "full") != suite
+                      or not any(same_level(lv["across"], a) for a in ran.get((name, meth),
+                                                                              []))]
             for r, _ in found.get((name, meth, metric), []):
                 quantity = metric if r["status"] == "ok" else "unfinished"
                 value = r["metrics"].get(quantity)
                 s, how = spreads.get((r.get("out"), quantity), (0.0, "not measured"))
-                levels.append({"across": round(across(r), 6), "status": r["status"],
+                levels.append({"suite": suite, "across": round(across(r), 6),
+                               "status": r["status"],
                                "value": math.nan if value is None else float(value),
                                "spread": float(s), "spread_from": how})
             if levels:
-                entries.append(dict(e, level=sorted(levels, key=lambda lv: lv["across"])))
+                entries.append(dict(e, level=sorted(levels, key=lambda lv: (
+                    lv.get("suite", "full"), lv["across"]))))
         path = CASES_DIR / name / LEDGER
         if entries or path.exists():
             path.write_text(render_ledger(entries))

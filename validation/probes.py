@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from sph.simulation import reached
+
 
 class Series:
     """Records ``fn(sim)`` (a float or a tuple of floats) every ``interval`` of simulated
@@ -16,7 +18,7 @@ class Series:
         self._next = 0.0
 
     def __call__(self, sim):
-        if sim.t >= self._next - 1e-12:
+        if reached(sim.t, self._next):
             self.t.append(sim.t)
             self.values.append(self.fn(sim))
             self._next = (np.floor(sim.t / self.interval + 1e-9) + 1) * self.interval
@@ -35,7 +37,7 @@ class AtTimes:
 
     def __call__(self, sim):
         for t in self.times:
-            if t not in self.samples and sim.t >= t - 1e-12:
+            if t not in self.samples and reached(sim.t, t):
                 self.samples[t] = (sim.t, self.fn(sim))
 
 

@@ -91,10 +91,11 @@ def counts(r: dict, g: dict, gated: dict) -> bool:
     return level is not None and across(r) > level and not same_level(across(r), level)
 
 
-def judge_gate(r: dict, g: dict) -> dict:
-    """The verdict on counted gate ``g`` of run ``r`` against the case's ledger."""
+def judge_gate(r: dict, g: dict, suite: str = "full") -> dict:
+    """The verdict on counted gate ``g`` of run ``r`` against the case's ledger levels
+    of ``suite`` (full or quick)."""
     known = case_verdict(r["case"]).known_failure(method(r), g["metric"])
-    level = known.level(across(r)) if known else None
+    level = known.level(across(r), suite) if known else None
     if g["pass"]:
         if level is None:
             return {"verdict": "pass"}
@@ -118,9 +119,10 @@ def judge_gate(r: dict, g: dict) -> dict:
     return dict(out, verdict="known failure")
 
 
-def judge(results: list) -> tuple[list, list]:
+def judge(results: list, quick: bool = False) -> tuple[list, list]:
     """(the results with every gate marked ``counts`` and, where it counts, given its
-    verdict; the grid cross-check rows)."""
+    verdict against the ledgers' levels of the full or the ``quick`` suite; the grid
+    cross-check rows)."""
     from validation.rescore import cross_check
 
     results = [without_self_reference(r) for r in results]
@@ -137,7 +139,7 @@ def judge(results: list) -> tuple[list, list]:
             if g["counts"] and reason:
                 g.update(counts=False, verdict="not a gate", note=reason)
             elif g["counts"]:
-                g.update(judge_gate(r, g))
+                g.update(judge_gate(r, g, "quick" if quick else "full"))
             gates.append(g)
         out.append(dict(r, gates=gates))
     return out, cross
@@ -164,7 +166,7 @@ def finish(results: list, digest: str, quick: bool, report_dir: Path, foam_note:
     make the suite fail; 1 when any does."""
     from validation.report import write_report
 
-    results, cross = judge(results)
+    results, cross = judge(results, quick)
     found = tally(results)
     red = counted(results, RED)
     summary = {"code": digest, "quick": quick, "runs": len(results),

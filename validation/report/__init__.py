@@ -67,7 +67,7 @@ def case_page(name: str, runs: list, folder: Path) -> dict:
     groups = A.by_method(runs)
     floor, floor_why = A.noise_floor(case)
     conv = {m: dict(A.observed_order(rs, floor), expected=A.expected_order(case, m))
-            for m, rs in groups.items()}
+            for m, rs in groups.items() if A.reported(rs)}
     finite = [A.error(r) for r in runs if math.isfinite(A.error(r))]
     targets = sorted({float(f"{t:.2g}") for t in
                       (np.percentile(finite, [25, 50, 90]) if finite else [])})

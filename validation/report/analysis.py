@@ -22,6 +22,13 @@ def error(r: dict) -> float:
     return float(value) if ok and math.isfinite(value) else math.nan
 
 
+def reported(runs: list) -> bool:
+    """Whether any of ``runs`` reports its case's primary metric (a metric measured
+    against the method's own output is not reported for it)."""
+    return any(r.get("metrics", {}).get(get_case(r["case"]).PRIMARY) is not None
+               for r in runs)
+
+
 def by_method(runs: list) -> dict:
     """{method: [runs sorted by resolution]}."""
     out: dict = {}
@@ -135,6 +142,8 @@ def time_to_accuracy(sweep: list) -> list:
             continue
         rows = []
         for m, rs in by_method(runs).items():
+            if not reported(rs):
+                continue
             best = cheapest_to(rs, gate.limit)
             errors = [error(r) for r in rs if math.isfinite(error(r))]
             rows.append({"method": m, "wall_s": best["wall_s"] if best else None,
@@ -142,7 +151,8 @@ def time_to_accuracy(sweep: list) -> list:
                          "best_error": min(errors) if errors else math.nan})
         rows.sort(key=lambda row: (row["wall_s"] is None, row["wall_s"] or 0.0))
         out.append({"case": name, "metric": gate.metric, "limit": gate.limit, "rows": rows,
-                    "fastest": rows[0]["method"] if rows[0]["wall_s"] is not None else None})
+                    "fastest": rows[0]["method"] if rows and rows[0]["wall_s"] is not None
+                    else None})
     return out
 
 

@@ -63,7 +63,7 @@ def _case(name: str, runs: list) -> list[str]:
     floor, _ = A.noise_floor(case)
     lines += ["", "| method | observed order | levels | span | expected |",
               "| --- | --- | --- | --- | --- |"]
-    for m, rs in groups.items():
+    for m, rs in ((m, rs) for m, rs in groups.items() if A.reported(rs)):
         c = A.observed_order(rs, floor)
         order = (f"{_num(c['order'])} ± {_num(c['stderr'])}" if not c["reason"] else
                  f"not shown: {c['reason']}")
