@@ -1,7 +1,6 @@
 """Bad input gets a one-line error naming the field and exit code 2."""
 
 import json
-import re
 import subprocess
 import sys
 
@@ -58,21 +57,26 @@ def test_list_names_every_case_and_metric():
 
 
 @pytest.mark.smoke
-def test_sweep_runs_a_case_at_each_dx_and_fits_the_order(tmp_path):
+def test_sweep_runs_a_case_at_each_dx_and_says_what_its_levels_show(tmp_path):
     dx0 = 1.0 / 30
     proc = subprocess.run([sys.executable, "-m", "validation", "sweep", "hydrostatic_column",
-                           "--dx", str(dx0 * 2.5), str(dx0 * 2)], capture_output=True,
-                          text=True, timeout=600, cwd=tmp_path)
+                           "--dx", str(dx0 * 3), str(dx0 * 2.5), str(dx0 * 2)],
+                          capture_output=True, text=True, timeout=600, cwd=tmp_path)
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     table = proc.stdout.split("pressure_l2 by resolution")[1]
-    assert table.count(" ok ") == 2
-    from validation.report.analysis import observed_order
+    assert table.count(" ok ") == 3
+    from validation.case import get_case
+    from validation.report.analysis import across, noise_floor, observed_order
 
     results = [json.loads(p.read_text()) for p in
                (tmp_path / "runs" / "hydrostatic_column").glob("*/result.json")]
-    printed = float(re.search(r"order (-?[0-9.]+)", table).group(1))
-    assert printed == pytest.approx(observed_order(results)["order"], abs=0.005)
-    assert len(list((tmp_path / "runs" / "hydrostatic_column").glob("*/result.json"))) == 2
+    conv = observed_order(sorted(results, key=across),
+                          noise_floor(get_case("hydrostatic_column"))[0])
+    if conv["reason"]:
+        assert f"order not shown: {conv['reason']}" in table
+    else:
+        assert f"observed order {conv['order']:.2f} ± {conv['stderr']:.2f}" in table
+    assert len(results) == 3
 
 
 @pytest.mark.parametrize("order", (1.0, 2.0))

@@ -44,7 +44,7 @@ def _within_known_bounds(name: str, method: str, result: dict) -> None:
     a RuntimeError: not an AssertionError, so that a strict expected failure cannot
     absorb it; so does a run that did not finish where the ledger expects it to."""
     known = known_here(name, method)
-    statuses = {level.status for _, level, _ in known} or {"ok"}
+    statuses = {s for _, level, _ in known for s in (level.status, *level.also)} or {"ok"}
     if result["status"] not in statuses:
         raise RuntimeError(f"{name} {method}: {result['status']} {result['reason']}; the "
                            f"ledger expects {', '.join(sorted(statuses))}")

@@ -92,6 +92,13 @@ def test_the_suite_fails_on_what_the_ledger_does_not_account_for(monkeypatch, le
     assert g["verdict"] == verdict and V.counted(judged, V.RED)
 
 
+def test_a_status_another_build_ended_with_is_known(monkeypatch):
+    _ledger(monkeypatch, Level(30, "ok", 0.030, 0.001, "builds", also=("diverged",)))
+    run = _run(30, 0.001, status="diverged", gated=True)
+    [g] = V.judge([run])[0][0]["gates"]
+    assert g["verdict"] == "known failure" and "another build" in g["note"]
+
+
 def test_a_ledger_bound_tightened_below_its_failure_fails_the_suite(monkeypatch):
     _ledger(monkeypatch, Level(30, "ok", 0.029, 0.0005, "builds"))
     judged, _ = V.judge([_run(30, 0.0300, gated=True)])

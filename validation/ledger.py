@@ -43,6 +43,7 @@ class Level:
     spread: float
     spread_from: str
     suite: str = "full"  # the suite whose runs it was measured in: full or quick
+    also: tuple = ()  # statuses other builds ended with when it was measured
 
     @property
     def bound(self) -> float:
@@ -103,9 +104,10 @@ def _level(entry: dict, where: str) -> Level:
     suite = entry.get("suite", "full")
     if suite not in SUITES:
         raise InputError(f"{where}: suite must be one of {', '.join(SUITES)}; got {suite!r}")
+    also = tuple(entry.get("other_builds_ended", ()))
     return Level(float(_need(entry, "across", where)), status,
                  float(_need(entry, "value", where)), spread,
-                 str(_need(entry, "spread_from", where)), suite)
+                 str(_need(entry, "spread_from", where)), suite, also)
 
 
 def parse(data: dict, name: str, ledger: dict | None = None) -> CaseVerdict:
@@ -147,6 +149,8 @@ def _toml_value(v) -> str:
         return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
     if isinstance(v, float):
         return "nan" if v != v else repr(v)
+    if isinstance(v, list | tuple):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
     return str(v)
 
 
@@ -166,6 +170,14 @@ def render_ledger(entries: list) -> str:
             lines += [f"{k} = {_toml_value(v)}" for k, v in lv.items()]
         lines.append("")
     return "\n".join(lines)
+
+
+def run_id(r: dict) -> str:
+    """What tells a run apart in ``results``: its folder, or for a committed grid result
+    its case, method and resolution."""
+    from validation.verdict import across, method
+
+    return r.get("out") or f"{r['case']}:{method(r)}:{across(r):g}"
 
 
 def failing(results: list) -> dict:
@@ -217,11 +229,12 @@ def write_ledgers(results: list, spreads: dict, suite: str) -> list:
             for r, _ in found.get((name, meth, metric), []):
                 quantity = metric if r["status"] == "ok" else "unfinished"
                 value = r["metrics"].get(quantity)
-                s, how = spreads.get((r.get("out"), quantity), (0.0, "not measured"))
-                levels.append({"suite": suite, "across": round(across(r), 6),
-                               "status": r["status"],
-                               "value": math.nan if value is None else float(value),
-                               "spread": float(s), "spread_from": how})
+                s, how = spreads.get((run_id(r), quantity), (0.0, "not measured"))
+                level = {"suite": suite, "across": round(across(r), 6), "status": r["status"],
+                         "value": math.nan if value is None else float(value),
+                         "spread": float(s), "spread_from": how}
+                other = sorted(set(spreads.get((run_id(r), "statuses"), ())) - {r["status"]})
+                levels.append(dict(level, other_builds_ended=other) if other else level)
             if levels:
                 entries.append(dict(e, level=sorted(levels, key=lambda lv: (
                     lv.get("suite", "full"), lv["across"]))))
@@ -236,19 +249,20 @@ GRID_SPREAD = "one run: a grid solver's rerun on this machine repeats it, no sec
 
 
 def measure_spreads(results: list, workers: int = 0) -> dict:
-    """{(run folder, quantity): (spread, how)} for the quantity each failing counted gate
-    of judged ``results`` is bounded on: each failing SPH run again in the builds of
+    """{(run, quantity): (spread, how)} for the quantity each failing counted gate of
+    judged ``results`` is bounded on, and {(run, "statuses"): statuses the builds ended
+    with}: each failing SPH run again in the builds of
     :data:`validation.regression.BUILDS` (reused when already run), the spread the
     largest distance of a build's value from the host build's."""
     from validation.plan import sph_job
     from validation.regression import BUILDS, run_builds, spread
 
     runs, quantities = {}, {}
-    for (_, _, metric), rows in failing(results).items():
+    for (_, _, metric), rows in sorted(failing(results).items()):
         for r, _ in rows:
             quantity = metric if r["status"] == "ok" else "unfinished"
-            runs[r["out"]] = r
-            quantities.setdefault(r["out"], set()).add(quantity)
+            runs[run_id(r)] = r
+            quantities.setdefault(run_id(r), set()).add(quantity)
     out = {}
     sph = [r for r in runs.values() if r["solver"] == "sph"]
     jobs = [sph_job(r["case"], r["scheme"], r["params"]["dx"], r["scheme_overrides"])
@@ -256,10 +270,11 @@ def measure_spreads(results: list, workers: int = 0) -> dict:
     builds = run_builds(jobs, workers) if jobs else {}
     how = f"largest distance from the host build's value in the builds {', '.join(BUILDS)}"
     for k, r in enumerate(sph):
-        for q in quantities[r["out"]]:
+        for q in quantities[run_id(r)]:
             values = [b[k].get("metrics", {}).get(q) for b in builds.values()]
-            out[r["out"], q] = (spread(values), how)
+            out[run_id(r), q] = (spread(values), how)
+        out[run_id(r), "statuses"] = tuple(sorted({b[k]["status"] for b in builds.values()}))
     for r in runs.values():
         if r["solver"] != "sph":
-            out.update({(r["out"], q): (0.0, GRID_SPREAD) for q in quantities[r["out"]]})
+            out.update({(run_id(r), q): (0.0, GRID_SPREAD) for q in quantities[run_id(r)]})
     return out

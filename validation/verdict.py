@@ -106,6 +106,9 @@ def judge_gate(r: dict, g: dict, suite: str = "full") -> dict:
     out = {"cause": known.cause, "established": known.established, "peer": known.peer,
            "bound": level.bound, "bounded": g["metric"] if level.status == "ok"
            else "unfinished"}
+    if r["status"] in level.also:
+        return dict(out, verdict="known failure", note=f"the run ended {r['status']}, as "
+                    "another build did when the ledger was measured")
     if r["status"] != level.status:
         return dict(out, verdict="new failure", note=f"the run ended {r['status']}, the "
                     f"ledger's {level.status}")
