@@ -245,7 +245,9 @@ def write_ledgers(results: list, spreads: dict, suite: str) -> list:
     return written
 
 
-GRID_SPREAD = "one run: a grid solver's rerun on this machine repeats it, no second build"
+GRID_SPREAD = ("one build: the grid solvers run on one rank are deterministic (their runs of "
+               "the quick suite reproduced every metric of the committed runs of the same "
+               "meshes exactly)")
 
 
 def measure_spreads(results: list, workers: int = 0) -> dict:
@@ -276,5 +278,6 @@ def measure_spreads(results: list, workers: int = 0) -> dict:
         out[run_id(r), "statuses"] = tuple(sorted({b[k]["status"] for b in builds.values()}))
     for r in runs.values():
         if r["solver"] != "sph":
-            out.update({(run_id(r), q): (0.0, GRID_SPREAD) for q in quantities[run_id(r)]})
+            out.update({(run_id(r), q): (spread([r["metrics"].get(q)]), GRID_SPREAD)
+                        for q in quantities[run_id(r)]})
     return out

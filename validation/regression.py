@@ -11,7 +11,9 @@ differ as processors do (:data:`BUILDS`): the host with LLVM fast-math, strict I
 arithmetic (``fastmath=False``), and a generic processor target
 (``NUMBA_CPU_NAME=generic``, no vector extensions). A metric's spread is its largest
 distance from the host build's value; its tolerance is the smallest of ``MARGIN`` times
-that spread, ``REL_CAP`` of the value and half of the gate's margin on that metric.
+that spread, ``REL_CAP`` of the value and half of the gate's margin on that metric; a
+spread is resolved to a few units in the last place, and a value at round-off (below
+``ROUNDOFF``) is capped there rather than at 1% of itself.
 
 A run is chaotic when its status differs between builds, or when a metric's spread is
 beyond that tolerance's caps: its value then depends on the processor. A chaotic run
@@ -32,6 +34,8 @@ from validation.result import write_json
 
 MARGIN = 10.0
 REL_CAP = 0.01
+ROUNDOFF = 1e-12  # the metrics are dimensionless: a value this small is round-off
+ULPS = 4  # a spread is resolved to no finer than this many units in the last place
 FILE = "regression.json"
 # build: (scheme options, environment of the worker processes, folder suffix)
 BUILDS = {
@@ -88,19 +92,21 @@ def run_builds(jobs: list, workers: int = 0) -> dict:
 
 
 def spread(values: list) -> float:
-    """The largest distance of a build's value from the first (host) build's; inf when
-    only some are finite, 0 when none is."""
+    """The largest distance of a build's value from the first (host) build's, resolved to
+    no finer than ``ULPS`` units in the last place of the host's value; inf when only
+    some are finite, 0 when none is."""
     finite = [v is not None and math.isfinite(v) for v in values]
     if not any(finite):
         return 0.0
     if not all(finite):
         return math.inf
-    return max(abs(v - values[0]) for v in values)
+    return max(max(abs(v - values[0]) for v in values), ULPS * math.ulp(values[0]))
 
 
 def cap(value: float, margin: float | None) -> float:
-    """The most a tolerance may be: ``REL_CAP`` of the value and half the gate's margin."""
-    out = REL_CAP * abs(value)
+    """The most a tolerance may be: ``REL_CAP`` of the value (at least ``ROUNDOFF``, for a
+    value that is itself round-off) and half the gate's margin."""
+    out = max(REL_CAP * abs(value), ROUNDOFF)
     return min(out, 0.5 * abs(margin)) if margin is not None else out
 
 

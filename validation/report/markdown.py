@@ -20,20 +20,33 @@ def _gates(runs: list) -> list[str]:
              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in runs:
         for g in (g for g in r["gates"] if g.get("counts")):
-            bound = f" (bound {_num(g['bound'])})" if g.get("bound") is not None else ""
+            bound = f" ({bound_text(g)})" if g.get("bound") is not None else ""
             lines.append(f"| {r['case']} | {A.method(r)} | {_num(A.across(r))} | "
                          f"{r['status']} | {g['metric']} | {_num(g['value'])} | "
                          f"{_num(g['limit'])} | {g['verdict']}{bound} |")
     return lines
 
 
+def bound_text(g: dict) -> str:
+    """The ledger's bound on a gate, naming what it bounds when that is not the gate's own
+    metric (a run that did not finish is bounded on how early it stopped)."""
+    what = "" if g.get("bounded", g["metric"]) == g["metric"] else f"{g['bounded']} "
+    return f"bound {what}{_num(g['bound'])}"
+
+
 def _known(runs: list) -> list[str]:
-    """Each known failure with its cause and how the cause was established."""
-    return [f"- {r['case']}, {A.method(r)} at {_num(A.across(r))} across, {g['metric']} "
-            f"{_num(g['value'])} ({r['status']}): {g['cause']} Established by: "
-            f"{g['established']}" + (f" Peer: {g['peer']}" if g.get("peer") else "")
-            for r in runs for g in r["gates"]
-            if g.get("counts") and g["verdict"] == "known failure"]
+    """Each known failure with its cause and how the cause was established, its levels
+    together."""
+    found: dict = {}
+    for r in runs:
+        for g in r["gates"]:
+            if g.get("counts") and g["verdict"] == "known failure":
+                key = (r["case"], A.method(r), g["metric"])
+                found.setdefault(key, [g, []])[1].append(
+                    f"{_num(A.across(r))} across, {r['status']}, {_num(g['value'])}")
+    return [f"- {case}, {m}, `{metric}` ({'; '.join(levels)}): {g['cause']} Established "
+            f"by: {g['established']}" + (f" Peer: {g['peer']}" if g.get("peer") else "")
+            for (case, m, metric), (g, levels) in found.items()]
 
 
 def _cross(rows: list) -> list[str]:
