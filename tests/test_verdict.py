@@ -111,6 +111,15 @@ def test_a_gate_tightened_below_a_passing_value_fails_the_suite():
     assert [g["verdict"] for g in judged[0]["gates"]] == ["new failure"]
 
 
+def test_a_ledger_level_that_no_counted_gate_meets_is_stale(monkeypatch):
+    _ledger(monkeypatch, Level(30, "ok", 0.030, 0.001, "builds"),
+            Level(120, "ok", 0.030, 0.001, "builds"), Level(12, "ok", 0.1, 0.0, "q", "quick"))
+    judged, _ = V.judge([_run(30, 0.0305, gated=True)])
+    [line] = V.stale(judged)
+    assert "at 120 across" in line and "sph-wcsph u_l2_steady" in line
+    assert "at 12 across" in V.stale(judged, quick=True)[0]
+
+
 def test_a_diverged_run_is_bounded_on_how_early_it_stopped(monkeypatch):
     _ledger(monkeypatch, Level(30, "diverged", 0.4, 0.01, "builds"))
     run = _run(30, 0.001, status="diverged", gated=True)

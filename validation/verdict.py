@@ -164,6 +164,25 @@ def counted(results: list, verdicts=None) -> list:
             and (verdicts is None or g["verdict"] in verdicts)]
 
 
+def stale(results: list, quick: bool = False) -> list:
+    """Ledger levels of this suite (full or ``quick``) that no counted gate of judged
+    ``results`` meets, for the cases in them: each a line saying what to remove (a
+    changed sweep, or a gate that no longer counts, leaves the ledger wrong)."""
+    suite = "quick" if quick else "full"
+    seen = {(r["case"], method(r), g["metric"], round(across(r), 6))
+            for r in results for g in r.get("gates", []) if g.get("counts")}
+    lines = []
+    for name in sorted({r["case"] for r in results if r.get("group") == "sweep"}):
+        for k in case_verdict(name).known:
+            for lv in k.levels:
+                if lv.suite == suite and not any(
+                        (name, k.method, k.metric) == key[:3] and same_level(lv.across, key[3])
+                        for key in seen):
+                    lines.append(f"{name} {k.method} {k.metric} at {lv.across:g} across: "
+                                 "in the ledger, but no counted gate of this suite is there")
+    return lines
+
+
 def finish(results: list, digest: str, quick: bool, report_dir: Path, foam_note: str) -> int:
     """Judge ``results``, write ``results.json`` and the report, print the gates that
     make the suite fail; 1 when any does."""
@@ -171,11 +190,12 @@ def finish(results: list, digest: str, quick: bool, report_dir: Path, foam_note:
 
     results, cross = judge(results, quick)
     found = tally(results)
-    red = counted(results, RED)
+    red, unmet = counted(results, RED), stale(results, quick)
     summary = {"code": digest, "quick": quick, "runs": len(results),
                "gates": sum(found.values()), "verdicts": found,
                "gates_failed": sum(v for k, v in found.items() if k != "pass"),
-               "gates_red": len(red), "interfoam_source": foam_note or "runs",
+               "gates_red": len(red), "stale_ledger": unmet,
+               "interfoam_source": foam_note or "runs",
                "command": " ".join(sys.argv)}
     write_json(Path(report_dir) / "results.json", {"runs": results, "summary": summary,
                                                     "cross_check": cross})
@@ -185,8 +205,10 @@ def finish(results: list, digest: str, quick: bool, report_dir: Path, foam_note:
     if red:
         print("\ngates that fail the suite:")
         print(failure_table(red))
-        return 1
-    return 0
+    if unmet:
+        print("\nledger levels that no counted gate meets (remove them):")
+        print("\n".join(f"  {line}" for line in unmet))
+    return 1 if red or unmet else 0
 
 
 def failure_table(rows: list) -> str:
