@@ -40,6 +40,8 @@ def _built(status="ok", value=0.05, gate_value=None):
 def test_tolerances_are_the_least_of_ten_spreads_one_percent_and_half_the_margin():
     e = entry([_built(value=0.05), _built(value=0.05 + 1e-9), _built(value=0.05 - 2e-9)])
     assert e["metrics"]["m"]["spread"] == pytest.approx(2e-9)
+    exact = entry([_built(value=0.0), _built(value=0.0), _built(value=0.0)])
+    assert exact["metrics"]["m"]["tolerance"] < 1e-300 and "chaotic" not in exact
     assert e["metrics"]["m"]["tolerance"] == pytest.approx(2e-8) and "chaotic" not in e
     wide = entry([_built(value=0.05), _built(value=0.0502), _built(value=0.05)])
     assert wide["metrics"]["m"]["tolerance"] == pytest.approx(5e-4)  # 1% of the value

@@ -257,7 +257,7 @@ def measure_spreads(results: list, workers: int = 0) -> dict:
     :data:`validation.regression.BUILDS` (reused when already run), the spread the
     largest distance of a build's value from the host build's."""
     from validation.plan import sph_job
-    from validation.regression import BUILDS, run_builds, spread
+    from validation.regression import BUILDS, resolved, run_builds, spread
 
     runs, quantities = {}, {}
     for (_, _, metric), rows in sorted(failing(results).items()):
@@ -274,10 +274,10 @@ def measure_spreads(results: list, workers: int = 0) -> dict:
     for k, r in enumerate(sph):
         for q in quantities[run_id(r)]:
             values = [b[k].get("metrics", {}).get(q) for b in builds.values()]
-            out[run_id(r), q] = (spread(values), how)
+            out[run_id(r), q] = (resolved(spread(values), values[0]), how)
         out[run_id(r), "statuses"] = tuple(sorted({b[k]["status"] for b in builds.values()}))
     for r in runs.values():
         if r["solver"] != "sph":
-            out.update({(run_id(r), q): (spread([r["metrics"].get(q)]), GRID_SPREAD)
+            out.update({(run_id(r), q): (resolved(0.0, r["metrics"].get(q)), GRID_SPREAD)
                         for q in quantities[run_id(r)]})
     return out

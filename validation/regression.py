@@ -92,15 +92,21 @@ def run_builds(jobs: list, workers: int = 0) -> dict:
 
 
 def spread(values: list) -> float:
-    """The largest distance of a build's value from the first (host) build's, resolved to
-    no finer than ``ULPS`` units in the last place of the host's value; inf when only
-    some are finite, 0 when none is."""
+    """The largest distance of a build's value from the first (host) build's; inf when
+    only some are finite, 0 when none is."""
     finite = [v is not None and math.isfinite(v) for v in values]
     if not any(finite):
         return 0.0
     if not all(finite):
         return math.inf
-    return max(max(abs(v - values[0]) for v in values), ULPS * math.ulp(values[0]))
+    return max(abs(v - values[0]) for v in values)
+
+
+def resolved(s: float, value) -> float:
+    """Spread ``s`` as a measurement of ``value``: no finer than ``ULPS`` units in the
+    last place of the value."""
+    ok = value is not None and math.isfinite(value)
+    return max(s, ULPS * math.ulp(value)) if ok else s
 
 
 def cap(value: float, margin: float | None) -> float:
@@ -129,7 +135,8 @@ def entry(runs: list) -> dict:
         if s > limit:
             wild.append(f"{name} spreads {s:.3g} between builds, beyond {limit:.3g}")
         metrics[name] = {"value": value, "spread": s,
-                         "tolerance": min(MARGIN * s, limit) if finite else None,
+                         "tolerance": min(MARGIN * resolved(s, value), limit) if finite
+                         else None,
                          "builds": dict(zip(BUILDS, values, strict=True))}
     out = {"dx": host["params"]["dx"], "status": host["status"], "metrics": metrics}
     if len(statuses) > 1:
