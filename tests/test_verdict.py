@@ -203,3 +203,25 @@ def test_the_ledger_is_rewritten_from_results_keeping_what_was_written_by_hand(
     assert entry["cause"] == "walls" and entry["established"] == "x"
     assert [(lv["suite"], lv["across"], lv["value"], lv["spread"]) for lv in entry["level"]] \
         == [("full", 60.0, 0.03, 2e-4), ("quick", 12.0, 0.05, 0.0)]
+
+
+@pytest.mark.parametrize("level, error, tighter, code", [
+    (None, 0.01, False, 0),  # a pass
+    (Level(30, "ok", 0.030, 0.001, "builds"), 0.0305, False, 0),  # known, within bound
+    (None, 0.01, True, 1),  # a gate tightened below a passing value
+    (Level(30, "ok", 0.029, 0.0005, "builds"), 0.0305, False, 1),  # bound tightened
+    (Level(30, "ok", 0.030, 0.001, "builds"), 0.015, False, 1),  # the entry now passes
+])
+def test_validate_exits_by_the_verdicts(monkeypatch, tmp_path, capsys, level, error,
+                                        tighter, code):
+    import validation.report
+
+    if level is not None:
+        _ledger(monkeypatch, level)
+    monkeypatch.setattr(validation.report, "write_report",
+                        lambda *a: tmp_path / "index.html")
+    gate = Gate("u_l2_steady", 0.005, "tightened") if tighter else GATE
+    assert V.finish([_run(30, error, gated=True, gate=gate)], "code", False, tmp_path,
+                    "") == code
+    assert (tmp_path / "results.json").exists()
+    assert ("fail the suite" in capsys.readouterr().out) == bool(code)
