@@ -79,15 +79,15 @@ def environment(values: dict):
 def run_builds(jobs: list, workers: int = 0) -> dict:
     """{build: results of ``jobs``, in order} for every build of :data:`BUILDS`, each
     build's runs in folders of their own (reused when finished)."""
-    from validation.suite import code_digest, run_all
+    from validation.suite import run_all
 
-    digest, out = code_digest(), {}
+    out = {}
     for build, (options, env, suffix) in BUILDS.items():
         mine = [dataclasses.replace(j, out=j.out + suffix,
                                     scheme_overrides={**j.scheme_overrides, **options})
                 for j in jobs]
         with environment(env):
-            out[build] = run_all(mine, digest, "", workers or os.cpu_count() or 1)
+            out[build] = run_all(mine, None, "", workers or os.cpu_count() or 1)
     return out
 
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -38,15 +39,44 @@ NOT_INPUTS = ("validation/report/", "validation/bench/", "validation/reference/i
               "validation/regression.py", "validation/cli.py")
 
 
-def code_digest() -> str:
-    """Hash of the sources a result depends on (the SPH core, the cases, the harness)."""
+CASE_NOT_INPUTS = ("plots.py",)  # files of a case folder that no run reads
+
+
+def _hash_files(h, paths) -> None:
+    for path in sorted(paths):
+        rel = path.relative_to(ROOT).as_posix()
+        if path.suffix in (".py", ".csv", ".j2") and not rel.startswith(NOT_INPUTS) \
+                and not (rel.startswith("cases/") and path.name in CASE_NOT_INPUTS):
+            h.update(rel.encode())
+            h.update(path.read_bytes())
+
+
+def case_folders(case: str) -> list:
+    """The case folder of ``case`` and those of the cases its files import, recursively
+    (a case may take its tank or its column from another)."""
+    found, todo = [], [case]
+    while todo:
+        name = todo.pop()
+        if name in found or not (ROOT / "cases" / name).is_dir():
+            continue
+        found.append(name)
+        for path in (ROOT / "cases" / name).rglob("*.py"):
+            todo += re.findall(r"\bcases\.(\w+)", path.read_text())
+    return sorted(found)
+
+
+def code_digest(case: str | None = None) -> str:
+    """Hash of the sources a result depends on: the SPH core and the harness, with the
+    folder of ``case`` and of the cases it imports (less their plots), or with every
+    case folder when ``case`` is None (the suite's digest, for the report). So adding a
+    case, or editing another case or a case's plots, redoes no run of ``case``."""
     h = hashlib.sha1()
-    for folder in ("sph", "cases", "validation"):
-        for path in sorted((ROOT / folder).rglob("*")):
-            rel = path.relative_to(ROOT).as_posix()
-            if path.suffix in (".py", ".csv", ".j2") and not rel.startswith(NOT_INPUTS):
-                h.update(path.relative_to(ROOT).as_posix().encode())
-                h.update(path.read_bytes())
+    for folder in ("sph", "validation"):
+        _hash_files(h, (ROOT / folder).rglob("*"))
+    names = [p.name for p in (ROOT / "cases").iterdir() if p.is_dir()] if case is None \
+        else case_folders(case)
+    top = list((ROOT / "cases").glob("*.py"))
+    _hash_files(h, top + [p for n in sorted(names) for p in (ROOT / "cases" / n).rglob("*")])
     return h.hexdigest()[:16]
 
 
@@ -107,9 +137,11 @@ def preflight(jobs: list, max_wall=None, max_memory=None, dry_run=False):
     return run, kept, skipped
 
 
-def execute(job: Job, digest: str, foam_version: str, estimate: dict | None = None) -> dict:
+def execute(job: Job, digest: str | None, foam_version: str,
+            estimate: dict | None = None) -> dict:
     """Run ``job`` unless an up-to-date result exists; returns its result with
-    ``reused`` and ``group`` added."""
+    ``reused`` and ``group`` added. An SPH run's key holds ``digest``, by default (None)
+    the code digest of its own case (:func:`code_digest`)."""
     case = get_case(job.case)
     params = build_params(case.Params, job.overrides)
     if job.solver == "gerris":
@@ -127,7 +159,7 @@ def execute(job: Job, digest: str, foam_version: str, estimate: dict | None = No
 
         from validation.runner import run_sph
 
-        key = sph_key(job, params, digest)
+        key = sph_key(job, params, digest or code_digest(job.case))
         result = cached(job.out, key)
         reused = result is not None
         if not reused:
@@ -155,7 +187,8 @@ def _execute_gerris(job: Job, case, params) -> dict:
     return dict(result, reused=reused, group=job.group, out=str(job.out), gated=job.gated)
 
 
-def run_job(job: Job, digest: str, foam_version: str, estimate: dict | None = None) -> dict:
+def run_job(job: Job, digest: str | None, foam_version: str,
+            estimate: dict | None = None) -> dict:
     """One job on a Dask worker: :func:`execute`, its start counted so that a job whose
     worker was lost is retried once and then given up (``validation.executor``)."""
     from validation.executor import ATTEMPTS, MAX_STARTS, counted_start, record_retry
@@ -167,7 +200,7 @@ def run_job(job: Job, digest: str, foam_version: str, estimate: dict | None = No
     return record_retry(job.out, execute(job, digest, foam_version, estimate), starts)
 
 
-def run_all(jobs: list, digest: str, foam_version: str, workers: int,
+def run_all(jobs: list, digest: str | None, foam_version: str, workers: int,
             estimates: list | None = None, scheduler: str | None = None,
             cores: int = 1) -> list:
     """Every job on a Dask cluster (a local one of ``workers`` single-threaded processes
@@ -265,9 +298,9 @@ def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: i
 
     single, single_est = subset(lambda j: j.threads == 1)
     multi, multi_est = subset(lambda j: j.threads > 1)  # alone: their threads get the cores
-    results = run_all(single, digest, version, workers, single_est, scheduler)
+    results = run_all(single, None, version, workers, single_est, scheduler)
     if multi:  # one at a time, on a worker with the cores they use
-        results += run_all(multi, digest, version, 1, multi_est, scheduler,
+        results += run_all(multi, None, version, 1, multi_est, scheduler,
                            cores=max(j.cores for j in multi))
     results += skipped
     foam_note = ""

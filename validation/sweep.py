@@ -61,7 +61,7 @@ def run_sweep(case_name: str, solver: str, scheme: str, dx: list, cells: list,
               max_wall=None, max_memory=None, dry_run: bool = False,
               scheduler: str | None = None) -> int:
     from validation.foam.runner import foam_version, missing_tools
-    from validation.suite import code_digest, preflight, run_all
+    from validation.suite import preflight, run_all
 
     case = get_case(case_name)
     if solver not in ("sph", "interfoam", "gerris"):
@@ -79,7 +79,7 @@ def run_sweep(case_name: str, solver: str, scheme: str, dx: list, cells: list,
     jobs, estimates, skipped = preflight(jobs, max_wall, max_memory, dry_run)
     if dry_run:
         return 0
-    results = run_all(jobs, code_digest(), version, workers or os.cpu_count() or 1,
+    results = run_all(jobs, None, version, workers or os.cpu_count() or 1,
                       estimates, scheduler) + skipped
     print(f"\n{case.NAME} {solver}{'-' + scheme if solver == 'sph' else ''}: "
           f"{case.PRIMARY} by resolution ({case.SCALE} / spacing)")
