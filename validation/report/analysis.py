@@ -133,7 +133,8 @@ def primary_gate(name: str):
 def time_to_accuracy(sweep: list) -> list:
     """For each case with a gate on its primary error, every method's least wall time to
     an error within that gate's limit, read from the sweep (None where no resolution
-    reached it, with the method's best error), and the fastest method."""
+    reached it, with the method's best error), and the fastest method; ``note`` says why
+    the limit is no gate where its reference is not confirmed."""
     out = []
     for name in case_names():
         runs = [r for r in sweep if r["case"] == name]
@@ -150,7 +151,11 @@ def time_to_accuracy(sweep: list) -> list:
                          "across": across(best) if best else None,
                          "best_error": min(errors) if errors else math.nan})
         rows.sort(key=lambda row: (row["wall_s"] is None, row["wall_s"] or 0.0))
+        unconfirmed = next((g["note"] for r in runs for g in r.get("gates", [])
+                            if g["metric"] == gate.metric and g.get("verdict") == "not a gate"),
+                           "")
         out.append({"case": name, "metric": gate.metric, "limit": gate.limit, "rows": rows,
+                    "note": unconfirmed,
                     "fastest": rows[0]["method"] if rows and rows[0]["wall_s"] is not None
                     else None})
     return out

@@ -150,7 +150,8 @@ def _time_to_accuracy(sweep: list) -> list[str]:
             f"{row['method']} {_num(row['wall_s'])} s ({_num(row['across'])})"
             if row["wall_s"] is not None else
             f"{row['method']} not reached (best {_num(row['best_error'])})" for row in t["rows"])
-        lines.append(f"| {t['case']} | {t['metric']} <= {_num(t['limit'])} | "
+        note = " (reported, not a gate: its reference is unconfirmed)" if t["note"] else ""
+        lines.append(f"| {t['case']} | {t['metric']} <= {_num(t['limit'])}{note} | "
                      f"{t['fastest'] or 'none reached it'} | {cells} |")
     return lines
 
