@@ -183,12 +183,14 @@ def test_the_ledger_is_rewritten_from_results_keeping_what_was_written_by_hand(
         tmp_path, monkeypatch):
     import tomllib
 
-    from validation import ledger as LG
+    from validation import ledger
+    from validation import ledger_update as LG
     from validation.case import case_names
 
     for name in case_names():
         (tmp_path / name).mkdir()
     monkeypatch.setattr(LG, "CASES_DIR", tmp_path)
+    monkeypatch.setattr(ledger, "CASES_DIR", tmp_path)
     (tmp_path / "poiseuille" / LG.LEDGER).write_text(LG.render_ledger([{
         "method": "sph-wcsph", "metric": "u_l2_steady", "cause": "walls", "established": "x",
         "level": [{"suite": "quick", "across": 12.0, "status": "ok", "value": 0.05,

@@ -325,25 +325,6 @@ def cmd_report(folder: Path = Path("reports"), markdown: str | None = None,
     return 0
 
 
-def cmd_ledger(path: Path) -> int:
-    """Every case's ledger rewritten from the failing counted gates of ``path``, each
-    level's spread measured by running the failing SPH runs in the other builds."""
-    import json
-
-    from validation.ledger import measure_spreads, write_ledgers
-
-    try:
-        data = json.loads(path.read_text())
-        results, quick = data["runs"], data["summary"]["quick"]
-    except (OSError, json.JSONDecodeError, KeyError) as exc:
-        raise InputError(f"{path}: cannot read its runs ({exc}); run make validate "
-                         "first") from None
-    suite = "quick" if quick else "full"
-    for written in write_ledgers(results, measure_spreads(results), suite):
-        print(f"wrote {written}")
-    return 0
-
-
 def cmd_bench(quick: bool, folder: Path = Path("reports")) -> int:
     """``make bench``; afterwards the report's pages are rewritten (if there is a
     results.json) so that they link to the benchmark page."""
@@ -390,7 +371,9 @@ def _dispatch(args, argv) -> int:
 
         return gerris_regenerate(cases=args.case or None)
     if args.command == "ledger":
-        return cmd_ledger(Path(args.results))
+        from validation.ledger_update import rewrite
+
+        return rewrite(Path(args.results))
     if args.command == "regression-update":
         from validation.regression import update
 

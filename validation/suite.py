@@ -36,6 +36,7 @@ FINISHED = ("ok", "diverged", "failed", "over_budget")
 NOT_INPUTS = ("validation/report/", "validation/bench/", "validation/reference/interfoam",
               "validation/reference/gerris", "validation/executor.py",
               "validation/rescore.py", "validation/verdict.py", "validation/ledger.py",
+              "validation/ledger_update.py",
               "validation/regression.py", "validation/cli.py")
 
 

@@ -1,0 +1,169 @@
+"""``python -m validation ledger``: every case's ``known_failures.toml`` rewritten from the
+failing counted gates of a validate's judged results, each level's spread measured by
+running the failing SPH runs again in the builds of :data:`validation.regression.BUILDS`;
+the hand-written cause, ``established`` and ``peer`` of an entry are kept
+(:mod:`validation.ledger` reads the files)."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from validation.case import CASES_DIR
+from validation.ledger import LEDGER, read_toml, same_level
+from validation.params import InputError
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, float):
+        return "nan" if v != v else repr(v)
+    if isinstance(v, list | tuple):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    return str(v)
+
+
+def render_ledger(entries: list) -> str:
+    """The text of a ``known_failures.toml`` holding ``entries`` (dicts in the TOML's
+    layout: the entry's fields and a list of ``level`` tables)."""
+    lines = ["# Known failures of this case: written by `python -m validation ledger` from a",
+             "# validate's results (the levels, as measured); cause, established and peer",
+             "# are written by hand and kept. Bound = value + spread (validation/ledger.py).",
+             ""]
+    for e in entries:
+        lines.append("[[known_failure]]")
+        lines += [f"{k} = {_toml_value(e[k])}" for k in ("method", "metric", "cause",
+                                                          "established", "peer") if k in e]
+        for lv in e["level"]:
+            lines += ["", "[[known_failure.level]]"]
+            lines += [f"{k} = {_toml_value(v)}" for k, v in lv.items()]
+        lines.append("")
+    return "\n".join(lines)
+
+
+def run_id(r: dict) -> str:
+    """What tells a run apart in ``results``: its folder, or for a committed grid result
+    its case, method and resolution."""
+    from validation.verdict import across, method
+
+    return r.get("out") or f"{r['case']}:{method(r)}:{across(r):g}"
+
+
+def failing(results: list) -> dict:
+    """{(case, method, metric): [(run, gate)]} of the counted gates of judged results
+    that fail."""
+    from validation.verdict import method
+
+    out: dict = {}
+    for r in results:
+        for g in r.get("gates", []):
+            if g.get("counts") and not g["pass"]:
+                out.setdefault((r["case"], method(r), g["metric"]), []).append((r, g))
+    return out
+
+
+def _ran(results: list) -> dict:
+    """{(case, method): [resolutions]} of the sweep runs in ``results``."""
+    from validation.verdict import across, method
+
+    out: dict = {}
+    for r in results:
+        if r.get("group") == "sweep":
+            out.setdefault((r["case"], method(r)), []).append(across(r))
+    return out
+
+
+def write_ledgers(results: list, spreads: dict, suite: str) -> list:
+    """Rewrite every case's ledger from the failing counted gates of judged ``results``:
+    one level per failing resolution, its spread from ``spreads`` ({(run folder,
+    quantity): (spread, how it was measured)}), the hand-written fields of an existing
+    entry kept, and its levels of the other ``suite`` (full or quick) and at resolutions
+    these results did not run kept as they are. Returns the paths written."""
+    from validation.case import case_names
+    from validation.verdict import across
+
+    found, ran = failing(results), _ran(results)
+    written = []
+    for name in case_names():
+        old = {(e["method"], e["metric"]): e
+               for e in read_toml(name, LEDGER).get("known_failure", [])}
+        keys = sorted({k[1:] for k in found if k[0] == name} | set(old))
+        entries = []
+        for meth, metric in keys:
+            e = dict(old.get((meth, metric), {"cause": "", "established": ""}),
+                     method=meth, metric=metric)
+            levels = [lv for lv in e.get("level", []) if lv.get("suite", "full") != suite
+                      or not any(same_level(lv["across"], a) for a in ran.get((name, meth),
+                                                                              []))]
+            for r, _ in found.get((name, meth, metric), []):
+                quantity = metric if r["status"] == "ok" else "unfinished"
+                value = r["metrics"].get(quantity)
+                s, how = spreads.get((run_id(r), quantity), (0.0, "not measured"))
+                level = {"suite": suite, "across": round(across(r), 6), "status": r["status"],
+                         "value": math.nan if value is None else float(value),
+                         "spread": float(s), "spread_from": how}
+                other = sorted(set(spreads.get((run_id(r), "statuses"), ())) - {r["status"]})
+                levels.append(dict(level, other_builds_ended=other) if other else level)
+            if levels:
+                entries.append(dict(e, level=sorted(levels, key=lambda lv: (
+                    lv.get("suite", "full"), lv["across"]))))
+        path = CASES_DIR / name / LEDGER
+        if entries or path.exists():
+            path.write_text(render_ledger(entries))
+            written.append(path)
+    return written
+
+
+GRID_SPREAD = ("one build: the grid solvers run on one rank are deterministic (their runs of "
+               "the quick suite reproduced every metric of the committed runs of the same "
+               "meshes exactly)")
+
+
+def measure_spreads(results: list, workers: int = 0) -> dict:
+    """{(run, quantity): (spread, how)} for the quantity each failing counted gate of
+    judged ``results`` is bounded on, and {(run, "statuses"): statuses the builds ended
+    with}: each failing SPH run again in the builds of
+    :data:`validation.regression.BUILDS` (reused when already run), the spread the
+    largest distance of a build's value from the host build's."""
+    from validation.plan import sph_job
+    from validation.regression import BUILDS, resolved, run_builds, spread
+
+    runs, quantities = {}, {}
+    for (_, _, metric), rows in sorted(failing(results).items()):
+        for r, _ in rows:
+            quantity = metric if r["status"] == "ok" else "unfinished"
+            runs[run_id(r)] = r
+            quantities.setdefault(run_id(r), set()).add(quantity)
+    out = {}
+    sph = [r for r in runs.values() if r["solver"] == "sph"]
+    jobs = [sph_job(r["case"], r["scheme"], r["params"]["dx"], r["scheme_overrides"])
+            for r in sph]
+    builds = run_builds(jobs, workers) if jobs else {}
+    how = f"largest distance from the host build's value in the builds {', '.join(BUILDS)}"
+    for k, r in enumerate(sph):
+        for q in quantities[run_id(r)]:
+            values = [b[k].get("metrics", {}).get(q) for b in builds.values()]
+            out[run_id(r), q] = (resolved(spread(values), values[0]), how)
+        out[run_id(r), "statuses"] = tuple(sorted({b[k]["status"] for b in builds.values()}))
+    for r in runs.values():
+        if r["solver"] != "sph":
+            out.update({(run_id(r), q): (resolved(0.0, r["metrics"].get(q)), GRID_SPREAD)
+                        for q in quantities[run_id(r)]})
+    return out
+
+
+def rewrite(path: Path) -> int:
+    """Every case's ledger rewritten from the failing counted gates of ``path``, each
+    level's spread measured by running the failing SPH runs in the other builds."""
+    try:
+        data = json.loads(path.read_text())
+        results, quick = data["runs"], data["summary"]["quick"]
+    except (OSError, json.JSONDecodeError, KeyError) as exc:
+        raise InputError(f"{path}: cannot read its runs ({exc}); run make validate "
+                         "first") from None
+    suite = "quick" if quick else "full"
+    for written in write_ledgers(results, measure_spreads(results), suite):
+        print(f"wrote {written}")
+    return 0
