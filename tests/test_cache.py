@@ -101,3 +101,10 @@ def test_a_stale_post_key_reads_the_case_again(tmp_path, monkeypatch):
     assert calls and fresh["metrics"] == {"pressure_l2": 1e-6}
     assert fresh["post_key"] == post_key(case) and fresh["gates"][0]["pass"]
     assert json.loads((tmp_path / "result.json").read_text())["post_key"] == post_key(case)
+
+
+@pytest.mark.parametrize("content", [b"null", b"[1, 2]", b'"str"', b"\xff\xfe\x00binary",
+                                     b'{"status": "ok", "input_key": "k1"'])
+def test_a_damaged_result_is_treated_as_absent(tmp_path, content):
+    (tmp_path / "result.json").write_bytes(content)
+    assert suite.cached(tmp_path, "k1") is None

@@ -89,11 +89,14 @@ def sph_key(job: Job, params, digest: str) -> str:
 
 
 def cached(out: Path, key: str):
-    """The finished result in ``out`` when its input key is ``key``, else None."""
+    """The finished result in ``out`` when its input key is ``key``, else None (also for a
+    damaged ``result.json``: not an object, not JSON, not text)."""
     path = Path(out) / "result.json"
     try:
         result = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError):
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        return None  # absent, unreadable or damaged: the run is done again
+    if not isinstance(result, dict):
         return None
     return result if result.get("status") in FINISHED and result.get("input_key") == key \
         else None
