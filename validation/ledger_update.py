@@ -116,9 +116,9 @@ def write_ledgers(results: list, spreads: dict, suite: str) -> list:
     return written
 
 
-GRID_SPREAD = ("one build: the grid solvers run on one rank are deterministic (their runs of "
-               "the quick suite reproduced every metric of the committed runs of the same "
-               "meshes exactly)")
+GRID_SPREAD = ("one build: the grid solvers, run on one rank, are deterministic: rerun "
+               "here, the quick suite's meshes and the finest meshes of the dam break and "
+               "the impact reproduced every metric of their committed runs exactly")
 
 
 def measure_spreads(results: list, workers: int = 0) -> dict:
