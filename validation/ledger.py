@@ -30,6 +30,12 @@ SUITES = ("full", "quick")
 SAME_LEVEL = 1e-3  # resolutions within this relative gap are the same level
 
 
+def bounded_metric(metric: str, status: str) -> str:
+    """What a ledger level bounds: the gate's ``metric`` for a run that ended ``ok``, its
+    ``unfinished`` fraction for one that did not."""
+    return metric if status == "ok" else "unfinished"
+
+
 def same_level(a: float, b: float) -> bool:
     return abs(a - b) <= SAME_LEVEL * max(abs(a), abs(b))
 
@@ -54,8 +60,7 @@ class Level:
     def quantity(self, run: dict, metric: str) -> float:
         """What the bound limits in ``run``: the metric of a run that ended ``ok``, its
         unfinished fraction otherwise."""
-        key = metric if self.status == "ok" else "unfinished"
-        v = run.get("metrics", {}).get(key)
+        v = run.get("metrics", {}).get(bounded_metric(metric, self.status))
         return math.nan if v is None else float(v)
 
 

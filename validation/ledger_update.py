@@ -11,7 +11,7 @@ import math
 from pathlib import Path
 
 from validation.case import CASES_DIR
-from validation.ledger import LEDGER, read_toml, same_level
+from validation.ledger import LEDGER, bounded_metric, read_toml, same_level
 from validation.params import InputError
 
 
@@ -54,13 +54,12 @@ def run_id(r: dict) -> str:
 def failing(results: list) -> dict:
     """{(case, method, metric): [(run, gate)]} of the counted gates of judged results
     that fail."""
-    from validation.verdict import method
+    from validation.verdict import counted, method
 
     out: dict = {}
-    for r in results:
-        for g in r.get("gates", []):
-            if g.get("counts") and not g["pass"]:
-                out.setdefault((r["case"], method(r), g["metric"]), []).append((r, g))
+    for r, g in counted(results):
+        if not g["pass"]:
+            out.setdefault((r["case"], method(r), g["metric"]), []).append((r, g))
     return out
 
 
@@ -98,7 +97,7 @@ def write_ledgers(results: list, spreads: dict, suite: str) -> list:
                       or not any(same_level(lv["across"], a) for a in ran.get((name, meth),
                                                                               []))]
             for r, _ in found.get((name, meth, metric), []):
-                quantity = metric if r["status"] == "ok" else "unfinished"
+                quantity = bounded_metric(metric, r["status"])
                 value = r["metrics"].get(quantity)
                 s, how = spreads.get((run_id(r), quantity), (0.0, "not measured"))
                 level = {"suite": suite, "across": round(across(r), 6), "status": r["status"],
@@ -133,9 +132,8 @@ def measure_spreads(results: list, workers: int = 0) -> dict:
     runs, quantities = {}, {}
     for (_, _, metric), rows in sorted(failing(results).items()):
         for r, _ in rows:
-            quantity = metric if r["status"] == "ok" else "unfinished"
             runs[run_id(r)] = r
-            quantities.setdefault(run_id(r), set()).add(quantity)
+            quantities.setdefault(run_id(r), set()).add(bounded_metric(metric, r["status"]))
     out = {}
     sph = [r for r in runs.values() if r["solver"] == "sph"]
     jobs = [sph_job(r["case"], r["scheme"], r["params"]["dx"], r["scheme_overrides"])

@@ -11,6 +11,8 @@ import numpy as np
 
 from validation.case import check_gates, get_case, optional_part
 
+GRID_SOLVERS = ("interfoam", "gerris")  # the grid solvers, compared with each other
+
 
 def against_grid_runs(results: list) -> list:
     """Every run of a case that scores against a grid reference, scored again against
@@ -112,15 +114,15 @@ def cross_check(results: list) -> list:
     for name in sorted({r["case"] for r in results}):
         finest = {s: next((r for r in results if r["case"] == name and r["solver"] == s
                            and r.get("group") == "sweep" and r.get("gated")), None)
-                  for s in GRID_PAIR}
+                  for s in GRID_SOLVERS}
         if not all(finest.values()):
             continue
         specs = case_verdict(name).agreement
         limits = _grid_limits(get_case(name))
+        a, b = (finest[s] for s in GRID_SOLVERS)
         for metric in sorted(set(limits["interfoam"]) | set(limits["gerris"])):
-            both = [limits[s][metric] for s in GRID_PAIR if metric in limits[s]]
+            both = [limits[s][metric] for s in GRID_SOLVERS if metric in limits[s]]
             spec = specs.get(metric)
-            a, b = (finest[s] for s in GRID_PAIR)
             row = (agreement(a, b, metric, spec, min(both)) if spec else
                    {"difference": math.nan, "limit": min(both), "agree": False,
                     "measured": "no quantity named for this metric"})
@@ -128,9 +130,6 @@ def cross_check(results: list) -> list:
                              values=[r.get("metrics", {}).get(metric) for r in (a, b)],
                              across=[r.get("cells_across") for r in (a, b)]))
     return rows
-
-
-GRID_PAIR = ("interfoam", "gerris")
 
 
 def _grid_limits(case) -> dict:

@@ -21,10 +21,10 @@ import sys
 from pathlib import Path
 
 from validation.case import get_case
-from validation.ledger import case_verdict, same_level
+from validation.ledger import bounded_metric, case_verdict, same_level
+from validation.rescore import GRID_SOLVERS, cross_check
 from validation.result import write_json
 
-GRID_SOLVERS = ("interfoam", "gerris")
 RED = ("new failure", "beyond bound", "fixed")
 
 
@@ -104,8 +104,7 @@ def judge_gate(r: dict, g: dict, suite: str = "full") -> dict:
         return {"verdict": "new failure", "note": f"run {r['status']}: "
                 f"{r.get('reason') or 'the gate fails'}" if r["status"] != "ok" else ""}
     out = {"cause": known.cause, "established": known.established, "peer": known.peer,
-           "bound": level.bound, "bounded": g["metric"] if level.status == "ok"
-           else "unfinished"}
+           "bound": level.bound, "bounded": bounded_metric(g["metric"], level.status)}
     if r["status"] in level.also:
         return dict(out, verdict="known failure", note=f"the run ended {r['status']}, as "
                     "another build did when the ledger was measured")
@@ -126,8 +125,6 @@ def judge(results: list, quick: bool = False) -> tuple[list, list]:
     """(the results with every gate marked ``counts`` and, where it counts, given its
     verdict against the ledgers' levels of the full or the ``quick`` suite; the grid
     cross-check rows)."""
-    from validation.rescore import cross_check
-
     results = [without_self_reference(r) for r in results]
     cross = cross_check([r for r in results if r.get("group") == "sweep"])
     not_gates = unconfirmed(cross, results)
@@ -151,10 +148,8 @@ def judge(results: list, quick: bool = False) -> tuple[list, list]:
 def tally(results: list) -> dict:
     """How many counted gates have each verdict."""
     found: dict = {}
-    for r in results:
-        for g in r.get("gates", []):
-            if g.get("counts"):
-                found[g["verdict"]] = found.get(g["verdict"], 0) + 1
+    for _, g in counted(results):
+        found[g["verdict"]] = found.get(g["verdict"], 0) + 1
     return found
 
 
@@ -169,15 +164,15 @@ def stale(results: list, quick: bool = False) -> list:
     ``results`` meets, for the cases in them: each a line saying what to remove (a
     changed sweep, or a gate that no longer counts, leaves the ledger wrong)."""
     suite = "quick" if quick else "full"
-    seen = {(r["case"], method(r), g["metric"], round(across(r), 6))
-            for r in results for g in r.get("gates", []) if g.get("counts")}
+    seen: dict = {}
+    for r, g in counted(results):
+        seen.setdefault((r["case"], method(r), g["metric"]), []).append(across(r))
     lines = []
     for name in sorted({r["case"] for r in results if r.get("group") == "sweep"}):
         for k in case_verdict(name).known:
             for lv in k.levels:
-                if lv.suite == suite and not any(
-                        (name, k.method, k.metric) == key[:3] and same_level(lv.across, key[3])
-                        for key in seen):
+                met = seen.get((name, k.method, k.metric), [])
+                if lv.suite == suite and not any(same_level(lv.across, a) for a in met):
                     lines.append(f"{name} {k.method} {k.metric} at {lv.across:g} across: "
                                  "in the ledger, but no counted gate of this suite is there")
     return lines

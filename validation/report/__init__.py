@@ -133,20 +133,6 @@ def stability_pages(results: list, folder: Path, quick: bool = False) -> list:
     return out
 
 
-def known_groups(sweep: list) -> list:
-    """The known failures of judged runs, one entry per case, method and metric:
-    {case, method, metric, gate (the first level's, with the cause), levels: [(run,
-    gate)]}."""
-    groups: dict = {}
-    for r in sweep:
-        for g in r["gates"]:
-            if g.get("counts") and g["verdict"] == "known failure":
-                key = (r["case"], A.method(r), g["metric"])
-                groups.setdefault(key, {"case": key[0], "method": key[1], "metric": key[2],
-                                        "gate": g, "levels": []})["levels"].append((r, g))
-    return list(groups.values())
-
-
 def write_report(results: list, summary: dict, folder: Path, cross: list) -> Path:
     """The summary page and the case pages of judged ``results``
     (:func:`validation.verdict.judge`), with the grid solvers' ``cross`` check."""
@@ -174,7 +160,7 @@ def write_report(results: list, summary: dict, folder: Path, cross: list) -> Pat
         by_verdict={v: [(r, g) for r in sweep for g in r["gates"]
                         if g.get("counts") and g["verdict"] == v]
                     for v in ("new failure", "beyond bound", "fixed")},
-        known=known_groups(sweep),
+        known=A.known_groups(sweep),
         variants=A.variants_table(results, folder),
         time_to_accuracy=A.time_to_accuracy(sweep),
         provenance=prov))

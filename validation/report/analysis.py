@@ -10,7 +10,7 @@ import numpy as np
 
 from validation.case import case_names, get_case
 from validation.ledger import case_verdict
-from validation.verdict import GRID_SOLVERS, across, method
+from validation.verdict import GRID_SOLVERS, across, counted, method
 
 CLASSES = ("stable, accurate", "stable, inaccurate", "unstable", "too slow")
 
@@ -101,6 +101,18 @@ def observed_order(runs: list, floor: float = 0.0) -> dict:
         if len(x) > 2 else math.nan
     return dict(out, order=float(-slope), stderr=se, converges=bool(-slope > 0.3),
                 span=float(n.max() / n.min()))
+
+
+def known_groups(sweep: list) -> list:
+    """The known failures of judged runs, one entry per case, method and metric:
+    {case, method, metric, gate (the first level's, with the cause), levels: [(run,
+    gate)]}."""
+    groups: dict = {}
+    for r, g in counted(sweep, ("known failure",)):
+        key = (r["case"], method(r), g["metric"])
+        groups.setdefault(key, {"case": key[0], "method": key[1], "metric": key[2],
+                                "gate": g, "levels": []})["levels"].append((r, g))
+    return list(groups.values())
 
 
 def pareto(points: list) -> list:

@@ -37,16 +37,15 @@ def bound_text(g: dict) -> str:
 def _known(runs: list) -> list[str]:
     """Each known failure with its cause and how the cause was established, its levels
     together."""
-    found: dict = {}
-    for r in runs:
-        for g in r["gates"]:
-            if g.get("counts") and g["verdict"] == "known failure":
-                key = (r["case"], A.method(r), g["metric"])
-                found.setdefault(key, [g, []])[1].append(
-                    f"{_num(A.across(r))} across, {r['status']}, {_num(g['value'])}")
-    return [f"- {case}, {m}, `{metric}` ({'; '.join(levels)}): {g['cause']} Established "
-            f"by: {g['established']}" + (f" Peer: {g['peer']}" if g.get("peer") else "")
-            for (case, m, metric), (g, levels) in found.items()]
+    lines = []
+    for k in A.known_groups(runs):
+        g = k["gate"]
+        levels = "; ".join(f"{_num(A.across(r))} across, {r['status']}, {_num(lv['value'])}"
+                           for r, lv in k["levels"])
+        lines.append(f"- {k['case']}, {k['method']}, `{k['metric']}` ({levels}): {g['cause']} "
+                     f"Established by: {g['established']}"
+                     + (f" Peer: {g['peer']}" if g.get("peer") else ""))
+    return lines
 
 
 def _cross(rows: list) -> list[str]:
