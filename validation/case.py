@@ -42,10 +42,10 @@ class CaseModule(Protocol):
     ``FREE_SURFACE`` (True: the page shows particle snapshots), ``ORDER`` (an integer
     placing the case in lists; default 100, then by name).
 
-    Beside the module, ``verdict.toml`` (optional, :mod:`validation.ledger`) holds the
-    case's known-failure ledger, the solution behind each gated metric on which two
-    solvers are compared, the metrics measured against a solver's own output, and the
-    noise floor of its convergence.
+    Beside the module (both optional, read by :mod:`validation.ledger`):
+    ``known_failures.toml``, the case's known-failure ledger, and ``verdict.toml``, the
+    solution behind each gated metric on which two solvers are compared, the metrics
+    measured against a solver's own output, and the noise floor of its convergence.
     """
 
     NAME: str

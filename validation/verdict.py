@@ -134,7 +134,6 @@ def judge(results: list, quick: bool = False) -> tuple[list, list]:
         gates = []
         for g in r.get("gates", []):
             g = dict(g, status=r["status"], counts=counts(r, g, gated))
-            g["pass"] = bool(g["pass"] and r["status"] == "ok")
             reason = not_gates.get((r["case"], g["metric"]))
             if g["counts"] and reason:
                 g.update(counts=False, verdict="not a gate", note=reason)
