@@ -7,19 +7,21 @@ import json
 
 import pytest
 
-from validation import suite
+from validation import reuse as suite
 from validation.case import get_case
 from validation.foam.generate import case_key
-from validation.foam.runner import build_case, foam_module, post_key, refresh
 from validation.params import build_params
 from validation.plan import sph_job
+from validation.solvers.interfoam import SOLVER as FOAM
+from validation.solvers.interfoam import build_case, foam_module
+from validation.solvers.sph import key_of
 
 pytestmark = pytest.mark.unit
 
 
 def _key(job, digest="code1"):
     params = build_params(get_case(job.case).Params, job.overrides)
-    return suite.sph_key(job, params, digest)
+    return key_of(job, params, digest)
 
 
 def test_each_sph_input_changes_the_key():
@@ -92,15 +94,16 @@ def test_a_stale_post_key_reads_the_case_again(tmp_path, monkeypatch):
         calls.append(case_dir)
         return {"pressure_l2": 1e-6}, {}, {}
 
-    monkeypatch.setattr("validation.foam.runner.post_process", fake_post)
+    monkeypatch.setattr("validation.solvers.interfoam.post_process", fake_post)
     result = {"status": "ok", "cells_across": 10, "case_dir": "case", "metrics": {},
-              "post_key": post_key(case)}
-    assert refresh(case, params, result, tmp_path) is result and not calls
+              "post_key": FOAM.post_key(case)}
+    assert FOAM.refresh(case, params, result, tmp_path) is result and not calls
     stale = dict(result, post_key="old")
-    fresh = refresh(case, params, stale, tmp_path)
+    fresh = FOAM.refresh(case, params, stale, tmp_path)
     assert calls and fresh["metrics"] == {"pressure_l2": 1e-6}
-    assert fresh["post_key"] == post_key(case) and fresh["gates"][0]["pass"]
-    assert json.loads((tmp_path / "result.json").read_text())["post_key"] == post_key(case)
+    assert fresh["post_key"] == FOAM.post_key(case) and fresh["gates"][0]["pass"]
+    assert json.loads((tmp_path / "result.json").read_text())["post_key"] == \
+        FOAM.post_key(case)
 
 
 @pytest.mark.parametrize("content", [b"null", b"[1, 2]", b'"str"', b"\xff\xfe\x00binary",

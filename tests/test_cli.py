@@ -31,11 +31,11 @@ def _run(*args):
         (["run", "hydrostatic_column", "--scheme", "dfsph", "--option", "cfl=1.5"],
          "cfl must lie in (0, 1] for dfsph, got 1.5"),
         (["sweep", "poisuille", "--dx", "1e-4"], "unknown case 'poisuille'"),
-        (["sweep", "poiseuille", "--dx", "-1"], "--dx must be positive"),
+        (["sweep", "poiseuille", "--dx", "-1"], "--dx must be a positive finite number"),
         (["sweep", "poiseuille", "--dx", "0.5"], "too coarse"),
         (["sweep", "poiseuille"], "give --dx DX"),
         (["sweep", "poiseuille", "--solver", "interfoam", "--cells", "2"],
-         "--cells must be integers >= 4"),
+         "--cells must be an integer >= 4"),
         (["sweep", "poiseuille", "--solver", "sphh", "--dx", "1e-4"], "unknown solver"),
     ],
 )
@@ -86,13 +86,13 @@ def test_sweep_prints_the_order_of_synthetic_results(order, monkeypatch, capsys)
     import validation.suite
     from validation.sweep import run_sweep
 
-    def fake_run_all(jobs, digest, version, workers, estimates=None, scheduler=None):
+    def fake_run_all(jobs, workers, estimates=None, scheduler=None):
         return [{"case": j.case, "solver": "sph", "scheme": j.scheme, "status": "ok",
                  "params": {"L": 1e-3, "dx": j.overrides["dx"]}, "wall_s": 1.0, "steps": 10,
                  "metrics": {"u_l2_steady": 2.0 * (j.overrides["dx"] / 1e-3) ** order}}
                 for j in jobs]
 
     monkeypatch.setattr(validation.suite, "run_all", fake_run_all)
-    assert run_sweep("poiseuille", "sph", "wcsph", ["1e-4", "5e-5", "2.5e-5"], []) == 0
+    assert run_sweep("poiseuille", "sph", "wcsph", ["1e-4", "5e-5", "2.5e-5"]) == 0
     out = capsys.readouterr().out
     assert f"observed order {order:.2f}" in out, out

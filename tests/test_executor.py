@@ -14,7 +14,8 @@ from pathlib import Path
 import pytest
 
 from validation.plan import sweep_jobs
-from validation.suite import code_digest, execute
+from validation.solvers.registry import own
+from validation.suite import execute
 
 ROOT = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.smoke
@@ -25,15 +26,15 @@ def test_quick_suite_on_the_local_cluster_matches_runs_made_in_process(quick_rep
                                                                        tmp_path, monkeypatch):
     work, _ = quick_report
     data = json.loads((work / "reports" / "results.json").read_text())
-    picked = [j for j in sweep_jobs(True) if j.gated and j.solver == "sph"
+    picked = [j for j in sweep_jobs(True, solvers=[own()]) if j.gated
               and j.scheme == "wcsph" and j.case in ("hydrostatic_column", "poiseuille",
                                                      "dam_break")]
     assert len(picked) == 3
     monkeypatch.chdir(tmp_path)
     for job in picked:
-        mine = execute(job, code_digest(), "")
+        mine = execute(job)
         theirs = next(r for r in data["runs"] if r.get("out") == job.out)
-        assert not mine["reused"] and mine["metrics"] == theirs["metrics"], job.label
+        assert not mine["reused"] and mine["metrics"] == theirs["metrics"], job.out
 
 
 @pytest.fixture(scope="module")

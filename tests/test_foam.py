@@ -9,8 +9,8 @@ import pytest
 
 from validation.case import case_names, get_case, optional_part
 from validation.foam.generate import render_case
-from validation.foam.runner import foam_module, missing_tools, run_interfoam
 from validation.params import build_params
+from validation.solvers.interfoam import foam_module, missing_tools, run_interfoam
 
 HAVE_FOAM = not missing_tools()
 NO_FOAM = ("OpenFOAM is not installed (apt-get install -y openfoam failed or was not "
@@ -76,7 +76,7 @@ def test_a_crashing_interfoam_gives_failed_with_the_log_tail(tmp_path, monkeypat
 def test_a_failed_companion_run_leaves_its_metrics_nan_with_the_reason(tmp_path, monkeypatch):
     """The drop at rest runs beside a finished oscillating drop; when it crashes, its two
     metrics are NaN with the crash in their note, and the main run's metrics stand."""
-    from validation.foam.runner import with_companions
+    from validation.solvers.interfoam import with_companions
 
     _fake_tools(tmp_path / "bin", 1)
     monkeypatch.setenv("PATH", f"{tmp_path / 'bin'}{os.pathsep}{os.environ['PATH']}")
@@ -95,15 +95,15 @@ def test_a_failed_companion_run_leaves_its_metrics_nan_with_the_reason(tmp_path,
 
 @pytest.mark.smoke
 def test_the_suite_goes_on_after_a_failed_interfoam(tmp_path, monkeypatch):
-    from validation.plan import Job
+    from validation.job import Job
     from validation.suite import execute
 
     _fake_tools(tmp_path / "bin", 1)
     monkeypatch.setenv("PATH", f"{tmp_path / 'bin'}{os.pathsep}{os.environ['PATH']}")
     bad = execute(Job("hydrostatic_column", "interfoam", "interfoam", str(tmp_path / "f"),
-                      cells=10), "digest", "fake")
+                      size=10))
     good = execute(Job("hydrostatic_column", "sph", "wcsph", str(tmp_path / "s"),
-                       overrides={"dx": 0.1, "t_end": 0.01}), "digest", "fake")
+                       overrides={"dx": 0.1, "t_end": 0.01}, size=0.1))
     assert bad["status"] == "failed" and good["status"] == "ok"
 
 

@@ -9,10 +9,11 @@ import stat
 import pytest
 
 from validation.case import case_names, get_case, optional_part
-from validation.gerris.refs import gerris_results
-from validation.gerris.runner import run_gerris
+from validation.job import Job
 from validation.params import build_params
-from validation.plan import Job, sweep_jobs
+from validation.plan import sweep_jobs
+from validation.solvers.gerris import SOLVER as GERRIS
+from validation.solvers.gerris import render, run_gerris
 from validation.suite import execute
 
 pytestmark = pytest.mark.smoke
@@ -42,13 +43,13 @@ def test_a_failing_gerris_is_a_failed_run_and_the_suite_goes_on(tmp_path, monkey
                                                "exit 3\n")
     monkeypatch.setenv("PATH", f"{bin_dir}{os.pathsep}{os.environ['PATH']}")
     monkeypatch.chdir(tmp_path)
-    [job] = [j for j in sweep_jobs(True, ["droplet_oscillation"]) if j.solver == "gerris"]
-    result = execute(job, "", "")
+    [job] = sweep_jobs(True, ["droplet_oscillation"], [GERRIS])
+    result = execute(job)
     assert result["status"] == "failed"
     assert "exited with 3" in result["reason"] and "parse error" in result["reason"]
     assert (tmp_path / job.out / "result.json").exists()
     good = execute(Job("hydrostatic_column", "sph", "wcsph", str(tmp_path / "s"),
-                       overrides={"dx": 0.1, "t_end": 0.01}), "digest", "")
+                       overrides={"dx": 0.1, "t_end": 0.01}, size=0.1))
     assert good["status"] == "ok"
 
 
@@ -61,7 +62,7 @@ def test_a_missing_gerris_says_how_to_install_it(tmp_path, monkeypatch):
 def test_the_committed_summary_holds_every_level_and_passes_at_the_finest():
     from cases.droplet_oscillation.gerris import LEVELS
 
-    runs = [r for r in gerris_results() if r["case"] == "droplet_oscillation"]
+    runs = [r for r in GERRIS.committed() if r["case"] == "droplet_oscillation"]
     assert sorted(r["level"] for r in runs) == sorted(LEVELS)
     [finest] = [r for r in runs if r["gated"]]
     assert finest["level"] == max(LEVELS) and finest["status"] == "ok"
@@ -78,10 +79,8 @@ def test_each_gerris_set_up_renders_with_its_probe_points_inside_its_boxes(name)
     inside the union of those boxes (Gerris would silently skip a point outside)."""
     import numpy as np
 
-    from validation.gerris.runner import gerris_module, render
-
     case = get_case(name)
-    part = gerris_module(case)
+    part = GERRIS.module(case)
     level = min(part.LEVELS)
     files = dict(render(case, part, build_params(case.Params, {}), level))
     nx, ny = getattr(part, "BOXES", (1, 1))
@@ -100,7 +99,7 @@ def test_each_gerris_set_up_renders_with_its_probe_points_inside_its_boxes(name)
 
 
 def test_an_output_location_file_is_read_as_one_table_per_time(tmp_path):
-    from validation.gerris.runner import location
+    from validation.gerris.read import location
 
     path = tmp_path / "probe"
     path.write_text("# 1:t 2:x 3:y 4:z 5:P 6:T\n0 0.1 0 0 5 1\n0 0.2 0 0 4 0\n"
@@ -128,4 +127,4 @@ def test_sweep_gerris_refuses_a_level_outside_the_range_in_one_line(capsys):
 
     assert main(["sweep", "poiseuille", "--solver", "gerris", "--level", "2"]) == 2
     err = capsys.readouterr().err.strip()
-    assert err == "error: --level must be integers from 3 to 12, got '2'"
+    assert err == "error: --level must be an integer from 3 to 12, got '2'"

@@ -16,8 +16,8 @@ from hypothesis import strategies as st
 
 from sph.output import read_pvd
 from validation.case import case_names, get_case
+from validation.job import Job
 from validation.params import InputError, build_params
-from validation.plan import Job
 from validation.runner import run_sph
 from validation.suite import execute
 
@@ -63,10 +63,11 @@ def test_sigterm_writes_interrupted_and_a_rerun_completes_it(tmp_path):
     assert not list(out.glob(".*.tmp*")), "no half-written files are left behind"
     frames = read_pvd(out / "snapshots.pvd")
     assert all((out / f).exists() for _, f in frames)
-    job = Job("dam_break", "sph", "wcsph", str(out), overrides={"dx": 0.05715 / 12})
-    redone = execute(job, "digest", "")
+    dx = 0.05715 / 12
+    job = Job("dam_break", "sph", "wcsph", str(out), overrides={"dx": dx}, size=dx)
+    redone = execute(job)
     assert not redone["reused"] and redone["status"] == "ok"
-    assert execute(job, "digest", "")["reused"]
+    assert execute(job)["reused"]
 
 
 def test_same_inputs_give_bitwise_identical_results(tmp_path):

@@ -20,7 +20,7 @@ pytestmark = pytest.mark.smoke
 def test_validate_writes_results_and_exits_by_the_gates(quick_report):
     work, proc = quick_report
     data = json.loads((work / "reports" / "results.json").read_text())
-    assert set(data) == {"runs", "summary", "cross_check"}
+    assert set(data) == {"runs", "summary", "cross_check", "peer_check"}
     summary = data["summary"]
     assert summary["runs"] == len(data["runs"]) > 100
     cases = {r["case"] for r in data["runs"]}

@@ -11,9 +11,10 @@ import pytest
 from sph.schemes import variant_of, variant_options
 from validation.case import Gate, check_gates
 from validation.diagnosis import closest_pair, diagnose, sentence
-from validation.plan import sweep_jobs, variants
+from validation.plan import sweep_jobs
 from validation.report.analysis import method, variants_table
 from validation.runner import unfinished
+from validation.solvers.sph import variants
 
 pytestmark = pytest.mark.unit
 

@@ -13,6 +13,7 @@ from validation.case import Gate, check_gates, get_case
 from validation.ledger import CaseVerdict, KnownFailure, Level, case_verdict, parse
 from validation.params import InputError, build_params
 from validation.runner import run_sph
+from validation.suite import finish
 
 pytestmark = pytest.mark.unit
 L = 1e-3  # the Poiseuille channel's gap, its length scale
@@ -223,7 +224,7 @@ def test_validate_exits_by_the_verdicts(monkeypatch, tmp_path, capsys, level, er
     monkeypatch.setattr(validation.report, "write_report",
                         lambda *a: tmp_path / "index.html")
     gate = Gate("u_l2_steady", 0.005, "tightened") if tighter else GATE
-    assert V.finish([_run(30, error, gated=True, gate=gate)], "code", False, tmp_path,
+    assert finish([_run(30, error, gated=True, gate=gate)], "code", False, tmp_path,
                     "") == code
     assert (tmp_path / "results.json").exists()
     assert ("fail the suite" in capsys.readouterr().out) == bool(code)

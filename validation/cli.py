@@ -14,8 +14,8 @@ from pathlib import Path
 
 from validation.case import case_names, get_case
 from validation.params import InputError, build_params, scheme_options, suggest
+from validation.solvers import registry
 
-SOLVERS = ("sph", "interfoam", "gerris")
 HEALTH = ("max_compression, max_kinetic_energy, escape_margin, wall_tolerance, every, "
           "max_steps")
 
@@ -68,25 +68,38 @@ def _case_arg(p):
 
 
 def _scheme_args(p, many: bool):
-    solvers = SOLVERS
-    p.add_argument("--solver", default="sph", choices=solvers,
-                   help=f"sph (default) or a grid solver: {', '.join(solvers[1:])}")
-    from sph.schemes import SCHEMES
-
-    p.add_argument("--scheme", default="wcsph", choices=SCHEMES.names(),
-                   help="the SPH scheme (default wcsph); see list --schemes")
+    solvers = registry.names()
+    own = registry.own()
+    p.add_argument("--solver", default=own.name, choices=solvers,
+                   help=f"{own.name} (default: this suite's SPH) or another solver: "
+                        f"{', '.join(solvers[1:])}")
+    schemes = "; ".join(f"{s.name}: {', '.join(s.scheme_names())}"
+                        for s in registry.all_solvers() if s.family == "sph")
+    p.add_argument("--scheme", default=None,
+                   help=f"the solver's scheme ({schemes}; default: each solver's first, "
+                        "wcsph for this suite's); see list --schemes")
     p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
                    help="any scheme option (list --schemes shows them), repeatable")
     p.add_argument("--variant", default="plain",
                    help="a named variant of the scheme, a set of options under any "
                         "--option (list --schemes shows them; default plain)")
     if many:
-        p.add_argument("--dx", nargs="+", default=[], metavar="DX",
-                       help="sph: the particle spacings")
-        p.add_argument("--cells", nargs="+", default=[], metavar="N",
-                       help="interfoam: the meshes, as cells across the length scale")
-        p.add_argument("--level", nargs="+", default=[], metavar="L", dest="levels",
-                       help="gerris: the refinement levels, 2^L cells across a box")
+        for size, help_text in _size_flags().items():
+            p.add_argument(f"--{size}", nargs="+", default=[], metavar=size.upper(),
+                           help=help_text)
+
+
+SIZE_HELP = {"dx": "the particle spacing", "cells": "cells across the case's length scale",
+             "level": "the refinement level, 2^level cells across a box"}
+
+
+def _size_flags() -> dict:
+    """{size: help} of the registered solvers' sizes (``--dx``, ``--cells``, ...)."""
+    out = {}
+    for s in registry.all_solvers():
+        out.setdefault(s.size, []).append(s.name)
+    return {size: f"{', '.join(names)}: {SIZE_HELP.get(size, size)}"
+            for size, names in out.items()}
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -104,20 +117,19 @@ def _parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="run one case")
     _case_arg(run)
     _scheme_args(run, many=False)
-    run.add_argument("--dx", help="sph: particle spacing (default: the case's)")
+    for size, help_text in _size_flags().items():
+        run.add_argument(f"--{size}", help=f"{help_text} (default: the case's)")
     run.add_argument("--t-end", help="end time in seconds (default: the case's)")
     run.add_argument("--out", help="output folder (default: runs/<case>/<solver>-...)")
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                      help="any case parameter (list shows them), repeatable")
-    run.add_argument("--cells", help="interfoam: cells across the case's length scale")
-    run.add_argument("--level", help="gerris: refinement level, 2^level cells across the "
-                     "box (the result gives the cells across the case's length scale)")
     run.add_argument("--np", default="1", help="interfoam: MPI ranks (default 1)")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.add_argument("--health", action="append", default=[], metavar="KEY=VALUE",
                      help=f"divergence bounds: {HEALTH}")
     _bounds_args(run)
-    for tool, folder in (("openfoam-refs", "interfoam"), ("gerris-refs", "gerris")):
+    for tool, folder in ((s.refs_command, s.name) for s in registry.all_solvers()
+                         if s.refs_command):
         refs = sub.add_parser(tool, help=f"rerun and rewrite validation/reference/{folder}")
         refs.add_argument("--case", nargs="+", default=[], choices=case_names(),
                           metavar="CASE", help="only these cases (default: all)")
@@ -211,31 +223,21 @@ def _options(args) -> dict:
 
 def cmd_run(args, argv) -> int:
     case = get_case(args.case)
+    solver = registry.solver(args.solver)
+    args.scheme = solver.check_scheme(case, args.scheme)
     params = build_params(case.Params, _overrides(args))
-    options = _options(args)
-    health = _health(args.health)
+    args.health_bounds = _health(args.health)
+    job = _run_job(case, solver, params, args)
     try:
-        estimate = _preflight(case, params, args, options)
+        estimate = _preflight(case, params, solver, job, args)
     except (OverflowError, ZeroDivisionError) as exc:  # from the case's own arithmetic
         given = ", ".join([*args.set, *args.option]) or "the defaults"
         raise InputError(f"{case.NAME}: the parameters are out of range for the case's "
                          f"formulas ({exc}); given: {given}") from None
     if estimate is None:
         return 0
-    if args.solver == "interfoam":
-        result, out = _run_foam(case, params, args, argv, estimate)
-    elif args.solver == "gerris":
-        result, out = _run_gerris(case, params, args, argv)
-    else:
-        from validation.result import option_suffix, run_folder
-        from validation.runner import run_sph
-
-        out = args.out or run_folder(case.NAME, "sph", params.dx, args.scheme,
-                                     option_suffix(options))
-        result = run_sph(case, args.scheme, params, out, argv=argv,
-                         show_progress=not args.quiet, health=health,
-                         scheme_overrides=options, estimate=estimate)
-    head = f"{case.NAME} {args.solver}-{result['scheme']}: {result['status']} {result['reason']}"
+    result, out = solver.run(case, params, job, args, argv, estimate)
+    head = f"{case.NAME} {solver.method(result)}: {result['status']} {result['reason']}"
     print(head.rstrip())
     for name, value in result["metrics"].items():
         print(f"  {name} = {value:.6g}")
@@ -247,22 +249,26 @@ def cmd_run(args, argv) -> int:
     return 0 if result["status"] == "ok" else 1
 
 
-def _preflight(case, params, args, options):
+def _run_job(case, solver, params, args):
+    """The job of ``run``: a particle solver at the parameters' dx, a grid solver at
+    ``--cells`` or ``--level`` (default: the case's first), in ``--out`` when given."""
+    if solver.family == "sph":
+        size = params.dx
+    else:
+        text = getattr(args, solver.size, None)
+        size = solver.parse_size(text) if text else solver.default_size(case)
+    options = _options(args) if solver.own else scheme_options(
+        key_values("--option", args.option))
+    job = solver.job(case.NAME, args.scheme, size, options)
+    return dataclasses.replace(job, out=str(args.out)) if args.out else job
+
+
+def _preflight(case, params, solver, job, args):
     """The run's estimate, printed; None for a dry run. A run that cannot finish within
     the memory available or the given bounds is refused with a one-line error."""
-    from validation.preflight import describe, foam_estimate, refusal, sph_estimate
+    from validation.preflight import describe, refusal
 
-    if args.solver == "interfoam":
-        from validation.foam.runner import foam_module
-
-        cells = _int_arg("--cells", args.cells) if args.cells else foam_module(case).CELLS[0]
-        estimate = foam_estimate(case, params, cells)
-    elif args.solver == "gerris":
-        from validation.preflight import gerris_estimate
-
-        estimate = gerris_estimate(case, params, _level(case, args))
-    else:
-        estimate = sph_estimate(case, args.scheme, params, options)
+    estimate = solver.estimate(case, params, job)
     print(describe(estimate), flush=True)
     why = refusal(estimate, _bound("--max-wall", args.max_wall),
                   _bound("--max-memory", args.max_memory))
@@ -273,35 +279,6 @@ def _preflight(case, params, args, options):
     if why:
         raise InputError(f"{case.NAME}: refused before it started: {why}")
     return estimate
-
-
-def _run_foam(case, params, args, argv, estimate=None):
-    from validation.foam.runner import default_foam_dir, foam_module, run_interfoam
-
-    foam = foam_module(case)
-    cells = _int_arg("--cells", args.cells) if args.cells else foam.CELLS[0]
-    nprocs = _int_arg("--np", args.np)
-    out = args.out or default_foam_dir(case.NAME, cells, nprocs)
-    if not args.quiet:
-        print(f"{case.NAME}: interFoam, {cells} cells across, {nprocs} rank(s), in {out}/case")
-    return run_interfoam(case, params, cells, out, nprocs=nprocs, argv=argv,
-                         estimate=estimate), out
-
-
-def _level(case, args) -> int:
-    from validation.gerris.runner import gerris_module
-
-    return _int_arg("--level", args.level) if args.level else gerris_module(case).LEVELS[0]
-
-
-def _run_gerris(case, params, args, argv):
-    from validation.gerris.runner import default_dir, run_gerris
-
-    level = _level(case, args)
-    out = args.out or default_dir(case.NAME, level)
-    if not args.quiet:
-        print(f"{case.NAME}: Gerris, level {level}, in {out}/case")
-    return run_gerris(case, params, level, out, argv=argv), out
 
 
 def cmd_report(folder: Path = Path("reports"), markdown: str | None = None,
@@ -316,7 +293,8 @@ def cmd_report(folder: Path = Path("reports"), markdown: str | None = None,
         data = json.loads(path.read_text())
     except (OSError, json.JSONDecodeError) as exc:
         raise InputError(f"{path}: cannot read it ({exc}); run make validate first") from None
-    index = write_report(data["runs"], data["summary"], folder, data.get("cross_check", []))
+    index = write_report(data["runs"], data["summary"], folder, data.get("cross_check", []),
+                         data.get("peer_check", []))
     print(f"wrote {index}")
     if markdown:
         from validation.report.markdown import write_markdown
@@ -355,21 +333,18 @@ def _dispatch(args, argv) -> int:
     if args.command == "sweep":
         from validation.sweep import run_sweep
 
-        options = _options(args)
-        return run_sweep(args.case, args.solver, args.scheme, args.dx, args.cells,
-                         args.levels, options=options, max_wall=_bound("--max-wall", args.max_wall),
+        solver = registry.solver(args.solver)
+        args.scheme = solver.check_scheme(get_case(args.case), args.scheme)
+        options = _options(args) if solver.own else {}
+        return run_sweep(args.case, args.solver, args.scheme, getattr(args, solver.size),
+                         options=options, max_wall=_bound("--max-wall", args.max_wall),
                          max_memory=_bound("--max-memory", args.max_memory),
                          dry_run=args.dry_run, scheduler=args.scheduler)
     if args.command == "bench":
         return cmd_bench(args.quick)
-    if args.command == "openfoam-refs":
-        from validation.foam.refs import regenerate
-
-        return regenerate(cases=args.case or None)
-    if args.command == "gerris-refs":
-        from validation.gerris.refs import regenerate as gerris_regenerate
-
-        return gerris_regenerate(cases=args.case or None)
+    refs = [s for s in registry.all_solvers() if s.refs_command == args.command]
+    if refs:
+        return refs[0].regenerate(cases=args.case or None)
     if args.command == "ledger":
         from validation.ledger_update import rewrite
 

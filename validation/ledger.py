@@ -16,6 +16,7 @@ is the value plus its spread. ``python -m validation ledger`` writes the levels 
 
 from __future__ import annotations
 
+import json
 import math
 import tomllib
 from dataclasses import dataclass, field
@@ -71,7 +72,8 @@ class KnownFailure:
     cause: str
     established: str
     levels: tuple = ()
-    peer: str = ""
+    peer: str = ""  # the peer code's result on the same gate (validation.ledger_update)
+    finding: str = ""  # "the method" (the peer fails it too) or "this implementation"
 
     def level(self, across: float, suite: str = "full") -> Level | None:
         return next((lv for lv in self.levels if same_level(lv.across, across)
@@ -127,7 +129,7 @@ def parse(data: dict, name: str, ledger: dict | None = None) -> CaseVerdict:
         known.append(KnownFailure(_need(entry, "method", where), _need(entry, "metric", where),
                                   _need(entry, "cause", where),
                                   _need(entry, "established", where), levels,
-                                  entry.get("peer", "")))
+                                  entry.get("peer", ""), entry.get("finding", "")))
     floor = data.get("convergence", {})
     return CaseVerdict(tuple(known), dict(data.get("agreement", {})),
                        dict(data.get("measured_against", {})),
@@ -148,3 +150,18 @@ def read_toml(name: str, file: str) -> dict:
 @cache
 def case_verdict(name: str) -> CaseVerdict:
     return parse(read_toml(name, FILE), name, read_toml(name, LEDGER))
+
+
+REGRESSION = "regression.json"  # the regression tier's stored values, beside the case
+
+
+def stored(name: str) -> dict | None:
+    path = CASES_DIR / name / REGRESSION
+    return json.loads(path.read_text()) if path.exists() else None
+
+
+def chaotic(name: str) -> dict:
+    """{run: why} of the runs of case ``name`` that the tier compares on status or leaves
+    out."""
+    data = stored(name) or {"runs": {}}
+    return {k: v["chaotic"] for k, v in data["runs"].items() if v.get("chaotic")}

@@ -29,13 +29,14 @@ def render_ledger(entries: list) -> str:
     """The text of a ``known_failures.toml`` holding ``entries`` (dicts in the TOML's
     layout: the entry's fields and a list of ``level`` tables)."""
     lines = ["# Known failures of this case: written by `python -m validation ledger` from a",
-             "# validate's results (the levels, as measured); cause, established and peer",
-             "# are written by hand and kept. Bound = value + spread (validation/ledger.py).",
-             ""]
+             "# validate's results (the levels, as measured; peer and finding from the peer",
+             "# SPH code's run of the same method); cause and established are written by hand",
+             "# and kept. Bound = value + spread (validation/ledger.py).", ""]
     for e in entries:
         lines.append("[[known_failure]]")
         lines += [f"{k} = {_toml_value(e[k])}" for k in ("method", "metric", "cause",
-                                                          "established", "peer") if k in e]
+                                                          "established", "peer", "finding")
+                  if k in e]
         for lv in e["level"]:
             lines += ["", "[[known_failure.level]]"]
             lines += [f"{k} = {_toml_value(v)}" for k, v in lv.items()]
@@ -105,6 +106,7 @@ def write_ledgers(results: list, spreads: dict, suite: str) -> list:
                          "spread": float(s), "spread_from": how}
                 other = sorted(set(spreads.get((run_id(r), "statuses"), ())) - {r["status"]})
                 levels.append(dict(level, other_builds_ended=other) if other else level)
+            e.update(peer_fields([g for _, g in found.get((name, meth, metric), [])], e))
             if levels:
                 entries.append(dict(e, level=sorted(levels, key=lambda lv: (
                     lv.get("suite", "full"), lv["across"]))))
@@ -113,6 +115,20 @@ def write_ledgers(results: list, spreads: dict, suite: str) -> list:
             path.write_text(render_ledger(entries))
             written.append(path)
     return written
+
+
+def peer_fields(gates: list, entry: dict) -> dict:
+    """The ledger's ``peer`` and ``finding`` from the peer result of a failing gate of
+    this suite (:func:`validation.rescore.peer_result`): the peer's method, value and
+    status, and "the method" or "this implementation"; unchanged for a grid solver's
+    entry, which has no peer."""
+    from validation.rescore import peer_text
+
+    judged = [g for g in gates if "peer_result" in g]
+    if not judged:
+        return {k: entry[k] for k in ("peer", "finding") if k in entry}
+    p = judged[0]["peer_result"]
+    return {"peer": peer_text(p).rstrip("."), "finding": p["finding"] if p else "no peer run"}
 
 
 GRID_SPREAD = ("one build: the grid solvers, run on one rank, are deterministic: rerun "
@@ -128,6 +144,7 @@ def measure_spreads(results: list, workers: int = 0) -> dict:
     largest distance of a build's value from the host build's."""
     from validation.plan import sph_job
     from validation.regression import BUILDS, resolved, run_builds, spread
+    from validation.solvers.registry import of
 
     runs, quantities = {}, {}
     for (_, _, metric), rows in sorted(failing(results).items()):
@@ -135,7 +152,7 @@ def measure_spreads(results: list, workers: int = 0) -> dict:
             runs[run_id(r)] = r
             quantities.setdefault(run_id(r), set()).add(bounded_metric(metric, r["status"]))
     out = {}
-    sph = [r for r in runs.values() if r["solver"] == "sph"]
+    sph = [r for r in runs.values() if of(r).own]
     jobs = [sph_job(r["case"], r["scheme"], r["params"]["dx"], r["scheme_overrides"])
             for r in sph]
     builds = run_builds(jobs, workers) if jobs else {}
@@ -146,7 +163,7 @@ def measure_spreads(results: list, workers: int = 0) -> dict:
             out[run_id(r), q] = (resolved(spread(values), values[0]), how)
         out[run_id(r), "statuses"] = tuple(sorted({b[k]["status"] for b in builds.values()}))
     for r in runs.values():
-        if r["solver"] != "sph":
+        if not of(r).own:
             out.update({(run_id(r), q): (resolved(0.0, r["metrics"].get(q)), GRID_SPREAD)
                         for q in quantities[run_id(r)]})
     return out

@@ -3,14 +3,14 @@ wall time, and the refusal of a run that cannot finish.
 
 * Particles: the case is set up at 2 and 3 times the spacing and the count extrapolated
   with the power of dx fitted between them (:func:`_probe`); where the geometry is too
-  small for that, at the spacing itself. Cells: the grid solver's own mesh count.
+  small for that, at the spacing itself. A grid solver estimates its own runs
+  (``validation.solvers``): its mesh, and its committed runs' cost per cell-step.
 * Steps: t_end over the smallest of the scheme's step limits at the start, with the
   scene's velocity scale U for the flow speed and |g| for the acceleration. A grid run
   steps at its Courant number on U.
 * Memory and time: the latest ``make bench`` figures (``reports/bench.json``: bytes and
   seconds per particle-step at the nearest size) when they exist, else the built-in
-  defaults below, which are rough figures of a 2-core x86 machine. For interFoam the
-  committed runs in ``validation/reference/interfoam`` give seconds per cell-step.
+  defaults below, which are rough figures of a 2-core x86 machine.
 
 A ``MemoryError`` while the particles are made is a refusal too, with the size asked.
 """
@@ -18,7 +18,6 @@ A ``MemoryError`` while the particles are made is a refusal too, with the size a
 from __future__ import annotations
 
 import contextlib
-import functools
 import json
 import math
 import os
@@ -31,7 +30,6 @@ from validation.params import InputError, as_dict, build_params
 BYTES_PER_PARTICLE = 400.0
 SECONDS_PER_PARTICLE_STEP = {2: 2.0e-7, 3: 3.0e-7}
 BYTES_PER_CELL = 2000.0
-SECONDS_PER_CELL_STEP = 4.0e-6
 START_S = 2.0  # process start and loading the compiled passes
 BASE_MEMORY = 300 * 2**20  # a process with NumPy, Numba and the compiled passes loaded
 PROBE_MEMORY = 2 * 2**30  # at most this much for the coarse set-ups of an estimate
@@ -163,67 +161,9 @@ def sph_estimate(case, scheme: str, params, options: dict | None = None) -> dict
                          "parameters that set it (viscosity, velocity scale, spacing)")
     steps = math.ceil(steps)
     rate, per, source = _bench_rates(dim, n)
-    return {"solver": "sph", "particles": n, "steps": steps,
+    return {"particles": n, "steps": steps,
             "memory_bytes": BASE_MEMORY + n * per,
             "wall_s": START_S + n * steps * rate, "source": source}
-
-
-def foam_estimate(case, params, cells: int) -> dict:
-    """The estimate of an interFoam run: its mesh, and steps and seconds per cell-step
-    scaled from the committed run of the same case nearest in mesh (the step follows the
-    Courant number, so steps grow with the cells across); without one, t_end over the
-    largest step the set-up allows, and the built-in rate."""
-    from validation.foam.runner import foam_module
-
-    spec = foam_module(case).foam_spec(params, cells)
-    refs = [r for r in _committed_foam_runs() if r["case"] == case.NAME and r.get("steps")
-            and r.get("cells") and r.get("wall_s")]
-    if refs:
-        ref = min(refs, key=lambda r: abs(r["cells_across"] - cells))
-        steps = math.ceil(ref["steps"] * cells / ref["cells_across"] * params.t_end
-                          / ref["params"]["t_end"])
-        rate, source = ref["wall_s"] / (ref["cells"] * ref["steps"]), "committed interFoam runs"
-    else:
-        steps = math.ceil(spec.t_end / (spec.max_dt or spec.t_end / 100))
-        rate, source = SECONDS_PER_CELL_STEP, "built-in defaults (rough)"
-    return {"solver": "interfoam", "cells": spec.n_cells, "steps": steps,
-            "memory_bytes": BASE_MEMORY + spec.n_cells * BYTES_PER_CELL,
-            "wall_s": START_S + spec.n_cells * steps * rate, "source": source}
-
-
-GERRIS_PER_LEVEL = 11.0  # cost ratio of one more level: 4x the cells, dt ~ h^1.5 (capillary)
-
-
-def gerris_estimate(case, params, level: int) -> dict:
-    """The estimate of a Gerris run: its 4^level cells, and seconds scaled from the
-    committed run of the same case nearest in level (measured: each level costs about 11
-    times the one below); without one, the built-in interFoam rate per cell and 100 steps
-    per level."""
-    from validation.case import optional_part
-    from validation.gerris.refs import gerris_results
-
-    part = optional_part(case, "gerris")
-    cells = math.prod(getattr(part, "BOXES", (1,))) * 4**level
-    refs = [r for r in gerris_results() if r["case"] == case.NAME and r.get("wall_s")]
-    if refs:
-        ref = min(refs, key=lambda r: abs(r["level"] - level))
-        wall = ref["wall_s"] * GERRIS_PER_LEVEL ** (level - ref["level"]) * params.t_end / \
-            ref["params"]["t_end"]
-        source = "committed Gerris runs"
-    else:
-        wall, source = cells * 100 * level * SECONDS_PER_CELL_STEP, "built-in defaults (rough)"
-    return {"solver": "gerris", "cells": cells, "steps": 0,
-            "memory_bytes": BASE_MEMORY + cells * BYTES_PER_CELL, "wall_s": START_S + wall,
-            "source": source}
-
-
-@functools.cache
-def _committed_foam_runs() -> tuple:
-    """The committed interFoam runs, read once per process (every interFoam job's
-    estimate uses them)."""
-    from validation.foam.refs import foam_results
-
-    return tuple(foam_results())
 
 
 def refusal(estimate: dict, max_wall: float | None = None,

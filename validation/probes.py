@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from sph.simulation import reached
@@ -39,6 +41,18 @@ class AtTimes:
         for t in self.times:
             if t not in self.samples and reached(sim.t, t):
                 self.samples[t] = (sim.t, self.fn(sim))
+
+
+class Damping:
+    """A velocity damping a_damp = -v / tau of the fluid while t < ``until``: after each
+    step v is multiplied by exp(-dt / tau). A peer code applies it inside its own run."""
+
+    def __init__(self, tau: float, until: float):
+        self.tau, self.until = tau, until
+
+    def __call__(self, sim):
+        if sim.t < self.until and sim.dt > 0:
+            sim.state.v[: sim.nf] *= math.exp(-sim.dt / self.tau)
 
 
 def fluid(sim):

@@ -24,19 +24,20 @@ not is left out of the tier. The file lists both, with the measured reason.
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 import os
 from contextlib import contextmanager
 
 from validation.case import CASES_DIR, case_names
+from validation.ledger import REGRESSION as FILE
+from validation.ledger import stored
 from validation.result import write_json
+from validation.solvers.registry import of
 
 MARGIN = 10.0
 REL_CAP = 0.01
 ROUNDOFF = 1e-12  # the metrics are dimensionless: a value this small is round-off
 ULPS = 4  # a spread is resolved to no finer than this many units in the last place
-FILE = "regression.json"
 # build: (scheme options, environment of the worker processes, folder suffix)
 BUILDS = {
     "host_fastmath": ({}, {}, ""),
@@ -49,8 +50,9 @@ BUILDS = {
 def regression_jobs(cases=None) -> list:
     """The gated SPH runs of the quick suite (one per case, scheme and variant)."""
     from validation.plan import sweep_jobs
+    from validation.solvers.registry import own
 
-    return [j for j in sweep_jobs(True, cases) if j.solver == "sph" and j.gated]
+    return [j for j in sweep_jobs(True, cases, [own()]) if j.gated]
 
 
 def run_key(r: dict) -> str:
@@ -87,7 +89,7 @@ def run_builds(jobs: list, workers: int = 0) -> dict:
                                     scheme_overrides={**j.scheme_overrides, **options})
                 for j in jobs]
         with environment(env):
-            out[build] = run_all(mine, None, "", workers or os.cpu_count() or 1)
+            out[build] = run_all(mine, workers or os.cpu_count() or 1)
     return out
 
 
@@ -150,7 +152,7 @@ def entry(runs: list) -> dict:
 
 def update(cases=None) -> int:
     """Run the regression runs in every build and rewrite each case's file."""
-    from validation.suite import code_digest
+    from validation.reuse import code_digest
 
     jobs = regression_jobs(cases)
     builds = run_builds(jobs)
@@ -168,18 +170,6 @@ def update(cases=None) -> int:
     return 0
 
 
-def stored(name: str) -> dict | None:
-    path = CASES_DIR / name / FILE
-    return json.loads(path.read_text()) if path.exists() else None
-
-
-def chaotic(name: str) -> dict:
-    """{run: why} of the runs of case ``name`` that the tier compares on status or leaves
-    out."""
-    data = stored(name) or {"runs": {}}
-    return {k: v["chaotic"] for k, v in data["runs"].items() if v.get("chaotic")}
-
-
 def drift(name: str, results: list) -> list[str]:
     """One line per stored value that ``results`` (result dicts) no longer reproduce:
     expected, got and tolerance."""
@@ -190,7 +180,7 @@ def drift(name: str, results: list) -> list[str]:
     for scheme, want in data["runs"].items():
         if want.get("chaotic", "").startswith("left out"):
             continue
-        got = next((r for r in results if r["case"] == name and r["solver"] == "sph"
+        got = next((r for r in results if r["case"] == name and of(r).own
                     and run_key(r) == scheme and math.isclose(r["params"]["dx"], want["dx"])),
                    None)
         if got is None:

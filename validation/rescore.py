@@ -9,44 +9,43 @@ import math
 
 import numpy as np
 
-from validation.case import check_gates, get_case, optional_part
+from validation.case import get_case
+from validation.solvers.grid import rescored
+from validation.solvers.registry import grid_solvers, of
 
-GRID_SOLVERS = ("interfoam", "gerris")  # the grid solvers, compared with each other
+
+def reference_solver():
+    """The grid solver whose finest run on a case is every run's reference there: the
+    first registered grid solver whose case parts define ``score_series`` runs against
+    it (interFoam)."""
+    return grid_solvers()[0]
 
 
 def against_grid_runs(results: list) -> list:
     """Every run of a case that scores against a grid reference, scored again against
-    this validate's own interFoam run on the finest mesh (``CELLS``) when OpenFOAM ran
-    it here (that run too: its gap to itself is 0); the runs scored themselves against
+    this validate's own run of the reference grid solver on its finest mesh when that
+    ran here (that run too: its gap to itself is 0); the runs scored themselves against
     the committed summary's, which a quick suite, with its coarser meshes, keeps."""
-    from validation.foam.refs import rescored
-
+    ref = reference_solver()
     out = list(results)
     for name in {r["case"] for r in results}:
         case = get_case(name)
-        foam = optional_part(case, "foam")
-        if foam is None or not hasattr(case, "score_series"):
+        if not ref.expresses(case) or not hasattr(case, "score_series"):
             continue
-        fresh = next((r for r in results if r["case"] == name and r["solver"] == "interfoam"
-                      and r.get("cells_across") == max(foam.CELLS) and r["status"] == "ok"
+        finest = ref.sizes(case, False)[1]
+        fresh = next((r for r in results if r["case"] == name and r["solver"] == ref.name
+                      and r.get("cells_across") == finest and r["status"] == "ok"
                       and "source" not in r), None)
         if fresh is None:
             continue
-        grid_gates = {"interfoam": getattr(foam, "GATES", []),
-                      "gerris": getattr(optional_part(case, "gerris"), "GATES", [])}
         for k, r in enumerate(out):
             if r["case"] != name or r.get("group") != "sweep":
                 continue
             r = rescored(case, r, fresh["series"])
-            grid = r["solver"] in grid_gates
-            gates = grid_gates[r["solver"]] if grid else case.GATES
-            out[k] = dict(r, gates=check_gates(gates, r["metrics"], None if grid
-                                               else r["scheme"], r.get("variant"),
-                                               r["status"]),
-                          grid_reference=f"interFoam {fresh['cells_across']} cells across, "
-                                         "run by this validate")
+            out[k] = dict(r, gates=of(r).check(case, r),
+                          grid_reference=f"{ref.label} {fresh['cells_across']} cells "
+                                         "across, run by this validate")
     return out
-
 
 
 def _quantity(run: dict, spec: dict):
@@ -104,24 +103,26 @@ def agreement(a: dict, b: dict, metric: str, spec: dict, limit: float) -> dict:
 
 
 def cross_check(results: list) -> list:
-    """interFoam against Gerris on the solution behind each gated metric of every case
-    that both ran, at their gated (finest) meshes, within the stricter of the two
-    solvers' limits (:func:`agreement`); the quantity compared is the case's
-    ``[agreement.<metric>]`` of ``verdict.toml``."""
+    """The first two grid solvers (interFoam, Gerris) against each other on the solution
+    behind each gated metric of every case that both ran, at their gated (finest)
+    meshes, within the stricter of the two solvers' limits (:func:`agreement`); the
+    quantity compared is the case's ``[agreement.<metric>]`` of ``verdict.toml``."""
     from validation.ledger import case_verdict
 
+    pair = grid_solvers()[:2]
     rows = []
     for name in sorted({r["case"] for r in results}):
-        finest = {s: next((r for r in results if r["case"] == name and r["solver"] == s
-                           and r.get("group") == "sweep" and r.get("gated")), None)
-                  for s in GRID_SOLVERS}
-        if not all(finest.values()):
+        finest = [next((r for r in results if r["case"] == name and r["solver"] == s.name
+                        and r.get("group") == "sweep" and r.get("gated")), None)
+                  for s in pair]
+        if len(pair) < 2 or not all(finest):
             continue
         specs = case_verdict(name).agreement
-        limits = _grid_limits(get_case(name))
-        a, b = (finest[s] for s in GRID_SOLVERS)
-        for metric in sorted(set(limits["interfoam"]) | set(limits["gerris"])):
-            both = [limits[s][metric] for s in GRID_SOLVERS if metric in limits[s]]
+        case = get_case(name)
+        limits = [{g.metric: g.limit for g in s.gates(case)} for s in pair]
+        a, b = finest
+        for metric in sorted(set(limits[0]) | set(limits[1])):
+            both = [lim[metric] for lim in limits if metric in lim]
             spec = specs.get(metric)
             row = (agreement(a, b, metric, spec, min(both)) if spec else
                    {"difference": math.nan, "limit": min(both), "agree": False,
@@ -132,8 +133,73 @@ def cross_check(results: list) -> list:
     return rows
 
 
-def _grid_limits(case) -> dict:
-    """{solver: {metric: limit}} of each grid solver's own gates on ``case``."""
-    return {solver: {g.metric: g.limit for g in getattr(optional_part(case, part),
-                                                        "GATES", [])}
-            for solver, part in (("interfoam", "foam"), ("gerris", "gerris"))}
+def _gated(results: list, name: str, solver: str, scheme: str):
+    return next((r for r in results if r["case"] == name and r["solver"] == solver
+                 and r["scheme"] == scheme and r.get("group") == "sweep" and r.get("gated")
+                 and (r.get("variant") or "plain") == "plain"), None)
+
+
+def peer_check(results: list) -> list:
+    """Each of this suite's schemes against the peer implementation of the same method
+    (PySPH's WCSPH for ``wcsph``, SPlisHSPlasH's DFSPH for ``dfsph``, ...), on every case
+    both ran, at their gated runs: for each gate of the scheme, both values, whether each
+    passes, and whether their solutions agree within the gate's limit (the quantity of
+    the case's ``[agreement.<metric>]``, as the grid cross-check compares it)."""
+    from validation.ledger import case_verdict
+    from validation.solvers.registry import own, peers
+
+    rows = []
+    for name in sorted({r["case"] for r in results}):
+        specs, case = case_verdict(name).agreement, get_case(name)
+        for peer in peers():
+            for scheme in peer.scheme_names():
+                ours = peer.pair(scheme) and _gated(results, name, own().name, peer.pair(scheme))
+                theirs = _gated(results, name, peer.name, scheme)
+                if not ours or not theirs:
+                    continue
+                for g in own().check(case, ours):
+                    mine = next((x for x in theirs.get("gates", [])
+                                 if x["metric"] == g["metric"]), None)
+                    spec = specs.get(g["metric"])
+                    row = (agreement(ours, theirs, g["metric"], spec, g["limit"]) if spec
+                           else {"difference": math.nan, "limit": g["limit"], "agree": False,
+                                 "measured": "no quantity named for this metric"})
+                    rows.append(dict(row, case=name, metric=g["metric"],
+                                     methods=[of(ours).method(ours), peer.method(theirs)],
+                                     values=[g["value"], mine and mine["value"]],
+                                     passes=[g["pass"], bool(mine and mine["pass"])],
+                                     statuses=[ours["status"], theirs["status"]],
+                                     across=[of(ours).across(ours), peer.across(theirs)],
+                                     note=theirs.get("metric_notes", {}).get(g["metric"], "")))
+    return rows
+
+
+def peer_result(rows: list, run: dict, metric: str) -> dict | None:
+    """The peer's result on the gate ``metric`` that ``run`` (of this suite) fails: the
+    peer's method, value and status, and what that makes of the failure: "the method"
+    when the peer fails the same gate, "this implementation" when it passes, "not
+    established" when it could not give the metric."""
+    method = of(run).method(run)
+    row = next((x for x in rows if x["case"] == run["case"] and x["metric"] == metric
+                and x["methods"][0] == method), None)
+    if row is None:
+        return None
+    value = row["values"][1]
+    finding = ("this implementation" if row["passes"][1] else
+               "not established" if value is None or value != value and row["note"] else
+               "the method")
+    return {"method": row["methods"][1], "value": value, "status": row["statuses"][1],
+            "across": row["across"][1], "pass": row["passes"][1], "finding": finding,
+            "note": row["note"]}
+
+
+def peer_text(p: dict | None) -> str:
+    """A peer's result on a gate that this suite fails, and what it makes of it."""
+    if not p:
+        return "no peer run of this method on this case."
+    return (f"{p['method']} {_short(p['value'])} ({p['status']}, "
+            f"{'passes' if p['pass'] else 'fails'}): {p['finding']}.")
+
+
+def _short(v) -> str:
+    return "nan" if v is None or v != v else f"{v:.4g}"

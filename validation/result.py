@@ -37,15 +37,19 @@ def read_json(path: Path) -> dict:
 RUNS = Path("runs")
 
 
-def run_folder(case: str, solver: str, size: float, scheme: str = "", suffix: str = "",
-               nprocs: int = 1) -> Path:
-    """Where a run of ``case`` keeps its output: ``runs/<case>/sph-<scheme>-<dx>`` for SPH
-    (``size`` is dx) and ``runs/<case>/<solver>-<cells>-np<ranks>`` for a grid solver
-    (``size`` is the cells across the case's length scale); ``suffix`` tells apart runs
-    of the same size that differ in something else (``-t2``: two threads)."""
-    if solver == "sph":
-        return RUNS / case / f"sph-{scheme}-{size:.6g}{suffix}"
-    return RUNS / case / f"{solver}-{int(size)}-np{nprocs}{suffix}"
+def particle_folder(case: str, solver: str, scheme: str, dx: float,
+                    suffix: str = "") -> Path:
+    """Where a particle run keeps its output: ``runs/<case>/<solver>-<scheme>-<dx>``;
+    ``suffix`` tells apart runs of the same size that differ in something else (``-t2``:
+    two threads, ``-cfl0.2``: a scheme option)."""
+    return RUNS / case / f"{solver}-{scheme}-{dx:.6g}{suffix}"
+
+
+def grid_folder(case: str, solver: str, cells: float, nprocs: int = 1,
+                suffix: str = "") -> Path:
+    """Where a grid run keeps its output: ``runs/<case>/<solver>-<size>-np<ranks>``
+    (``size``: the cells across the case's length scale, or a refinement level)."""
+    return RUNS / case / f"{solver}-{int(cells)}-np{nprocs}{suffix}"
 
 
 def envelope(case, solver: str, scheme: str, params, status: str, reason: str,

@@ -92,7 +92,7 @@ class StabilityMap:
         return (dts, (h / dts) ** 2 / self.factor("stiffness"), "dt = h / sqrt(k)")
 
     def jobs(self, quick: bool = False) -> list:
-        from validation.plan import Job
+        from validation.job import Job
 
         p = self.params()
         out = []
@@ -103,7 +103,7 @@ class StabilityMap:
                 tag = "-".join(f"{k}{v:.4g}" for k, v in opts.items())
                 folder = Path("runs") / "stability" / self.name / tag
                 out.append(Job(self.case, "sph", self.scheme, str(folder),
-                               overrides={"dx": p.dx, "t_end": p.t_end},
+                               overrides={"dx": p.dx, "t_end": p.t_end}, size=p.dx,
                                scheme_overrides=opts, group=f"stability:{self.name}",
                                max_steps=self.max_steps))
         return out

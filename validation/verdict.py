@@ -17,32 +17,23 @@ gate judged against its case's known-failure ledger (:mod:`validation.ledger`).
 from __future__ import annotations
 
 import math
-import sys
-from pathlib import Path
 
-from validation.case import get_case
 from validation.ledger import bounded_metric, case_verdict, same_level
-from validation.rescore import GRID_SOLVERS, cross_check
-from validation.result import write_json
+from validation.rescore import cross_check, peer_check, peer_result
+from validation.solvers.registry import of
 
 RED = ("new failure", "beyond bound", "fixed")
 
 
 def method(r: dict) -> str:
-    """A run's method: the grid solver, or ``sph-<scheme>`` with ``+<variant>`` for a
-    named variant of the scheme other than ``plain``."""
-    if r["solver"] in GRID_SOLVERS:
-        return r["solver"]
-    variant = r.get("variant") or "plain"
-    return f"sph-{r['scheme']}" + ("" if variant == "plain" else f"+{variant}")
+    """A run's method as its solver names it: the grid solver, ``sph-<scheme>`` (with
+    ``+<variant>`` for a named variant other than ``plain``), ``<peer>-<scheme>``."""
+    return of(r).method(r)
 
 
 def across(r: dict) -> float:
     """Resolution: particles or cells across the case's length scale."""
-    if r["solver"] in GRID_SOLVERS:
-        return float(r["cells_across"])
-    case = get_case(r["case"])
-    return float(r["params"][case.SCALE] / r["params"]["dx"])
+    return of(r).across(r)
 
 
 def without_self_reference(r: dict) -> dict:
@@ -82,8 +73,9 @@ def _gated_levels(results: list) -> dict:
 
 def counts(r: dict, g: dict, gated: dict) -> bool:
     """Whether gate ``g`` of run ``r`` counts: at the gated resolution and every finer
-    one of the sweep, and at every level for an ``every_level`` gate."""
-    if r.get("group") != "sweep":
+    one of the sweep, and at every level for an ``every_level`` gate; never for a peer
+    code's run, a second opinion that the report shows beside the verdict."""
+    if r.get("group") != "sweep" or not of(r).judged:
         return False
     if r.get("gated") or g.get("every_level"):
         return True
@@ -127,6 +119,7 @@ def judge(results: list, quick: bool = False) -> tuple[list, list]:
     cross-check rows)."""
     results = [without_self_reference(r) for r in results]
     cross = cross_check([r for r in results if r.get("group") == "sweep"])
+    second = peer_check([r for r in results if r.get("group") == "sweep"])
     not_gates = unconfirmed(cross, results)
     gated = _gated_levels(results)
     out = []
@@ -139,6 +132,8 @@ def judge(results: list, quick: bool = False) -> tuple[list, list]:
                 g.update(counts=False, verdict="not a gate", note=reason)
             elif g["counts"]:
                 g.update(judge_gate(r, g, "quick" if quick else "full"))
+                if not g["pass"] and of(r).own:
+                    g["peer_result"] = peer_result(second, r, g["metric"])
             gates.append(g)
         out.append(dict(r, gates=gates))
     return out, cross
@@ -175,34 +170,6 @@ def stale(results: list, quick: bool = False) -> list:
                     lines.append(f"{name} {k.method} {k.metric} at {lv.across:g} across: "
                                  "in the ledger, but no counted gate of this suite is there")
     return lines
-
-
-def finish(results: list, digest: str, quick: bool, report_dir: Path, foam_note: str) -> int:
-    """Judge ``results``, write ``results.json`` and the report, print the gates that
-    make the suite fail; 1 when any does."""
-    from validation.report import write_report
-
-    results, cross = judge(results, quick)
-    found = tally(results)
-    red, unmet = counted(results, RED), stale(results, quick)
-    summary = {"code": digest, "quick": quick, "runs": len(results),
-               "gates": sum(found.values()), "verdicts": found,
-               "gates_failed": sum(v for k, v in found.items() if k != "pass"),
-               "gates_red": len(red), "stale_ledger": unmet,
-               "interfoam_source": foam_note or "runs",
-               "command": " ".join(sys.argv)}
-    write_json(Path(report_dir) / "results.json", {"runs": results, "summary": summary,
-                                                    "cross_check": cross})
-    index = write_report(results, summary, Path(report_dir), cross)
-    print(f"wrote {Path(report_dir) / 'results.json'} and {index}")
-    print("gates: " + ", ".join(f"{v} {k}" for k, v in sorted(found.items())))
-    if red:
-        print("\ngates that fail the suite:")
-        print(failure_table(red))
-    if unmet:
-        print("\nledger levels that no counted gate meets (remove them):")
-        print("\n".join(f"  {line}" for line in unmet))
-    return 1 if red or unmet else 0
 
 
 def failure_table(rows: list) -> str:

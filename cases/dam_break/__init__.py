@@ -35,7 +35,7 @@ from sph import Domain
 from sph.particles import block
 from validation import metrics as M
 from validation.case import Gate, Setup
-from validation.foam.refs import grid_series
+from validation.foam.read import grid_series
 from validation.geometry import with_walls
 from validation.params import require_non_negative, require_positive, require_resolution
 from validation.probes import Series, probe_series

@@ -23,7 +23,7 @@ import numpy as np
 
 from validation.foam.read import last_crossing
 from validation.foam.spec import AIR
-from validation.gerris.runner import location, points
+from validation.gerris.read import location, points
 
 from .foam import NU_WATER
 

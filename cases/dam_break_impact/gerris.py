@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 
 from cases.dam_break.gerris import Tank, tank_files
-from validation.gerris.runner import location
+from validation.gerris.read import location
 
 from .foam import GATES as FOAM_GATES
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from cases.droplet_oscillation import STATIC_TIME, pressure_jump, static_metrics
-from validation.gerris.runner import read_vtk, scalar_sum, stats_max
+from validation.gerris.read import read_vtk, scalar_sum, stats_max
 
 from .foam import GATES as FOAM_GATES
 

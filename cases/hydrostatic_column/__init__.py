@@ -37,7 +37,7 @@ from validation.params import (
     require_positive,
     require_resolution,
 )
-from validation.probes import AtTimes
+from validation.probes import AtTimes, Damping
 from validation.probes import fluid as fluid_state
 
 NAME = "hydrostatic_column"
@@ -86,15 +86,6 @@ GATES = [
 ]
 
 
-def _damping(p: Params):
-    def damp(sim):
-        if sim.t < p.t_damp:
-            v = sim.state.v[: sim.nf]
-            v *= math.exp(-sim.dt / p.damp_tau) if sim.dt > 0 else 1.0
-
-    return damp
-
-
 def setup(p: Params, scheme: str) -> Setup:
     lo, hi = (0.0, 0.0), (p.width, p.H * 1.5)
     fluid = block((0.0, 0.0), (p.width, p.H), p.dx, p.rho0)
@@ -111,7 +102,8 @@ def setup(p: Params, scheme: str) -> Setup:
         domain=Domain(lo=lo, hi=hi),
         scheme_options=opts,
         start_at_pressure=True,
-        probes=[_damping(p), AtTimes("damped", fluid_state, [min(p.t_damp, p.t_end)])],
+        probes=[Damping(p.damp_tau, p.t_damp),
+                AtTimes("damped", fluid_state, [min(p.t_damp, p.t_end)])],
         notes={"start": f"{p.start} density; velocity damping tau = {p.damp_tau:g} s "
                         f"for t < {p.t_damp:g} s"},
     )

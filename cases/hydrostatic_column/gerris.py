@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from cases.dam_break.gerris import Tank, tank_files
-from validation.gerris.runner import location
+from validation.gerris.read import location
 
 from .foam import grid_metrics
 

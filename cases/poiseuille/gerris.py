@@ -13,7 +13,7 @@ import numpy as np
 from validation import metrics as M
 from validation.analytic import poiseuille_umax, poiseuille_velocity
 from validation.case import Gate
-from validation.gerris.runner import location, points
+from validation.gerris.read import location, points
 
 from .foam import WRITE_DT
 

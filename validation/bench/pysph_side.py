@@ -14,7 +14,6 @@ import json
 import os
 import shutil
 import subprocess
-import sys
 import tempfile
 from pathlib import Path
 from statistics import median
@@ -23,34 +22,17 @@ import numba
 
 from validation.bench import scene
 
-PEERS = Path(".venv-peers")
 SCRIPT = Path(__file__).with_name("peers") / "pysph_dam_break.py"
 
 
 def peers_python() -> tuple[Path | None, str]:
-    """``.venv-peers``'s python with PySPH importable, installing it when missing; or
-    None and the reason."""
-    py = PEERS / "bin" / "python"
-    if py.exists() and _imports_pysph(py):
-        return py, ""
-    try:
-        if not py.exists():
-            subprocess.run([sys.executable, "-m", "venv", str(PEERS)], check=True)
-        pip = [str(py), "-m", "pip", "install", "--quiet"]
-        subprocess.run(pip + ["--upgrade", "pip", "setuptools", "wheel"], check=True)
-        subprocess.run(pip + ["numpy", "cython", "mako"], check=True)
-        subprocess.run(pip + ["pysph"], check=True)
-    except (OSError, subprocess.CalledProcessError) as exc:
-        return None, f"PySPH could not be installed into {PEERS}: {exc}"
-    if not _imports_pysph(py):
-        return None, f"PySPH was installed into {PEERS} but does not import"
-    return py, ""
+    """The peers' python with PySPH importable (installed when missing), or None and
+    the reason (``validation.solvers.peer``)."""
+    from validation.solvers.peer import peers_python as python
+    from validation.solvers.pysph import SOLVER
 
-
-def _imports_pysph(py: Path) -> bool:
-    res = subprocess.run([str(py), "-c", "import pysph.solver.application"],
-                         capture_output=True)
-    return res.returncode == 0
+    why = SOLVER.missing()
+    return (None, why) if why else (python(), "")
 
 
 def run_pysph(py: Path, dx: float, threads: int) -> dict:

@@ -5,7 +5,7 @@ The scene is the bench's (``scene.py``): a column 1 wide and 2 high in a 4 x 4 t
 same particle spacing and end time, no viscosity, boundary particles of Akinci et al.
 (2012) in both, a mean density error of 0.01% and a divergence error of 0.1%, at most
 100 iterations. SPlisHSPlasH goes into ``.venv-peers`` (``pip install pysplishsplash``)
-and imports only with the system's GL libraries preloaded (``GL_LIBRARIES``); if it
+and imports only with the system's GL libraries preloaded (as its solver module says); if it
 cannot be installed or imported, the part says why and the rest goes on. Runs alternate,
 ours then theirs, at each thread count (``OMP_NUM_THREADS`` for SPlisHSPlasH); times are
 the solvers' own, set-up excluded. Each side's front is sampled by the same rule and
@@ -16,10 +16,8 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import shutil
 import subprocess
-import sys
 import tempfile
 from pathlib import Path
 from statistics import median
@@ -30,55 +28,23 @@ import numpy as np
 from sph import Domain, Simulation
 from sph.particles import block
 from sph.schemes import make_scheme
-from validation.bench import pysph_side, scene
+from validation.bench import scene
 from validation.geometry import with_walls
 from validation.runner import solver_stats
 
 SCRIPT = Path(__file__).with_name("peers") / "splishsplash_dam_break.py"
-GL_LIBRARIES = ("libGLdispatch.so.0", "libGLX.so.0", "libOpenGL.so.0", "libGL.so.1")
-LIB_DIRS = ("/usr/lib/x86_64-linux-gnu", "/usr/lib64", "/usr/lib")
 TOLERANCE = 1e-4
 
 
-def preload() -> tuple[str | None, str]:
-    """The LD_PRELOAD list of the GL libraries, or None and which one is missing."""
-    found = []
-    for name in GL_LIBRARIES:
-        path = next((os.path.join(d, name) for d in LIB_DIRS
-                     if os.path.exists(os.path.join(d, name))), None)
-        if path is None:
-            return None, f"{name} is not on this machine (apt-get install libgl1 libopengl0)"
-        found.append(path)
-    return " ".join(found), ""
-
-
-def _imports(py: Path, env: dict) -> bool:
-    res = subprocess.run([str(py), "-c", "import pysplishsplash"], capture_output=True,
-                         env=env)
-    return res.returncode == 0
-
-
 def peers_python() -> tuple[Path | None, dict, str]:
-    """``.venv-peers``'s python with SPlisHSPlasH importable (installed when missing), the
-    environment that imports it, or None and the reason."""
-    libs, why = preload()
-    if libs is None:
-        return None, {}, f"SPlisHSPlasH cannot be imported: {why}"
-    env = {**os.environ, "LD_PRELOAD": libs}
-    peers = pysph_side.PEERS  # the one folder of the peers, shared with PySPH
-    py = peers / "bin" / "python"
-    if py.exists() and _imports(py, env):
-        return py, env, ""
-    try:
-        if not py.exists():
-            subprocess.run([sys.executable, "-m", "venv", str(peers)], check=True)
-        subprocess.run([str(py), "-m", "pip", "install", "--quiet", "pysplishsplash"],
-                       check=True)
-    except (OSError, subprocess.CalledProcessError) as exc:
-        return None, {}, f"SPlisHSPlasH could not be installed into {peers}: {exc}"
-    if not _imports(py, env):
-        return None, {}, f"SPlisHSPlasH was installed into {peers} but does not import"
-    return py, env, ""
+    """The peers' python with SPlisHSPlasH importable (installed when missing), the
+    environment that imports it (the GL libraries preloaded), or None and the reason
+    (``validation.solvers.splishsplash``)."""
+    from validation.solvers.peer import peers_python as python
+    from validation.solvers.splishsplash import SOLVER
+
+    why = SOLVER.missing()
+    return (None, {}, why) if why else (python(), SOLVER.environment(), "")
 
 
 def run_theirs(py: Path, env: dict, dx: float, threads: int) -> dict:

@@ -79,18 +79,20 @@ TARGETS = {
 def interfoam_cost(results_path: Path = Path("reports/results.json")) -> dict:
     """interFoam's and SPH's dam-break runs from the last ``make validate``, so that the
     time each takes to reach a front error can be read side by side."""
+    from validation.solvers.registry import grid_solvers
+
+    grid = grid_solvers()[0]
     if results_path.exists():
         runs = json.loads(results_path.read_text())["runs"]
         source = str(results_path)
     else:
-        from validation.foam.refs import foam_results
-
-        runs, source = foam_results(), "validation/reference/interfoam (committed summary)"
+        runs = grid.committed()
+        source = f"validation/reference/{grid.name} (committed summary)"
     rows = []
     for r in runs:
         if r.get("case") != "dam_break" or r.get("group", "sweep") != "sweep":
             continue
-        foam = r["solver"] == "interfoam"
+        foam = r["solver"] == grid.name
         rows.append({
             "solver": r["solver"], "scheme": r.get("scheme"),
             "resolution": (f"{r.get('cells_across')} cells across a ({r.get('cells')} cells)"

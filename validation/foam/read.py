@@ -3,10 +3,14 @@ from the function objects' ``postProcessing/`` tables."""
 
 from __future__ import annotations
 
+import functools
+import json
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+SUMMARY = Path(__file__).resolve().parents[1] / "reference" / "interfoam"
 
 
 @dataclass
@@ -90,3 +94,16 @@ def last_crossing(coord, alpha, level: float = 0.5) -> float:
         return float(coord[k])
     a0, a1 = alpha[k], alpha[k + 1]
     return float(coord[k] + (a0 - level) / (a0 - a1) * (coord[k + 1] - coord[k]))
+
+
+@functools.cache
+def grid_series(case: str) -> dict | None:
+    """The probe series of the finest mesh in the committed interFoam summary of
+    ``case`` (None when there is none, or that run did not finish)."""
+    path = SUMMARY / f"{case}.json"
+    if not path.exists():
+        return None
+    data = json.loads(path.read_text())
+    finest = max(data["header"]["meshes"])
+    run = next((r for r in data["runs"] if r["cells_across"] == finest), None)
+    return run["series"] if run and run["status"] == "ok" else None

@@ -14,11 +14,12 @@ import numpy as np
 
 from validation.case import case_names, get_case, optional_part
 from validation.diagnosis import sentence
+from validation.ledger import chaotic
 from validation.references import source_of
-from validation.regression import chaotic
 from validation.report import analysis as A
 from validation.report import plots as P
 from validation.report.snapshots import snapshot_figure
+from validation.solvers.registry import grid_solvers, of, peers
 from validation.stability import stability_maps
 from validation.verdict import RED
 
@@ -66,7 +67,7 @@ def case_page(name: str, runs: list, folder: Path) -> dict:
     case = get_case(name)
     groups = A.by_method(runs)
     floor, floor_why = A.noise_floor(case)
-    conv = {m: dict(A.observed_order(rs, floor), expected=A.expected_order(case, m))
+    conv = {m: dict(A.observed_order(rs, floor), expected=A.expected_order(case, rs))
             for m, rs in groups.items() if A.reported(rs)}
     finite = [A.error(r) for r in runs if math.isfinite(A.error(r))]
     targets = sorted({float(f"{t:.2g}") for t in
@@ -88,9 +89,9 @@ def case_page(name: str, runs: list, folder: Path) -> dict:
         "plots": comparison_plots(case, runs, folder),
         "findings": findings(case, runs),
         "stopped": [(A.method(r), A.across(r), sentence(r)) for r in runs
-                    if r["solver"] == "sph" and r["status"] != "ok"],
+                    if of(r).family == "sph" and r["status"] != "ok"],
         "sources": [source_of(t) for t in getattr(case, "REFERENCES", ())],
-        "grid_solver": optional_part(case, "foam") is not None,
+        "grid_solver": any(s.expresses(case) for s in grid_solvers()),
         "snapshots": snapshot_figure(name, runs, folder),
         "method": A.method,
         "across": A.across,
@@ -133,9 +134,11 @@ def stability_pages(results: list, folder: Path, quick: bool = False) -> list:
     return out
 
 
-def write_report(results: list, summary: dict, folder: Path, cross: list) -> Path:
+def write_report(results: list, summary: dict, folder: Path, cross: list,
+                 second: list = ()) -> Path:
     """The summary page and the case pages of judged ``results``
-    (:func:`validation.verdict.judge`), with the grid solvers' ``cross`` check."""
+    (:func:`validation.verdict.judge`), with the grid solvers' ``cross`` check and the
+    ``second`` opinions of the peer SPH codes (:func:`validation.rescore.peer_check`)."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     env = _env()
@@ -156,7 +159,8 @@ def write_report(results: list, summary: dict, folder: Path, cross: list) -> Pat
     index.write_text(env.get_template("index.html.j2").render(
         pages=pages, runs=sweep, summary=summary,
         stability=stability_pages(results, folder, summary.get("quick", False)),
-        threads=A.thread_differences(results), cross=cross,
+        threads=A.thread_differences(results), cross=cross, second=list(second),
+        peer_solvers=[(s.label, s.describes) for s in peers()],
         by_verdict={v: [(r, g) for r in sweep for g in r["gates"]
                         if g.get("counts") and g["verdict"] == v]
                     for v in ("new failure", "beyond bound", "fixed")},

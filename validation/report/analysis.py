@@ -10,7 +10,8 @@ import numpy as np
 
 from validation.case import case_names, get_case
 from validation.ledger import case_verdict
-from validation.verdict import GRID_SOLVERS, across, counted, method
+from validation.solvers.registry import of
+from validation.verdict import across, counted, method
 
 CLASSES = ("stable, accurate", "stable, inaccurate", "unstable", "too slow")
 
@@ -37,28 +38,12 @@ def by_method(runs: list) -> dict:
     return {m: sorted(rs, key=across) for m, rs in sorted(out.items())}
 
 
-# the order each method is expected to reach on these cases, and why
-EXPECTED_ORDER = {
-    "sph": (1.0, "SPH at a fixed h / dx: the kernel's smoothing error falls as h^2 but the "
-                 "error of the particle sums on a disordered set does not, so flows with a "
-                 "free surface or walls converge at about first order (Quinlan, Basa & "
-                 "Lastiwka 2006)"),
-    "interfoam": (1.0, "finite volumes of second order for smooth fields, first order at a "
-                       "VOF interface that MULES limits: about first order for interface "
-                       "metrics"),
-    "gerris": (1.0, "finite volumes of second order for smooth fields, geometric VOF with "
-                    "height-function curvature at the interface; about first order for "
-                    "interface metrics once the capillary time step is resolved "
-                    "(Popinet 2009)"),
-}
-
-
-def expected_order(case, method_name: str) -> tuple:
-    """(order, reason) expected of ``method_name`` on ``case``; a case may state its own in
-    ``EXPECTED_ORDER`` ({method: (order, reason)})."""
+def expected_order(case, runs: list) -> tuple:
+    """(order, reason) expected of the method of ``runs`` on ``case``: its solver's, or
+    the case's own in ``EXPECTED_ORDER`` ({method or solver: (order, reason)})."""
     own = getattr(case, "EXPECTED_ORDER", {})
-    key = method_name if method_name in GRID_SOLVERS else "sph"
-    return own.get(method_name, own.get(key, EXPECTED_ORDER[key]))
+    solver = of(runs[0])
+    return own.get(method(runs[0]), own.get(solver.name, solver.expected_order))
 
 
 MIN_LEVELS = 3  # an order needs at least three levels
@@ -236,11 +221,11 @@ def variants_table(results: list, folder) -> list:
 
     from sph.schemes import SCHEMES
     from validation.case import case_names
-    from validation.plan import variants
+    from validation.solvers.sph import variants
 
     out = []
     sweep = [r for r in results if r.get("group") == "sweep" and r.get("gated")
-             and r["solver"] == "sph"]
+             and of(r).own]
     for scheme in SCHEMES.names():
         named = SCHEMES.get(scheme).variants
         cases = [n for n in case_names() if any(r["case"] == n for r in sweep)]

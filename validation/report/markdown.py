@@ -9,6 +9,7 @@ from pathlib import Path
 
 from validation.case import case_names, get_case
 from validation.report import analysis as A
+from validation.rescore import peer_text
 
 
 def _num(v) -> str:
@@ -44,7 +45,25 @@ def _known(runs: list) -> list[str]:
                            for r, lv in k["levels"])
         lines.append(f"- {k['case']}, {k['method']}, `{k['metric']}` ({levels}): {g['cause']} "
                      f"Established by: {g['established']}"
-                     + (f" Peer: {g['peer']}" if g.get("peer") else ""))
+                     + (f" Peer: {g['peer']}" if g.get("peer") else "")
+                     + (f" Its peer: {peer_text(g['peer_result'])}" if "peer_result" in g
+                        else ""))
+    return lines
+
+
+def _peers(rows: list) -> list[str]:
+    if not rows:
+        return ["No case was run by a peer code and by its counterpart in these results."]
+    lines = ["| case | metric | this suite | peer | across | ours | peer's | compared | "
+             "difference | limit | solutions |", "| --- " * 11 + "|"]
+    for c in rows:
+        cells = [f"{_num(v)} ({st}, {'pass' if ok else 'fail'})" for v, st, ok in
+                 zip(c["values"], c["statuses"], c["passes"], strict=True)]
+        lines.append(f"| {c['case']} | {c['metric']} | {c['methods'][0]} | {c['methods'][1]} "
+                     f"| {_num(c['across'][0])}, {_num(c['across'][1])} | {cells[0]} | "
+                     f"{cells[1]}{': ' + c['note'] if c['note'] else ''} | {c['measured']} | "
+                     f"{_num(c['difference'])} | {_num(c['limit'])} | "
+                     f"{'agree' if c['agree'] else 'differ'} |")
     return lines
 
 
@@ -80,7 +99,7 @@ def _case(name: str, runs: list) -> list[str]:
         order = (f"{_num(c['order'])} ± {_num(c['stderr'])}" if not c["reason"] else
                  f"not shown: {c['reason']}")
         lines.append(f"| {m} | {order} | {c['points']} | {_num(c['span'])} | "
-                     f"{_num(A.expected_order(case, m)[0])} |")
+                     f"{_num(A.expected_order(case, rs)[0])} |")
     return lines + [""]
 
 
@@ -192,7 +211,12 @@ def markdown(data: dict) -> str:
            *(_known(sweep) or ["None."]), "", "## The two grid solvers against each other",
            "", "Each at its gated mesh, compared on the solution behind each gated metric, "
            "signed; they agree within the stricter of the two solvers' limits.", "",
-           *_cross(data.get("cross_check", [])), "", "## Scheme variants", "",
+           *_cross(data.get("cross_check", [])), "", "## SPH against its peer", "",
+           "Each of this suite's schemes beside the peer implementation of the same method in "
+           "another SPH code, both at the gate resolution, the peer running the case's own "
+           "particles and parameters with its own equations; solutions compared as the grid "
+           "solvers' are, within the gate's limit.", "", *_peers(data.get("peer_check", [])),
+           "", "## Scheme variants", "",
            variants_block(data), "", "## DFSPH and time to accuracy", "", dfsph_block(data),
            "", "## Cases", ""]
     for name in case_names():

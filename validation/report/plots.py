@@ -10,11 +10,26 @@ import numpy as np  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
 
 from validation.report.analysis import CLASSES, across, by_method, error, pareto  # noqa: E402
+from validation.solvers.registry import of  # noqa: E402
 
-COLOURS = {"sph-wcsph": "tab:blue", "sph-muller": "tab:orange", "sph-dfsph": "tab:red",
-           "interfoam": "tab:green",
-           "gerris": "tab:purple"}
+SCHEME_COLOURS = {"wcsph": "tab:blue", "muller": "tab:orange", "dfsph": "tab:red"}
 CLASS_COLOURS = ("#4caf50", "#ffc107", "#e53935", "#9e9e9e")
+
+
+def colour(runs: list) -> str:
+    """The colour of a method's line: this suite's schemes by scheme, another solver by
+    its own colour; a peer's dashed line (:func:`style`) tells it from ours."""
+    r = runs[0]
+    solver = of(r)
+    return SCHEME_COLOURS.get(r["scheme"], solver.colour) if solver.family == "sph" \
+        else solver.colour
+
+
+def style(runs: list) -> str:
+    """Markers and line of a method: solid for this suite's and the grid solvers, dashed
+    for a peer SPH code."""
+    solver = of(runs[0])
+    return "s--" if solver.family == "sph" and not solver.own else "o-"
 
 
 def _save(fig, path):
@@ -29,7 +44,7 @@ def convergence(runs: list, metric: str, path) -> str:
     for m, rs in by_method(runs).items():
         n = [across(r) for r in rs]
         e = [error(r) for r in rs]
-        ax.loglog(n, e, "o-", color=COLOURS.get(m), label=m)
+        ax.loglog(n, e, style(rs), color=colour(rs), label=m)
     ax.set_xlabel("resolution (particles or cells across the length scale)")
     ax.set_ylabel(metric)
     ax.grid(True, which="both", alpha=0.3)
@@ -43,7 +58,7 @@ def accuracy_cost(runs: list, metric: str, path) -> str:
     for m, rs in by_method(runs).items():
         c = [max(r["wall_s"], 1e-3) for r in rs]
         e = [error(r) for r in rs]
-        ax.loglog(c, e, "o-", color=COLOURS.get(m), label=m)
+        ax.loglog(c, e, style(rs), color=colour(rs), label=m)
         pts += list(zip(c, e, strict=True))
         cols += [m] * len(rs)
     front = sorted((pts[i] for i in pareto(pts)), key=lambda p: p[0])
@@ -73,7 +88,7 @@ def series_plot(runs: list, name: str, ref, xlabel: str, ylabel: str, path,
             s = r["series"][name]
             t = np.asarray(s["t"], dtype=float) * tscale
             y = np.asarray([np.nan if v is None else v for v in s["y"]], float) * yscale
-            ax.plot(t, y, "-", color=COLOURS.get(m), label=f"{m} ({across(r):.0f} across)")
+            ax.plot(t, y, "-", color=colour(rs), label=f"{m} ({across(r):.0f} across)")
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
@@ -137,7 +152,7 @@ def profile_plot(runs: list, names: list, exact, xlabel: str, ylabel: str, path,
                 continue
             c, v = np.asarray(prof["coord"]), np.asarray(prof["value"])
             xy = (v, c) if transpose else (c, v)
-            ax.plot(*xy, markers[k % len(markers)], ms=3, mfc="none", color=COLOURS.get(m),
+            ax.plot(*xy, markers[k % len(markers)], ms=3, mfc="none", color=colour(rs),
                     label=label if k == 0 else None)
             if name not in drawn_exact:
                 cc = np.linspace(0, max(1.0, float(c.max())), 200)

@@ -1,8 +1,8 @@
-"""Snapshots for the case pages: the SPH fluid particles coloured by pressure at three
-times, with interFoam's alpha = 0.5 contour drawn on the same axes at the nearest time
-interFoam wrote. Read from the runs' own output (``snapshots.pvd`` and the interFoam case
-folder), so a report built from the committed interFoam summary shows SPH alone and
-says why."""
+"""Snapshots for the case pages: the fluid particles of this suite's schemes coloured by
+pressure at three times, with a grid solver's interface (interFoam's alpha = 0.5
+contour) drawn on the same axes at the nearest time it wrote. Read from the runs' own
+output (``snapshots.pvd`` and the grid solver's case folder), so a report built from a
+committed summary shows SPH alone and says why."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ from pathlib import Path
 
 from validation.report.analysis import across, by_method
 from validation.report.plots import _save, plt
+from validation.solvers.registry import grid_solvers, of
 
 FRACTIONS = (1 / 3, 2 / 3, 1.0)
 
@@ -24,15 +25,6 @@ def _sph_snapshot(run: dict, t: float):
     mesh = meshio.read(path)
     fluid = mesh.point_data["kind"] == 0
     return t_hit, mesh.points[fluid, :2], mesh.point_data["pressure"][fluid]
-
-
-def _foam_contour(run: dict, t: float):
-    from validation.foam.read import cell_fields, written_times
-
-    case_dir = Path(run["out"]) / run["case_dir"]
-    t_hit = min(written_times(case_dir), key=lambda s: abs(s - t))
-    f = cell_fields(case_dir, t_hit)
-    return t_hit, f.xy, f["alpha.water"]
 
 
 def _finest(runs: list, method: str, usable):
@@ -57,14 +49,17 @@ def snapshot_figure(name: str, runs: list, folder: Path) -> dict | None:
 
     if not getattr(get_case(name), "FREE_SURFACE", False):
         return None
-    sph = [(m, _finest(runs, m, _has_snapshots)) for m in ("sph-wcsph", "sph-muller",
-                                                            "sph-dfsph")]
+    groups = by_method(runs)
+    sph = [(m, _finest(runs, m, _has_snapshots)) for m, rs in groups.items()
+           if of(rs[0]).own and "+" not in m]
     sph = [(m, r) for m, r in sph if r is not None]
     if not sph:
         return None
-    foam = _finest(runs, "interfoam", _has_case)
-    note = "" if foam else ("no interFoam case folder in these results (the committed "
-                            "summary holds no fields), so the alpha = 0.5 contour is not drawn")
+    grid = next((s for s in grid_solvers() if hasattr(s, "interface")), None)
+    foam = grid and _finest(runs, grid.method({}), _has_case)
+    note = "" if foam else (f"no {grid.label if grid else 'grid-solver'} case folder in "
+                            "these results (a committed summary holds no fields), so its "
+                            "interface is not drawn")
     t_end = sph[0][1]["t_end"]
     fig, axes = plt.subplots(len(sph), len(FRACTIONS), figsize=(4 * len(FRACTIONS),
                                                                3.4 * len(sph)), squeeze=False)
@@ -77,10 +72,11 @@ def snapshot_figure(name: str, runs: list, folder: Path) -> dict | None:
             if r["status"] != "ok":
                 title += f" [{r['status']} at t = {r.get('t_reached', t_hit):.3g}]"
             if foam:
-                tf, xy, alpha = _foam_contour(foam, t_hit)
+                tf, xy, alpha = grid.interface(foam, t_hit)
                 ax.tricontour(xy[:, 0], xy[:, 1], alpha, levels=[0.5], colors="red",
                               linewidths=1.0)
-                title += f"\ninterFoam alpha = 0.5 (red), {across(foam):.0f} cells, t = {tf:.4g}"
+                title += (f"\n{grid.label} alpha = 0.5 (red), {across(foam):.0f} cells, "
+                          f"t = {tf:.4g}")
             ax.set_title(title, fontsize=7)
             ax.set_aspect("equal")
             fig.colorbar(sc, ax=ax, shrink=0.8, label="p (Pa)")

@@ -12,7 +12,7 @@ written as VTK and read with pyvista. A missing tool, a crash or a divergence gi
 from __future__ import annotations
 
 import hashlib
-import importlib.util
+import math
 import re
 import shutil
 import subprocess
@@ -21,20 +21,13 @@ import traceback
 from pathlib import Path
 
 import jinja2
-import numpy as np
 
-from validation.case import check_gates, solver_part
+from validation.case import check_gates
 from validation.params import InputError
-from validation.result import envelope, run_folder, write_json
+from validation.result import envelope, write_json
+from validation.solvers.grid import GridSolver, tail
 
 TOOL = "gerris2D"
-TAIL_LINES = 15
-SUM_LINE = re.compile(r"time:\s*(\S+)\s+sum:\s*(\S+)")
-
-
-def gerris_module(case):
-    """``cases.<case>.gerris``: the case's Gerris set-up, levels, metrics and gates."""
-    return solver_part(case, "gerris", "Gerris")
 
 
 def gerris_version() -> str:
@@ -62,74 +55,11 @@ def render(case, part, params, level: int) -> list[tuple[str, str]]:
     return out
 
 
-def points(name: str, xy) -> tuple:
-    """An entry of ``gerris_files``: the list of points ``name`` that an
-    ``OutputLocation`` probe reads (Gerris's coordinates, one "x y 0" per line)."""
-    return str(Path(__file__).with_name("points.j2")), name, {"points": list(xy)}
-
-
 def input_key(files: list, version: str) -> str:
     h = hashlib.sha1(version.encode())
     for name, text in files:
         h.update(f"\n{name}\n{text}".encode())
     return h.hexdigest()[:16]
-
-
-def post_key(case) -> str:
-    """Hash of the code that reads a finished run (the case's part, this reader, the
-    metrics): when it changes, a reused run is read again, not rerun."""
-    h = hashlib.sha1()
-    for mod in (gerris_module(case).__name__, __name__, "validation.metrics"):
-        h.update(Path(importlib.util.find_spec(mod).origin).read_bytes())
-    return h.hexdigest()[:16]
-
-
-def scalar_sum(path: Path) -> dict:
-    """An ``OutputScalarSum`` file as {"t": [...], "y": [...]}."""
-    rows = [(float(a), float(b)) for a, b in SUM_LINE.findall(Path(path).read_text())]
-    t, y = zip(*rows, strict=True) if rows else ((), ())
-    return {"t": list(t), "y": list(y)}
-
-
-STATS_LINE = re.compile(r"time:\s*(\S+).*max:\s*(\S+)")
-
-
-def stats_max(path: Path) -> dict:
-    """The maxima of an ``OutputScalarStats`` file as {"t": [...], "y": [...]}."""
-    rows = [(float(a), float(b)) for a, b in STATS_LINE.findall(Path(path).read_text())]
-    t, y = zip(*rows, strict=True) if rows else ((), ())
-    return {"t": list(t), "y": list(y)}
-
-
-def location(path: Path) -> tuple[list, list]:
-    """An ``OutputLocation`` file as (times, [{column: values along the points}]): one
-    table per output time, its columns named by the file's header (t, x, y, P, U, T...)."""
-    path = Path(path)
-    header = path.read_text().splitlines()[0].lstrip("#").split()
-    names = [h.split(":", 1)[1] for h in header]
-    data = np.loadtxt(path, comments="#", ndmin=2)
-    times = np.unique(data[:, 0])
-    tables = [{n: data[data[:, 0] == t, k] for k, n in enumerate(names)} for t in times]
-    return times.tolist(), tables
-
-
-def read_vtk(path: Path) -> dict:
-    """The cell fields of a Gerris VTK file (pyvista), with cell centres and areas."""
-    import pyvista as pv
-
-    grid = pv.read(str(path)).point_data_to_cell_data()
-    sizes = grid.compute_cell_sizes(length=False, volume=False)
-    out = {name: np.asarray(grid.cell_data[name]) for name in grid.cell_data.keys()}
-    out["xy"] = np.asarray(grid.cell_centers().points)[:, :2]
-    out["area"] = np.abs(np.asarray(sizes.cell_data["Area"]))
-    return out
-
-
-def tail(path: Path, n: int = TAIL_LINES) -> str:
-    try:
-        return "\n".join(Path(path).read_text(errors="replace").splitlines()[-n:])
-    except OSError:
-        return f"(no {Path(path).name})"
 
 
 def _execute(part, params, files: list, case_dir: Path, timeout):
@@ -163,14 +93,10 @@ def _execute(part, params, files: list, case_dir: Path, timeout):
     return "ok", "", metrics, series, wall
 
 
-def default_dir(case_name: str, level: int) -> Path:
-    return run_folder(case_name, "gerris", level)
-
-
 def run_gerris(case, params, level: int, out_dir: Path, argv=None, timeout=None,
                extra: dict | None = None) -> dict:
     """Run one case in Gerris at refinement ``level``; returns the result (also on disk)."""
-    part = gerris_module(case)
+    part = SOLVER.module(case)
     if not 3 <= level <= 12:
         raise InputError(f"--level must be an integer from 3 to 12, got {level}")
     out_dir = Path(out_dir)
@@ -184,34 +110,83 @@ def run_gerris(case, params, level: int, out_dir: Path, argv=None, timeout=None,
         check_gates(getattr(part, "GATES", []), metrics, status=status), argv, level=level,
         cells_across=part.cells_across(params, level), t_end=params.t_end, wall_s=wall,
         series=series, gerris=version, input_key=input_key(files, version),
-        post_key=post_key(case), case_dir="case", **(extra or {}))
+        post_key=SOLVER.post_key(case), case_dir="case", **(extra or {}))
     write_json(out_dir / "result.json", result)
     return result
 
 
-def reused(case, params, level: int, out_dir) -> dict | None:
-    """The finished run in ``out_dir`` when its rendered files and Gerris's version are
-    unchanged (read again when only the reading code changed); None otherwise."""
-    from validation.suite import cached
-
-    key = input_key(render(case, gerris_module(case), params, level), gerris_version())
-    result = cached(out_dir, key)
-    return refresh(case, params, result, Path(out_dir)) if result else None
+GERRIS_PER_LEVEL = 11.0  # cost ratio of one more level: 4x the cells, dt ~ h^1.5 (capillary)
+SECONDS_PER_CELL_STEP = 4.0e-6  # rough, without a committed run to scale from
 
 
-def refresh(case, params, result: dict, out_dir: Path) -> dict:
-    """A reused finished result whose reading code changed, read again from its case
-    folder (and rewritten); otherwise the result as it is."""
-    case_dir = Path(out_dir) / result.get("case_dir", "case")
-    if result.get("status") != "ok" or result.get("post_key") == post_key(case) or \
-            not case_dir.is_dir():
-        return result
-    part = gerris_module(case)
-    series = part.gerris_series(params, case_dir)
-    metrics = dict(part.gerris_metrics(params, series, case_dir))
-    notes = metrics.pop("_why", {})
-    result = dict(result, metrics=metrics, metric_notes=notes, series=series,
-                  post_key=post_key(case), gates=check_gates(getattr(part, "GATES", []),
-                                                             metrics))
-    write_json(Path(out_dir) / "result.json", result)
-    return result
+class Gerris(GridSolver):
+    name, label, part = "gerris", "Gerris", "gerris"
+    refs_command = "gerris-refs"
+    rank = 1  # the second grid solver: the cross-check of interFoam
+    size, size_range, result_size, summary_sizes = "level", (3, 12), "level", "levels"
+    readers = (__name__, "validation.gerris.read")
+    command = "make gerris-refs  (python -m validation gerris-refs)"
+    colour = "tab:purple"
+    expected_order = (1.0, "finite volumes of second order for smooth fields, geometric "
+                           "VOF with height-function curvature at the interface; about "
+                           "first order for interface metrics once the capillary time "
+                           "step is resolved (Popinet 2009)")
+    describes = "quadtree VOF, height-function curvature, balanced-force surface tension"
+
+    def version(self) -> str:
+        return gerris_version()
+
+    def missing(self) -> str:
+        return "" if shutil.which(TOOL) else \
+            f"Gerris not found on PATH: {TOOL} (install with: apt-get install -y gerris)"
+
+    def sizes(self, case, quick: bool) -> tuple:
+        levels = tuple(self.module(case).LEVELS)
+        levels = tuple(sorted(levels)[:1]) if quick else levels
+        return levels, max(levels)
+
+    def default_size(self, case):
+        return self.module(case).LEVELS[0]
+
+    def size_fields(self, job) -> dict:
+        return {"level": int(job.size)}
+
+    def size_label(self, job) -> str:
+        return f"level {int(job.size)}"
+
+    def input_key(self, case, params, size) -> str:
+        return input_key(render(case, self.module(case), params, int(size)), gerris_version())
+
+    def run_one(self, case, params, size, out, estimate=None, argv=None) -> dict:
+        return run_gerris(case, params, int(size), out, argv=argv)
+
+    def reread(self, case, params, result: dict, case_dir) -> dict:
+        part = self.module(case)
+        series = part.gerris_series(params, case_dir)
+        metrics = dict(part.gerris_metrics(params, series, case_dir))
+        notes = metrics.pop("_why", {})
+        return dict(result, metrics=metrics, metric_notes=notes, series=series)
+
+    def estimate(self, case, params, job) -> dict:
+        """Its 4^level cells, and seconds scaled from the committed run of the same case
+        nearest in level (measured: each level costs about 11 times the one below);
+        without one, a rough rate per cell and 100 steps per level."""
+        from validation.preflight import BASE_MEMORY, BYTES_PER_CELL, START_S
+
+        level = int(job.size)
+        cells = math.prod(getattr(self.module(case), "BOXES", (1,))) * 4**level
+        refs = [r for r in self.committed_runs() if r["case"] == case.NAME and r.get("wall_s")]
+        if refs:
+            ref = min(refs, key=lambda r: abs(r["level"] - level))
+            wall = ref["wall_s"] * GERRIS_PER_LEVEL ** (level - ref["level"]) * \
+                params.t_end / ref["params"]["t_end"]
+            source = "committed Gerris runs"
+        else:
+            wall = cells * 100 * level * SECONDS_PER_CELL_STEP
+            source = "built-in defaults (rough)"
+        return {"solver": self.name, "cells": cells, "steps": 0,
+                "memory_bytes": BASE_MEMORY + cells * BYTES_PER_CELL,
+                "wall_s": START_S + wall, "source": source}
+
+
+SOLVER = Gerris()

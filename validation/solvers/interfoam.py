@@ -8,9 +8,8 @@ divergence gives ``status: failed`` with the log's last lines in ``reason``.
 
 from __future__ import annotations
 
-import hashlib
-import importlib
-import importlib.util
+import functools
+import math
 import os
 import re
 import shutil
@@ -20,14 +19,15 @@ import time
 import traceback
 from pathlib import Path
 
-from validation.case import check_gates, solver_part
+from validation.case import check_gates
 from validation.foam.generate import case_key, render_case, write_case
 from validation.params import InputError
-from validation.result import envelope, run_folder, write_json
+from validation.result import envelope, grid_folder, write_json
+from validation.solvers.grid import GridSolver, tail
 
 FOAM_DIR = "/usr/share/openfoam"
 TOOLS = ("blockMesh", "interFoam")
-TAIL_LINES = 15
+QUICK = 0.5  # a quick validate runs the two coarsest meshes at half their cells
 
 
 def foam_env() -> dict:
@@ -45,24 +45,17 @@ def missing_tools(nprocs: int = 1) -> list:
 
 def foam_version() -> str:
     """The API line interFoam prints, e.g. 'OpenFOAM-v1912'; '' when it is not installed."""
-    if shutil.which("interFoam") is None:
+    return _version(shutil.which("interFoam"))
+
+
+@functools.cache
+def _version(tool: str | None) -> str:
+    if tool is None:
         return ""
-    out = subprocess.run(["interFoam", "-help"], capture_output=True, text=True,
+    out = subprocess.run([tool, "-help"], capture_output=True, text=True,
                          env=foam_env(), timeout=60).stdout
     m = re.search(r"Using:\s*OpenFOAM-(\S*)\s*\((\d+)\)", out)
     return f"v{m.group(2)}" if m else "unknown"
-
-
-def default_foam_dir(case_name: str, cells: int, nprocs: int) -> Path:
-    return run_folder(case_name, "interfoam", cells, nprocs=nprocs)
-
-
-def tail(path: Path, n: int = TAIL_LINES) -> str:
-    try:
-        lines = Path(path).read_text(errors="replace").splitlines()
-    except OSError:
-        return f"(no {Path(path).name})"
-    return "\n".join(lines[-n:])
 
 
 def _log_failure(case_dir: Path, t_end: float) -> str:
@@ -85,7 +78,7 @@ def _log_failure(case_dir: Path, t_end: float) -> str:
 
 def foam_module(case):
     """``cases.<case>.foam``: the case's interFoam set-up, metrics, meshes and gates."""
-    return solver_part(case, "foam", "interFoam")
+    return SOLVER.module(case)
 
 
 def build_case(foam, params, cells: int, nprocs: int, version: str):
@@ -157,7 +150,7 @@ def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv
         check_gates(getattr(foam, "GATES", []), metrics, status=status), argv,
         cells_across=cells, cells=spec.n_cells, nprocs=nprocs, steps=_steps(case_dir),
         t_end=spec.t_end, wall_s=wall, series=series, profiles=profiles, openfoam=version,
-        post_key=post_key(case), case_dir="case", input_key=key, **(extra or {}))
+        post_key=SOLVER.post_key(case), case_dir="case", input_key=key, **(extra or {}))
     if estimate:
         from validation.preflight import measured_over_estimated
 
@@ -165,18 +158,6 @@ def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv
         result["estimate_ratio"] = measured_over_estimated(result, estimate)
     write_json(out_dir / "result.json", result)
     return with_companions(case, params, result, out_dir, timeout)
-
-
-def reused(case, params, cells: int, out_dir, version: str | None = None) -> dict | None:
-    """The finished run in ``out_dir`` when its generated files and OpenFOAM's version are
-    unchanged (read again when only the reading code changed, its companions brought up
-    to date); None otherwise."""
-    from validation.suite import cached
-
-    _, _, key = build_case(foam_module(case), params, cells, 1,
-                           foam_version() if version is None else version)
-    result = cached(out_dir, key)
-    return refresh(case, params, result, Path(out_dir)) if result else None
 
 
 def with_companions(case, params, result: dict, out_dir: Path, timeout=None) -> dict:
@@ -191,7 +172,7 @@ def with_companions(case, params, result: dict, out_dir: Path, timeout=None) -> 
     if result.get("status") != "ok" or not hasattr(foam, "foam_companions"):
         return result
     version, nprocs = result.get("openfoam", foam_version()), result.get("nprocs", 1)
-    done, reader, changed = dict(result.get("companions", {})), post_key(case), False
+    done, reader, changed = dict(result.get("companions", {})), SOLVER.post_key(case), False
     metrics, notes = dict(result["metrics"]), dict(result.get("metric_notes", {}))
     for name, spec in foam.foam_companions(params, result["cells_across"]).items():
         spec.foam_api = version
@@ -231,15 +212,6 @@ def with_companions(case, params, result: dict, out_dir: Path, timeout=None) -> 
     return result
 
 
-def post_key(case) -> str:
-    """Hash of the code that reads a finished case folder (the case's ``foam`` module,
-    the readers, the metrics): when it changes, a reused run is read again, not rerun."""
-    h = hashlib.sha1()
-    for mod in (foam_module(case).__name__, "validation.foam.read", "validation.metrics"):
-        h.update(Path(importlib.util.find_spec(mod).origin).read_bytes())
-    return h.hexdigest()[:16]
-
-
 def post_process(foam, params, spec, case_dir: Path):
     """(metrics, series, profiles) of a finished case folder."""
     series = foam.foam_series(params, spec, case_dir) if hasattr(foam, "foam_series") else {}
@@ -249,26 +221,121 @@ def post_process(foam, params, spec, case_dir: Path):
     return metrics, series, profiles
 
 
-def refresh(case, params, result: dict, out_dir: Path) -> dict:
-    """A reused finished result whose post-processing code changed, read again from its
-    case folder (and rewritten); otherwise the result as it is."""
-    case_dir = Path(out_dir) / result.get("case_dir", "case")
-    if result.get("status") != "ok" or result.get("post_key") == post_key(case) or \
-            not case_dir.is_dir():
-        return with_companions(case, params, result, Path(out_dir))
-    foam = foam_module(case)
-    spec = foam.foam_spec(params, result["cells_across"])
-    metrics, series, profiles = post_process(foam, params, spec, case_dir)
-    notes = metrics.pop("_why", {})
-    result = dict(result, metrics=metrics, metric_notes=notes, series=series, profiles=profiles,
-                  post_key=post_key(case),
-                  gates=check_gates(getattr(foam, "GATES", []), metrics, status="ok"))
-    write_json(Path(out_dir) / "result.json", result)
-    return with_companions(case, params, result, Path(out_dir))
-
-
 def _steps(case_dir: Path) -> int:
     log = case_dir / "log.interFoam"
     if not log.exists():
         return 0
     return len(re.findall(r"^Time = ", log.read_text(errors="replace"), flags=re.M))
+
+
+def default_foam_dir(case_name: str, cells: int, nprocs: int) -> Path:
+    return grid_folder(case_name, SOLVER.name, cells, nprocs)
+
+
+class InterFoam(GridSolver):
+    name, label, part = "interfoam", "interFoam", "foam"
+    refs_command = "openfoam-refs"
+    size, size_range, result_size, summary_sizes = "cells", (4, None), "cells_across", \
+        "meshes"
+    readers = ("validation.foam.read",)
+    command = "make openfoam-refs  (python -m validation openfoam-refs)"
+    colour = "tab:green"
+    expected_order = (1.0, "finite volumes of second order for smooth fields, first order "
+                           "at a VOF interface that MULES limits: about first order for "
+                           "interface metrics")
+    describes = ("algebraic VOF (MULES); curvature from the gradient of the volume "
+                 "fraction")
+
+    def version(self) -> str:
+        return foam_version()
+
+    def version_key(self) -> str:
+        return "openfoam"
+
+    def missing(self) -> str:
+        tools = missing_tools()
+        return f"OpenFOAM tools not found on PATH: {', '.join(tools)} (install with: " \
+            "apt-get install -y openfoam)" if tools else ""
+
+    def sizes(self, case, quick: bool) -> tuple:
+        meshes = tuple(self.module(case).CELLS)
+        if quick:
+            meshes = tuple(max(4, round(c * QUICK)) for c in sorted(meshes)[:2])
+        return meshes, max(meshes)
+
+    def default_size(self, case):
+        return self.module(case).CELLS[0]
+
+    def size_fields(self, job) -> dict:
+        return {"cells_across": int(job.size)}
+
+    def input_key(self, case, params, size) -> str:
+        return build_case(self.module(case), params, int(size), 1, foam_version())[2]
+
+    def run_one(self, case, params, size, out, estimate=None, argv=None, nprocs=1) -> dict:
+        return run_interfoam(case, params, int(size), out, nprocs=nprocs, argv=argv,
+                             estimate=estimate)
+
+    def run(self, case, params, job, args, argv, estimate: dict | None) -> tuple:
+        from validation.params import InputError
+
+        try:
+            nprocs = int(args.np)
+        except ValueError:
+            raise InputError(f"--np: expected an integer, got {args.np!r}") from None
+        out = Path(args.out or default_foam_dir(case.NAME, int(job.size), nprocs))
+        if not args.quiet:
+            print(f"{case.NAME}: interFoam, {int(job.size)} cells across, {nprocs} "
+                  f"rank(s), in {out}/case")
+        return self.run_one(case, params, job.size, out, estimate, argv, nprocs), out
+
+    def reread(self, case, params, result: dict, case_dir) -> dict:
+        foam = self.module(case)
+        spec = foam.foam_spec(params, result["cells_across"])
+        metrics, series, profiles = post_process(foam, params, spec, case_dir)
+        notes = metrics.pop("_why", {})
+        return dict(result, metrics=metrics, metric_notes=notes, series=series,
+                    profiles=profiles)
+
+    def completed(self, case, params, result: dict, out) -> dict:
+        return with_companions(case, params, result, Path(out))
+
+    def interface(self, run: dict, t: float):
+        """(time written nearest ``t``, cell centres, alpha.water) of a finished run."""
+        from validation.foam.read import cell_fields, written_times
+
+        case_dir = Path(run["out"]) / run["case_dir"]
+        t_hit = min(written_times(case_dir), key=lambda s: abs(s - t))
+        f = cell_fields(case_dir, t_hit)
+        return t_hit, f.xy, f["alpha.water"]
+
+    def header_extra(self, part, runs: list) -> dict:
+        return {"cells": [r.get("cells") for r in runs], "nprocs": 1}
+
+    def estimate(self, case, params, job) -> dict:
+        """Its mesh, and steps and seconds per cell-step scaled from the committed run of
+        the same case nearest in mesh (the step follows the Courant number, so steps grow
+        with the cells across); without one, t_end over the largest step the set-up
+        allows, and a rough rate."""
+        from validation.preflight import BASE_MEMORY, BYTES_PER_CELL, START_S
+
+        cells = int(job.size)
+        spec = self.module(case).foam_spec(params, cells)
+        refs = [r for r in self.committed_runs() if r["case"] == case.NAME
+                and r.get("steps") and r.get("cells") and r.get("wall_s")]
+        if refs:
+            ref = min(refs, key=lambda r: abs(r["cells_across"] - cells))
+            steps = math.ceil(ref["steps"] * cells / ref["cells_across"] * params.t_end
+                              / ref["params"]["t_end"])
+            rate = ref["wall_s"] / (ref["cells"] * ref["steps"])
+            source = "committed interFoam runs"
+        else:
+            steps = math.ceil(spec.t_end / (spec.max_dt or spec.t_end / 100))
+            rate, source = SECONDS_PER_CELL_STEP, "built-in defaults (rough)"
+        return {"solver": self.name, "cells": spec.n_cells, "steps": steps,
+                "memory_bytes": BASE_MEMORY + spec.n_cells * BYTES_PER_CELL,
+                "wall_s": START_S + spec.n_cells * steps * rate, "source": source}
+
+
+SECONDS_PER_CELL_STEP = 4.0e-6  # rough, without a committed run to scale from
+SOLVER = InterFoam()

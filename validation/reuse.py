@@ -1,0 +1,81 @@
+"""Whether a run must be done again: the digest of the sources a case's results depend
+on, and the finished ``result.json`` of an unchanged run. A solver's reuse key joins the
+digest with its own inputs (parameters, options, generated files, tool version).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+FINISHED = ("ok", "diverged", "failed", "over_budget")
+
+
+# what no run's numbers depend on: the report, the benchmark, the grid solvers' summaries,
+# where runs execute, the command line, the solvers' own modules (each solver's key adds
+# its own), and what is redone on every validate from the
+# results (the scoring against a grid reference, the verdicts and their ledgers, the
+# regression tier's comparison)
+NOT_INPUTS = ("validation/report/", "validation/bench/", "validation/reference/interfoam",
+              "validation/reference/gerris", "validation/executor.py", "validation/solvers/",
+              "validation/rescore.py", "validation/verdict.py", "validation/ledger.py",
+              "validation/ledger_update.py",
+              "validation/regression.py", "validation/cli.py")
+
+
+CASE_NOT_INPUTS = ("plots.py",)  # files of a case folder that no run reads
+
+
+def _hash_files(h, paths) -> None:
+    for path in sorted(paths):
+        rel = path.relative_to(ROOT).as_posix()
+        if path.suffix in (".py", ".csv", ".j2") and not rel.startswith(NOT_INPUTS) \
+                and not (rel.startswith("cases/") and path.name in CASE_NOT_INPUTS):
+            h.update(rel.encode())
+            h.update(path.read_bytes())
+
+
+def case_folders(case: str) -> list:
+    """The case folder of ``case`` and those of the cases its files import, recursively
+    (a case may take its tank or its column from another)."""
+    found, todo = [], [case]
+    while todo:
+        name = todo.pop()
+        if name in found or not (ROOT / "cases" / name).is_dir():
+            continue
+        found.append(name)
+        for path in (ROOT / "cases" / name).rglob("*.py"):
+            todo += re.findall(r"\bcases\.(\w+)", path.read_text())
+    return sorted(found)
+
+
+def code_digest(case: str | None = None) -> str:
+    """Hash of the sources a result depends on: the SPH core and the harness, with the
+    folder of ``case`` and of the cases it imports (less their plots), or with every
+    case folder when ``case`` is None (the suite's digest, for the report). So adding a
+    case, or editing another case or a case's plots, redoes no run of ``case``."""
+    h = hashlib.sha1()
+    for folder in ("sph", "validation"):
+        _hash_files(h, (ROOT / folder).rglob("*"))
+    names = [p.name for p in (ROOT / "cases").iterdir() if p.is_dir()] if case is None \
+        else case_folders(case)
+    top = list((ROOT / "cases").glob("*.py"))
+    _hash_files(h, top + [p for n in sorted(names) for p in (ROOT / "cases" / n).rglob("*")])
+    return h.hexdigest()[:16]
+
+
+def cached(out: Path, key: str):
+    """The finished result in ``out`` when its input key is ``key``, else None (also for a
+    damaged ``result.json``: not an object, not JSON, not text)."""
+    path = Path(out) / "result.json"
+    try:
+        result = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        return None  # absent, unreadable or damaged: the run is done again
+    if not isinstance(result, dict):
+        return None
+    return result if result.get("status") in FINISHED and result.get("input_key") == key \
+        else None

@@ -1,0 +1,196 @@
+"""A case of the suite in SPlisHSPlasH (Bender et al., the ``pysplishsplash`` wheel) in
+2D, run with the python of ``.venv-peers`` by ``validation/solvers/splishsplash.py``;
+never imported by the project.
+
+It reads ``scene.json`` and ``scene.npz`` from the working folder.
+
+* Tank: SPlisHSPlasH's unit box scaled to the case's box widened by half a spacing on
+  each side. Its boundary particles (Akinci et al. 2012) sit on the wall's surface, a
+  whole spacing from the first fluid row, where the case's first row lies half a
+  spacing from its wall.
+* Fluid: a block that SPlisHSPlasH fills with exactly the case's lattice, its particles
+  then moved to the case's own positions and velocities (the masses stay its own).
+* Particle radius dx / 2, Wendland C2 (2D) kernel, the case's density, gravity and
+  kinematic viscosity (SPlisHSPlasH's standard viscosity, on the walls too; none for an
+  inviscid case), CFL time steps of at most the case's sample interval.
+* Pressure solver, one of SPlisHSPlasH's own: ``dfsph`` (Bender & Koschier 2015),
+  ``iisph`` (Ihmsen et al. 2014), ``wcsph`` (Becker & Teschner 2007, the case's
+  stiffness rho0 c0^2 / 7).
+
+After every step that reaches a sample time the fluid state goes down the pipe named by
+``--pipe``: a header [t, dt, final, rows, columns] and the rows x, y, u, v, rho, p, m
+(float64); p is NaN where the solver keeps no pressure (DFSPH keeps p / rho^2 only while
+its solvers iterate). A velocity damping named by the scene is applied after each step
+before its end time. SPlisHSPlasH keeps time in single precision: a step within 1e-6 of
+a sample time (or of the end) is taken as that time. ``status.json`` says how the run
+ended.
+"""
+
+import argparse
+import ctypes
+import json
+import math
+import os
+import sys
+import time
+from importlib import metadata
+
+import numpy as np
+import pysplishsplash as sph
+
+METHODS = {"wcsph": 0, "iisph": 3, "dfsph": 4}
+_capsule = ctypes.pythonapi.PyCapsule_GetPointer
+_capsule.restype = ctypes.c_void_p
+_capsule.argtypes = [ctypes.py_object, ctypes.c_char_p]
+
+
+def block(fluid, dx):
+    """(start, end) of a FluidBlock that SPlisHSPlasH fills with exactly the case's
+    lattice: its regular sampling puts a particle every 2 r = dx from one spacing past
+    the start to one spacing before the end."""
+    counts = [len(np.unique(np.round(fluid[:, k] / dx, 3))) for k in (0, 1)]
+    if counts[0] * counts[1] != len(fluid):
+        raise SystemExit(f"the case's fluid is not one lattice block ({len(fluid)} "
+                         f"particles on {counts[0]} x {counts[1]} rows)")
+    start = fluid[:, :2].min(axis=0) - dx
+    return start, start + (np.array(counts) + 1.25) * dx
+
+
+def scene(s, name):
+    r = 0.5 * s["dx"]
+    lo, hi = np.array(s["lo"]) - r, np.array(s["hi"]) + r  # walls a spacing from the fluid
+    start, end = block(np.load("scene.npz")["fluid"], s["dx"])
+    box = os.path.join(os.path.dirname(sys.executable), "data", "models", "UnitBox.obj")
+    c0 = s["c0"]
+    dt_max = min(0.005, s["interval"], 0.4 * s["dx"] / c0 if name == "wcsph" else 1.0)
+    return {
+        "Configuration": {
+            "pause": False, "sim2D": True, "particleRadius": r,
+            "simulationMethod": METHODS[name], "kernel": 1, "gradKernel": 1,
+            "gravitation": [*s["gravity"], 0.0], "cflMethod": 1, "cflFactor": 0.5,
+            "cflMaxTimeStepSize": dt_max, "boundaryHandlingMethod": 0,
+            "stopAt": s["t_end"], "enableVTKExport": False, "enablePartioExport": False,
+            "DFSPH": {"maxError": 0.01, "maxErrorV": 0.1, "maxIterations": 100,
+                      "maxIterationsV": 100, "enableDivergenceSolver": True}},
+        "Materials": [{"id": "Fluid", "density0": s["rho0"],
+                       "viscosityMethod": 1 if s["nu"] > 0 else 0,
+                       "viscosity": s["nu"], "viscosityBoundary": s["nu"],
+                       "vorticityMethod": 0, "stiffness": s["rho0"] * c0 * c0 / 7.0,
+                       "exponent": 7}],
+        "RigidBodies": [{"geometryFile": box, "translation": [*((lo + hi) / 2), 0.0],
+                         "rotationAxis": [1, 0, 0], "rotationAngle": 0,
+                         "scale": [*(hi - lo), 1.0], "isDynamic": False, "isWall": True,
+                         "mapInvert": True, "mapThickness": 0.0,
+                         "mapResolution": [40, 40, 20]}],
+        "FluidBlocks": [{"denseMode": 0, "start": [*start, -1.0], "end": [*end, 1.0],
+                         "translation": [0.0, 0.0, 0.0], "scale": [1, 1, 1]}],
+    }
+
+
+class Fluid:
+    """The fluid model's fields as NumPy views of SPlisHSPlasH's own arrays."""
+
+    def __init__(self, fm):
+        self.fm = fm
+        self.fields = {fm.getField(k).name: fm.getField(k) for k in range(fm.numberOfFields())}
+
+    def view(self, name, width):
+        n = self.fm.numActiveParticles()
+        ptr = _capsule(self.fields[name].getFct(0), None)
+        return np.ctypeslib.as_array((ctypes.c_float * (n * width)).from_address(ptr)) \
+            .reshape(n, width)
+
+    def state(self):
+        n = self.fm.numActiveParticles()
+        x, v = self.view("position", 3), self.view("velocity", 3)
+        rho = self.view("density", 1)[:, 0]
+        p = self.view("pressure", 1)[:, 0] if "pressure" in self.fields else np.full(n, np.nan)
+        m = np.array([self.fm.getMass(i) for i in range(n)])
+        return np.column_stack([x[:, :2], v[:, :2], rho, p, m]).astype(np.float64)
+
+
+def send(pipe, state, t, dt, final):
+    head = np.array([t, dt, 1.0 if final else 0.0, *state.shape], dtype=np.float64)
+    pipe.write(head.tobytes() + np.ascontiguousarray(state).tobytes())
+    pipe.flush()
+
+
+def place(fm, fluid):
+    """The case's own fluid particles (positions, velocities) in place of the block's,
+    one for one; the masses stay SPlisHSPlasH's, rho0 times its particle volume in 2D,
+    0.8 (2 r)^2, with which its density sums are at rest on this lattice."""
+    if fm.numActiveParticles() != len(fluid):
+        raise SystemExit(f"the block holds {fm.numActiveParticles()} particles, the case "
+                         f"{len(fluid)}")
+    for i, row in enumerate(fluid):
+        fm.setPosition(i, np.array([row[0], row[1], 0.0]))
+        fm.setVelocity(i, np.array([row[2], row[3], 0.0]))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--scheme", required=True, choices=sorted(METHODS))
+    ap.add_argument("--pipe", type=int, required=True)
+    a = ap.parse_args()
+    s = json.load(open("scene.json"))
+    path = os.path.abspath("splishsplash_scene.json")
+    json.dump(scene(s, a.scheme), open(path, "w"))
+    pipe = os.fdopen(a.pipe, "wb")
+    base = sph.Exec.SimulatorBase()
+    base.init(useGui=False, outputDir=os.path.abspath("splishsplash_output"), sceneFile=path)
+    base.initSimulation()
+    sim = sph.Simulation.getCurrent()
+    fm = sim.getFluidModel(0)
+    place(fm, np.load("scene.npz")["fluid"])
+    fluid, times = Fluid(fm), list(s["sample_times"])
+    lo, hi = np.array(s["lo"]), np.array(s["hi"])
+    size = hi - lo
+    clock = {"start": time.perf_counter(), "steps": 0, "status": "ok", "reason": ""}
+    send(pipe, fluid.state(), 0.0, 0.0, False)
+    times = [t for t in times if t > 0.0]
+
+    def finish(t, dt):
+        """The final sample and status.json, then out: the library's own loop does not
+        stop at the end time when it runs without its window."""
+        if clock["status"] == "ok" and t >= s["t_end"] * (1 - 1e-6):
+            t = max(t, s["t_end"])
+        send(pipe, fluid.state(), t, dt, True)
+        pipe.close()
+        with open("status.json", "w") as fh:
+            json.dump({"status": clock["status"], "reason": clock["reason"], "t": t,
+                       "steps": clock["steps"],
+                       "wall_s": time.perf_counter() - clock["start"],
+                       "version": metadata.version("pysplishsplash")}, fh)
+        sys.stdout.flush()
+        os._exit(0)
+
+    def step():
+        tm = sph.TimeManager.getCurrent()
+        t, dt = tm.getTime(), tm.getTimeStepSize()
+        clock["steps"] += 1
+        damp = s.get("damping")
+        if damp and t < damp[1]:
+            fluid.view("velocity", 3)[:] *= math.exp(-dt / damp[0])
+        x = fluid.view("position", 3)[:, :2]
+        if not np.isfinite(x).all():
+            clock.update(status="diverged", reason="non-finite particle positions")
+            finish(t, dt)
+        far = np.any((x < lo - size) | (x > hi + size), axis=1)
+        if far.any():
+            clock.update(status="diverged",
+                         reason=f"{int(far.sum())} fluid particles left the tank")
+            finish(t, dt)
+        while times and t >= times[0] * (1 - 1e-6):  # a single-precision clock
+            send(pipe, fluid.state(), max(t, times.pop(0)), dt, False)
+        if t >= s["t_end"] * (1 - 1e-6):
+            finish(t, dt)
+
+    base.setTimeStepCB(step)
+    base.runSimulation()
+    tm = sph.TimeManager.getCurrent()
+    clock.update(status="failed", reason="the library's loop ended before the end time")
+    finish(tm.getTime(), tm.getTimeStepSize())
+
+
+if __name__ == "__main__":
+    main()

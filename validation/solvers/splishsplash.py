@@ -1,0 +1,93 @@
+"""SPlisHSPlasH (Bender et al., ``pip install pysplishsplash``) in 2D as a second opinion
+on this suite's incompressible and weakly-compressible SPH: its DFSPH (Bender & Koschier
+2015) is the peer of ``dfsph``, its WCSPH (Becker & Teschner 2007) the peer of
+``wcsph``; its IISPH (Ihmsen et al. 2014), another pressure-projection method, is
+scored by the gates of ``dfsph``. Each runs the case's own fluid particles in a box of
+the case's size with SPlisHSPlasH's own boundary particles (Akinci et al. 2012) and the
+case's density, gravity and viscosity (``peers/splishsplash_case.py``).
+
+It imports only with the system's GL libraries preloaded (``apt-get install libgl1
+libopengl0``). It expresses the 2D cases in a closed box (no periodic axis: it has no
+periodic boundaries), without surface tension, whose probes it can feed. Its DFSPH keeps
+no pressure field, so a metric of pressure is not available from it.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+
+from validation.solvers.peer import PeerSolver
+from validation.solvers.replay import replayable
+
+GL_LIBRARIES = ("libGLdispatch.so.0", "libGLX.so.0", "libOpenGL.so.0", "libGL.so.1")
+LIB_DIRS = ("/usr/lib/x86_64-linux-gnu", "/usr/lib64", "/usr/lib")
+NO_PRESSURE = ("dfsph",)  # its solver keeps p / rho^2 only while it iterates
+
+
+def preload() -> tuple[str | None, str]:
+    """The LD_PRELOAD list of the GL libraries, or None and which one is missing."""
+    found = []
+    for name in GL_LIBRARIES:
+        path = next((os.path.join(d, name) for d in LIB_DIRS
+                     if os.path.exists(os.path.join(d, name))), None)
+        if path is None:
+            return None, f"{name} is not on this machine (apt-get install libgl1 libopengl0)"
+        found.append(path)
+    return " ".join(found), ""
+
+
+class SPlisHSPlasH(PeerSolver):
+    name, label = "splishsplash", "SPlisHSPlasH"
+    packages = ("pysplishsplash",)
+    module = "pysplishsplash"
+    script = "splishsplash_case.py"
+    colour = "tab:olive"
+    describes = "SPlisHSPlasH's own DFSPH, IISPH and WCSPH on the case's particles"
+    schemes_of = {"dfsph": ("dfsph", True), "wcsph": ("wcsph", True),
+                  "iisph": ("dfsph", False)}
+
+    def environment(self) -> dict:
+        libs, _ = preload()
+        return {**super().environment(), **({"LD_PRELOAD": libs} if libs else {})}
+
+    def missing(self) -> str:
+        libs, why = preload()
+        return f"SPlisHSPlasH cannot be imported: {why}" if libs is None else super().missing()
+
+    def expresses(self, case) -> bool:
+        setup = case.setup(case.Params(), "dfsph")
+        return setup.domain.dim == 2 and not any(setup.domain.periodic) and \
+            replayable(setup.probes) and not setup.scheme_options.get("sigma", 0.0)
+
+    def scene(self, case, params, scheme: str) -> tuple:
+        from sph.eos import start_at_pressure
+        from sph.schemes import make_scheme
+        from validation.probes import Series
+
+        own = self.counterpart(scheme)
+        setup = case.setup(params, own)
+        built = make_scheme(own, dim=setup.domain.dim, dx=params.dx, **setup.scheme_options)
+        if setup.start_at_pressure:
+            start_at_pressure(setup.particles, built.consts)
+        cfg, parts = built.cfg, setup.particles
+        fluid = parts.kind == 0
+        columns = np.column_stack([parts.x, parts.v, parts.rho, parts.p, parts.mass])
+        intervals = [p.interval for p in setup.probes if isinstance(p, Series)]
+        settings = {"dx": params.dx, "rho0": cfg.rho0, "nu": cfg.nu, "c0": cfg.c0_factor * cfg.U,
+                    "gravity": list(cfg.gravity), "g": math.hypot(*cfg.gravity),
+                    "t_end": params.t_end, "lo": list(setup.domain.lo),
+                    "hi": list(setup.domain.hi), "interval": min(intervals, default=0.005),
+                    "cutoff": 2.0 * params.dx}  # SPlisHSPlasH's support radius: 4 r
+        return settings, {"fluid": columns[fluid]}, setup
+
+    def notes(self, scheme: str, metrics: dict) -> dict:
+        if scheme not in NO_PRESSURE:
+            return {}
+        why = "not available: SPlisHSPlasH's DFSPH keeps no pressure field"
+        return {k: why for k, v in metrics.items() if v is None or v != v}
+
+
+SOLVER = SPlisHSPlasH()
