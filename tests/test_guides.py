@@ -1,7 +1,9 @@
-"""The guides' examples work: the code blocks of ``docs/adding_a_case.md`` and
-``docs/adding_a_term.md`` are written into a fresh copy of the project, with no other
-edit, and the new case appears in ``list``, ``run``, ``validate --quick`` and the report;
-the new term in ``list --schemes``, its own NumPy test and a run."""
+"""The guides' examples work: the code blocks of ``docs/adding_a_case.md``,
+``docs/adding_a_term.md`` and ``docs/adding_a_solver.md`` are written into a fresh copy
+of the project, with no other edit, and the new case appears in ``list``, ``run``,
+``validate --quick`` and the report; the new term in ``list --schemes``, its own NumPy
+test and a run; the new solver in ``run --solver``, with the results of this suite's own
+SPH reproduced through the peer path."""
 
 import json
 import os
@@ -43,7 +45,7 @@ def copy(tmp_path_factory):
         shutil.copytree(ROOT / folder, root / folder,
                         ignore=shutil.ignore_patterns("__pycache__", "regression.json"))
     shutil.copy(ROOT / "pyproject.toml", root)
-    for guide in ("adding_a_case.md", "adding_a_term.md"):
+    for guide in ("adding_a_case.md", "adding_a_term.md", "adding_a_solver.md"):
         assert _apply(ROOT / "docs" / guide, root), guide
     return root
 
@@ -87,3 +89,21 @@ def test_the_guide_term_is_registered_tested_and_runs(copy):
     assert result["status"] == "ok"
     assert "term:artificial_viscosity_beta" in result["scheme_parts"]["parts"]
     assert result["scheme_overrides"] == {"beta": 1.0}
+
+
+@pytest.mark.parametrize("name, dx, t_end", [("hydrostatic_column", "0.1", "0.6"),
+                                             ("dam_break", "0.0047625", "0.1")])
+def test_the_guide_solver_reproduces_this_suites_sph_through_the_peer_path(copy, name, dx,
+                                                                            t_end):
+    got = {}
+    for solver in ("sph", "loopback"):
+        run = _run(copy, "-m", "validation", "run", name, "--solver", solver, "--dx", dx,
+                   "--t-end", t_end, "--quiet", "--out", f"runs/guide-{solver}-{name}")
+        assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+        got[solver] = json.loads((copy / f"runs/guide-{solver}-{name}" / "result.json")
+                                 .read_text())
+    assert got["loopback"]["solver"] == "loopback" and got["loopback"]["metrics"]
+    assert got["loopback"]["metrics"] == got["sph"]["metrics"]
+    assert got["loopback"]["series"] == got["sph"]["series"]
+    assert [g["pass"] for g in got["loopback"]["gates"]] == [g["pass"] for g in
+                                                             got["sph"]["gates"]]

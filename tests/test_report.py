@@ -25,9 +25,30 @@ def test_validate_writes_results_and_exits_by_the_gates(quick_report):
     assert summary["runs"] == len(data["runs"]) > 100
     cases = {r["case"] for r in data["runs"]}
     assert cases == set(case_names())
-    assert {r["solver"] for r in data["runs"]} == {"sph", "interfoam", "gerris"}
+    assert {r["solver"] for r in data["runs"]} >= {"sph", "interfoam", "gerris", "pysph"}
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-2000:]
     assert summary["gates_red"] == 0 and summary["gates"] == sum(summary["verdicts"].values())
+
+
+def test_the_peers_are_second_opinions_paired_with_their_methods(quick_report):
+    """The peer codes (here the stand-in, still water) run every case they express; their
+    gates never count in the verdict; the summary page pairs each scheme with its peer."""
+    work, _ = quick_report
+    data = json.loads((work / "reports" / "results.json").read_text())
+    peers = [r for r in data["runs"] if r["solver"] == "pysph"]
+    assert {r["case"] for r in peers} == {"hydrostatic_column", "poiseuille", "dam_break",
+                                          "dam_break_impact"}
+    assert not any(g.get("counts") for r in peers for g in r["gates"])
+    pairs = {(c["case"], tuple(c["methods"])) for c in data["peer_check"]}
+    assert ("hydrostatic_column", ("sph-wcsph", "pysph-wcsph")) in pairs
+    column = next(c for c in data["peer_check"] if c["case"] == "hydrostatic_column"
+                  and c["methods"][1] == "pysph-wcsph")
+    assert column["passes"][1] and column["measured"]
+    page = (work / "reports" / "index.html").read_text()
+    assert "SPH against its peer" in page and "pysph-wcsph" in page
+    failing = [g for r in data["runs"] for g in r["gates"] if g.get("counts")
+               and not g["pass"] and r["solver"] == "sph"]
+    assert failing and all("peer_result" in g for g in failing)
 
 
 def _local_refs(html: str) -> list:

@@ -228,3 +228,43 @@ def test_validate_exits_by_the_verdicts(monkeypatch, tmp_path, capsys, level, er
                     "") == code
     assert (tmp_path / "results.json").exists()
     assert ("fail the suite" in capsys.readouterr().out) == bool(code)
+
+
+def _peer_run(across, error, status="ok"):
+    r = _run(across, error, status, gated=True)
+    return dict(r, solver="pysph", out=r["out"].replace("sph-", "pysph-"))
+
+
+@pytest.mark.parametrize("peer_error, finding", [(0.01, "this implementation"),
+                                                 (0.5, "the method")])
+def test_a_failing_gate_carries_its_peers_result_and_what_it_makes_of_it(peer_error,
+                                                                         finding):
+    judged, _ = V.judge([_run(30, 0.05, gated=True), _peer_run(30, peer_error)])
+    [ours] = [g for r in judged if r["solver"] == "sph" for g in r["gates"]]
+    assert ours["counts"] and not ours["pass"]
+    p = ours["peer_result"]
+    assert p["method"] == "pysph-wcsph" and p["value"] == peer_error
+    assert p["finding"] == finding and p["pass"] == (peer_error <= GATE.limit)
+    [theirs] = [g for r in judged if r["solver"] == "pysph" for g in r["gates"]]
+    assert not theirs["counts"]  # a second opinion never counts in the verdict
+
+
+def test_the_ledgers_peer_fields_are_written_from_the_peers_runs(tmp_path, monkeypatch):
+    import tomllib
+
+    from validation import ledger
+    from validation import ledger_update as LG
+
+    (tmp_path / "poiseuille").mkdir()
+    monkeypatch.setattr(LG, "CASES_DIR", tmp_path)
+    monkeypatch.setattr(ledger, "CASES_DIR", tmp_path)
+    level = {"suite": "full", "across": 30.0, "status": "ok", "value": 0.05, "spread": 0.0,
+             "spread_from": "y"}
+    (tmp_path / "poiseuille" / LG.LEDGER).write_text(LG.render_ledger([{
+        "method": "sph-wcsph", "metric": "u_l2_steady", "cause": "walls", "established": "x",
+        "peer": "not run yet", "level": [level]}]))
+    judged, _ = V.judge([_run(30, 0.05, gated=True), _peer_run(30, 0.5)])
+    LG.write_peers(judged)
+    [entry] = tomllib.loads((tmp_path / "poiseuille" / LG.LEDGER).read_text())["known_failure"]
+    assert entry["finding"] == "the method" and entry["peer"].startswith("pysph-wcsph 0.5")
+    assert entry["cause"] == "walls" and entry["level"] == [level]

@@ -74,7 +74,7 @@ def _scheme_args(p, many: bool):
                    help=f"{own.name} (default: this suite's SPH) or another solver: "
                         f"{', '.join(solvers[1:])}")
     schemes = "; ".join(f"{s.name}: {', '.join(s.scheme_names())}"
-                        for s in registry.all_solvers() if s.family == "sph")
+                        for s in registry.all_solvers() if s.family == "particles")
     p.add_argument("--scheme", default=None,
                    help=f"the solver's scheme ({schemes}; default: each solver's first, "
                         "wcsph for this suite's); see list --schemes")
@@ -143,6 +143,9 @@ def _parser() -> argparse.ArgumentParser:
                          "failing gates of reports/results.json, spreads measured")
     led.add_argument("--results", default="reports/results.json", metavar="FILE",
                      help="the judged results of a validate (default: reports/results.json)")
+    led.add_argument("--peers", action="store_true",
+                     help="rewrite only each entry's peer and finding, from the peer codes' "
+                          "runs, and leave its levels as they are")
     sw = sub.add_parser("sweep", help="one case at several resolutions, with the order "
                         "of convergence")
     _case_arg(sw)
@@ -252,7 +255,7 @@ def cmd_run(args, argv) -> int:
 def _run_job(case, solver, params, args):
     """The job of ``run``: a particle solver at the parameters' dx, a grid solver at
     ``--cells`` or ``--level`` (default: the case's first), in ``--out`` when given."""
-    if solver.family == "sph":
+    if solver.family == "particles":
         size = params.dx
     else:
         text = getattr(args, solver.size, None)
@@ -348,7 +351,7 @@ def _dispatch(args, argv) -> int:
     if args.command == "ledger":
         from validation.ledger_update import rewrite
 
-        return rewrite(Path(args.results))
+        return rewrite(Path(args.results), peers_only=args.peers)
     if args.command == "regression-update":
         from validation.regression import update
 

@@ -169,9 +169,30 @@ def measure_spreads(results: list, workers: int = 0) -> dict:
     return out
 
 
-def rewrite(path: Path) -> int:
+def write_peers(results: list) -> list:
+    """Every case's ledger with only its ``peer`` and ``finding`` fields rewritten from
+    the peer results of the failing gates of judged ``results``; the levels as they are.
+    Returns the paths written."""
+    from validation.case import case_names
+
+    found, written = failing(results), []
+    for name in case_names():
+        path = CASES_DIR / name / LEDGER
+        entries = read_toml(name, LEDGER).get("known_failure", [])
+        if not entries:
+            continue
+        for e in entries:
+            e.update(peer_fields([g for _, g in found.get((name, e["method"], e["metric"]),
+                                                          [])], e))
+        path.write_text(render_ledger(entries))
+        written.append(path)
+    return written
+
+
+def rewrite(path: Path, peers_only: bool = False) -> int:
     """Every case's ledger rewritten from the failing counted gates of ``path``, each
-    level's spread measured by running the failing SPH runs in the other builds."""
+    level's spread measured by running the failing SPH runs in the other builds; with
+    ``peers_only``, only what the peer codes found on each entry."""
     try:
         data = json.loads(path.read_text())
         results, quick = data["runs"], data["summary"]["quick"]
@@ -179,6 +200,8 @@ def rewrite(path: Path) -> int:
         raise InputError(f"{path}: cannot read its runs ({exc}); run make validate "
                          "first") from None
     suite = "quick" if quick else "full"
-    for written in write_ledgers(results, measure_spreads(results), suite):
+    done = write_peers(results) if peers_only else \
+        write_ledgers(results, measure_spreads(results), suite)
+    for written in done:
         print(f"wrote {written}")
     return 0

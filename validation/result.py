@@ -74,3 +74,14 @@ def option_suffix(options: dict) -> str:
             (f"{v:g}" if isinstance(v, float) else str(v))
 
     return "".join(f"-{k}{text(v)}" for k, v in sorted(options.items()))
+
+
+TAIL_LINES = 15
+
+
+def tail(path: Path, n: int = TAIL_LINES) -> str:
+    """The last ``n`` lines of a log, or a note that there is none."""
+    try:
+        return "\n".join(Path(path).read_text(errors="replace").splitlines()[-n:])
+    except OSError:
+        return f"(no {Path(path).name})"

@@ -15,15 +15,20 @@ FINISHED = ("ok", "diverged", "failed", "over_budget")
 
 
 # what no run's numbers depend on: the report, the benchmark, the grid solvers' summaries,
-# where runs execute, the command line, the solvers' own modules (each solver's key adds
-# its own), and what is redone on every validate from the
-# results (the scoring against a grid reference, the verdicts and their ledgers, the
-# regression tier's comparison)
+# where and in what order runs execute, the command line, the estimates and the progress
+# bar, the solvers' own modules (each solver's key adds its own), and what is redone on
+# every validate from the results (the scoring against a grid reference, the verdicts
+# and their ledgers, the regression tier's comparison), and how the grid solvers' own
+# files are written and run
 NOT_INPUTS = ("validation/report/", "validation/bench/", "validation/reference/interfoam",
               "validation/reference/gerris", "validation/executor.py", "validation/solvers/",
               "validation/rescore.py", "validation/verdict.py", "validation/ledger.py",
-              "validation/ledger_update.py",
-              "validation/regression.py", "validation/cli.py")
+              "validation/ledger_update.py", "validation/regression.py", "validation/cli.py",
+              "validation/plan.py", "validation/suite.py", "validation/sweep.py",
+              "validation/job.py", "validation/reuse.py", "validation/preflight.py",
+              "validation/progress.py", "validation/schemes_doc.py",
+              "validation/foam/tool.py", "validation/foam/generate.py",
+              "validation/foam/templates/", "validation/gerris/")
 
 
 CASE_NOT_INPUTS = ("plots.py",)  # files of a case folder that no run reads

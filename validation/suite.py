@@ -34,7 +34,9 @@ def label(job: Job) -> str:
                      for k, v in job.scheme_overrides.items())
     if job.threads != 1:
         extra += f" threads={job.threads}"
-    return f"{job.case} {job.scheme} {of(job).size_label(job)} {extra}".strip()
+    solver = of(job)
+    name = solver.method({"solver": job.solver, "scheme": job.scheme})
+    return f"{job.case} {name} {solver.size_label(job)} {extra}".strip()
 
 
 def estimate_job(job: Job) -> dict:

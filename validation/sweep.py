@@ -22,7 +22,7 @@ def sweep_sizes(solver, texts: list) -> list:
         raise InputError(f"sweep --solver {solver.name}: give --{solver.size} "
                          f"{solver.size.upper()} [...]")
     sizes = sorted({solver.parse_size(t) for t in texts})
-    return sizes[::-1] if solver.family == "sph" else sizes
+    return sizes[::-1] if solver.family == "particles" else sizes
 
 
 def run_sweep(case_name: str, solver_name: str, scheme: str, texts: list, workers: int = 0,
@@ -36,7 +36,7 @@ def run_sweep(case_name: str, solver_name: str, scheme: str, texts: list, worker
     solver = solver_named(solver_name)
     scheme = solver.check_scheme(case, scheme)
     sizes = sweep_sizes(solver, texts)
-    if solver.family == "sph":
+    if solver.family == "particles":
         for value in sizes:
             build_params(case.Params, {"dx": value})  # a bad dx is a one-line error here
     jobs = [solver.job(case.NAME, scheme, size, options) for size in sizes]

@@ -89,7 +89,7 @@ def case_page(name: str, runs: list, folder: Path) -> dict:
         "plots": comparison_plots(case, runs, folder),
         "findings": findings(case, runs),
         "stopped": [(A.method(r), A.across(r), sentence(r)) for r in runs
-                    if of(r).family == "sph" and r["status"] != "ok"],
+                    if of(r).family == "particles" and r["status"] != "ok"],
         "sources": [source_of(t) for t in getattr(case, "REFERENCES", ())],
         "grid_solver": any(s.expresses(case) for s in grid_solvers()),
         "snapshots": snapshot_figure(name, runs, folder),

@@ -21,7 +21,7 @@ def colour(runs: list) -> str:
     its own colour; a peer's dashed line (:func:`style`) tells it from ours."""
     r = runs[0]
     solver = of(r)
-    return SCHEME_COLOURS.get(r["scheme"], solver.colour) if solver.family == "sph" \
+    return SCHEME_COLOURS.get(r["scheme"], solver.colour) if solver.family == "particles" \
         else solver.colour
 
 
@@ -29,7 +29,7 @@ def style(runs: list) -> str:
     """Markers and line of a method: solid for this suite's and the grid solvers, dashed
     for a peer SPH code."""
     solver = of(runs[0])
-    return "s--" if solver.family == "sph" and not solver.own else "o-"
+    return "s--" if solver.family == "particles" and not solver.own else "o-"
 
 
 def _save(fig, path):

@@ -30,7 +30,7 @@ class Solver:
     rank = 0  # its place among the solvers of its family (validation.solvers.registry)
     refs_command = ""  # the command that regenerates its committed summary, if any
     label = ""  # as printed and plotted
-    family = "sph"  # "sph": particles at a spacing dx; "grid": a mesh
+    family = "particles"  # "particles": SPH at a spacing dx; "grid": a mesh
     own = False  # this suite's own SPH core
     judged = True  # its counted gates make the suite's verdict (a peer's do not)
     size = "dx"  # what a run's size counts: "dx", "cells" or "level" (the CLI flag)
@@ -96,7 +96,7 @@ class Solver:
     def job(self, case_name: str, scheme: str, size, options: dict | None = None,
             **kw) -> Job:
         """A run of ``case_name`` at ``size`` in its usual folder."""
-        overrides = {"dx": size} if self.family == "sph" else {}
+        overrides = {"dx": size} if self.family == "particles" else {}
         return Job(case_name, self.name, scheme, str(self.folder(case_name, scheme, size)),
                    overrides=overrides, size=size, scheme_overrides=dict(options or {}),
                    **kw)

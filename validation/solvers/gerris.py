@@ -24,8 +24,8 @@ import jinja2
 
 from validation.case import check_gates
 from validation.params import InputError
-from validation.result import envelope, write_json
-from validation.solvers.grid import GridSolver, tail
+from validation.result import envelope, tail, write_json
+from validation.solvers.grid import GridSolver
 
 TOOL = "gerris2D"
 

@@ -29,16 +29,7 @@ from validation.reuse import cached
 from validation.solvers.base import Solver
 
 REFERENCE = Path(__file__).resolve().parents[1] / "reference"
-TAIL_LINES = 15
 _COMMITTED: dict = {}  # solver name: its committed runs
-
-
-def tail(path: Path, n: int = TAIL_LINES) -> str:
-    """The last ``n`` lines of a log, or a note that there is none."""
-    try:
-        return "\n".join(Path(path).read_text(errors="replace").splitlines()[-n:])
-    except OSError:
-        return f"(no {Path(path).name})"
 
 
 class GridSolver(Solver):

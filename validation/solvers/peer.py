@@ -32,6 +32,7 @@ from validation.result import envelope, write_json
 from validation.reuse import cached, code_digest
 from validation.solvers.base import Solver
 from validation.solvers.replay import PeerScheme, replay, sample_times
+from validation.solvers.sph import OwnSPH
 
 PEERS = Path(__file__).resolve().parents[2] / ".venv-peers"
 PEERS_ENV = "SPH_SUITE_PEERS"  # a python with the peer codes in place of .venv-peers's,
@@ -45,7 +46,8 @@ def peers_python() -> Path:
 
 
 class PeerSolver(Solver):
-    family = "sph"
+    family = "particles"
+    expected_order = OwnSPH.expected_order  # the same discretisation
     judged = False  # a second opinion: its gates are shown, not counted in the verdict
     packages = ()  # what pip installs into .venv-peers
     module = ""  # what the peer's python must import
@@ -87,10 +89,14 @@ class PeerSolver(Solver):
         return _installed(self.name, tuple(self.packages), self.module,
                           tuple(sorted(self.environment().items())))
 
+    def python(self) -> Path:
+        """The python that runs the peer's script."""
+        return peers_python()
+
     def version(self) -> str:
-        if self.missing():
+        if self.missing() or not self.packages:
             return ""
-        res = subprocess.run([str(peers_python()), "-c", f"import importlib.metadata as m; "
+        res = subprocess.run([str(self.python()), "-c", f"import importlib.metadata as m; "
                               f"print(m.version({self.packages[-1]!r}))"],
                              capture_output=True, text=True, env=self.environment())
         return res.stdout.strip()
@@ -131,6 +137,13 @@ class PeerSolver(Solver):
                 .__file__, here / "peers" / self.script]
 
     def execute(self, job, case, params, estimate: dict | None) -> tuple:
+        why = self.missing()
+        if why:  # one line, and the run ends failed: the rest goes on
+            result = envelope(case, self.name, job.scheme, params, "failed", why, {},
+                              check_gates(case.GATES, {}, self.counterpart(job.scheme),
+                                          None, "failed"), None, input_key="")
+            write_json(Path(job.out) / "result.json", result)
+            return result, False
         key = self.key(job, params)
         result = cached(job.out, key)
         if result is not None:
@@ -183,7 +196,7 @@ class PeerSolver(Solver):
         """(status, reason, the peer's status.json, the replayed simulation or None)."""
         read, write = os.pipe()
         script = Path(__file__).parent / "peers" / self.script
-        cmd = [str(peers_python().absolute()), str(script), "--scheme", scheme,
+        cmd = [str(Path(self.python()).absolute()), str(script), "--scheme", scheme,
                "--pipe", str(write)]
         with (out / "log.txt").open("w") as log:
             proc = subprocess.Popen(cmd, cwd=out, stdout=log, stderr=subprocess.STDOUT,

@@ -15,8 +15,6 @@ from pathlib import Path
 
 from validation.params import InputError, suggest
 
-RANK = {"sph": 0, "grid": 1}
-
 
 @cache
 def _solvers() -> dict:
@@ -26,7 +24,7 @@ def _solvers() -> dict:
         solver = getattr(module, "SOLVER", None)
         if solver is not None:
             found.append(solver)
-    found.sort(key=lambda s: (not s.own, RANK.get(s.family, 2), s.rank, s.name))
+    found.sort(key=lambda s: (0 if s.own else 1 if s.family == "grid" else 2, s.rank, s.name))
     return {s.name: s for s in found}
 
 
@@ -63,4 +61,4 @@ def grid_solvers() -> tuple:
 
 def peers() -> tuple:
     """The peer SPH codes: SPH solvers that are not this suite's."""
-    return tuple(s for s in all_solvers() if s.family == "sph" and not s.own)
+    return tuple(s for s in all_solvers() if s.family == "particles" and not s.own)

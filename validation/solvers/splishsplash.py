@@ -65,7 +65,6 @@ class SPlisHSPlasH(PeerSolver):
     def scene(self, case, params, scheme: str) -> tuple:
         from sph.eos import start_at_pressure
         from sph.schemes import make_scheme
-        from validation.probes import Series
 
         own = self.counterpart(scheme)
         setup = case.setup(params, own)
@@ -75,11 +74,10 @@ class SPlisHSPlasH(PeerSolver):
         cfg, parts = built.cfg, setup.particles
         fluid = parts.kind == 0
         columns = np.column_stack([parts.x, parts.v, parts.rho, parts.p, parts.mass])
-        intervals = [p.interval for p in setup.probes if isinstance(p, Series)]
         settings = {"dx": params.dx, "rho0": cfg.rho0, "nu": cfg.nu, "c0": cfg.c0_factor * cfg.U,
                     "gravity": list(cfg.gravity), "g": math.hypot(*cfg.gravity),
                     "t_end": params.t_end, "lo": list(setup.domain.lo),
-                    "hi": list(setup.domain.hi), "interval": min(intervals, default=0.005),
+                    "hi": list(setup.domain.hi),
                     "cutoff": 2.0 * params.dx}  # SPlisHSPlasH's support radius: 4 r
         return settings, {"fluid": columns[fluid]}, setup
 

@@ -110,8 +110,9 @@ def app_class(s, arrays, name, pipe):
                   (y < s["lo"][1] - box[1]) | (y > s["hi"][1] + box[1])
             if far.any():
                 raise Diverged(f"{int(far.sum())} fluid particles left the tank")
-            while times and t >= times[0] * (1 - 1e-12) - 1e-12:
-                times.pop(0)
+            if times and t >= times[0] * (1 - 1e-12) - 1e-12:
+                while times and t >= times[0] * (1 - 1e-12) - 1e-12:
+                    times.pop(0)  # every sample time this step passed: one state
                 send(pipe, fluid, t, dt, False)
 
     return Case

@@ -12,7 +12,7 @@ It reads ``scene.json`` and ``scene.npz`` from the working folder.
   then moved to the case's own positions and velocities (the masses stay its own).
 * Particle radius dx / 2, Wendland C2 (2D) kernel, the case's density, gravity and
   kinematic viscosity (SPlisHSPlasH's standard viscosity, on the walls too; none for an
-  inviscid case), CFL time steps of at most the case's sample interval.
+  inviscid case), CFL time steps of at most 5 ms (and 0.4 dx / c0 for WCSPH).
 * Pressure solver, one of SPlisHSPlasH's own: ``dfsph`` (Bender & Koschier 2015),
   ``iisph`` (Ihmsen et al. 2014), ``wcsph`` (Becker & Teschner 2007, the case's
   stiffness rho0 c0^2 / 7).
@@ -62,7 +62,7 @@ def scene(s, name):
     start, end = block(np.load("scene.npz")["fluid"], s["dx"])
     box = os.path.join(os.path.dirname(sys.executable), "data", "models", "UnitBox.obj")
     c0 = s["c0"]
-    dt_max = min(0.005, s["interval"], 0.4 * s["dx"] / c0 if name == "wcsph" else 1.0)
+    dt_max = min(0.005, 0.4 * s["dx"] / c0 if name == "wcsph" else 1.0)
     return {
         "Configuration": {
             "pause": False, "sim2D": True, "particleRadius": r,
@@ -93,6 +93,7 @@ class Fluid:
     def __init__(self, fm):
         self.fm = fm
         self.fields = {fm.getField(k).name: fm.getField(k) for k in range(fm.numberOfFields())}
+        self.m = np.array([fm.getMass(i) for i in range(fm.numActiveParticles())])
 
     def view(self, name, width):
         n = self.fm.numActiveParticles()
@@ -105,8 +106,7 @@ class Fluid:
         x, v = self.view("position", 3), self.view("velocity", 3)
         rho = self.view("density", 1)[:, 0]
         p = self.view("pressure", 1)[:, 0] if "pressure" in self.fields else np.full(n, np.nan)
-        m = np.array([self.fm.getMass(i) for i in range(n)])
-        return np.column_stack([x[:, :2], v[:, :2], rho, p, m]).astype(np.float64)
+        return np.column_stack([x[:, :2], v[:, :2], rho, p, self.m]).astype(np.float64)
 
 
 def send(pipe, state, t, dt, final):
@@ -180,8 +180,11 @@ def main():
             clock.update(status="diverged",
                          reason=f"{int(far.sum())} fluid particles left the tank")
             finish(t, dt)
+        passed = None
         while times and t >= times[0] * (1 - 1e-6):  # a single-precision clock
-            send(pipe, fluid.state(), max(t, times.pop(0)), dt, False)
+            passed = times.pop(0)  # every sample time this step passed: one state
+        if passed is not None:
+            send(pipe, fluid.state(), max(t, passed), dt, False)
         if t >= s["t_end"] * (1 - 1e-6):
             finish(t, dt)
 
