@@ -1,7 +1,7 @@
 """PySPH (Ramachandran et al. 2021, ``pip install pysph``) as a second opinion on this
-suite's weakly-compressible SPH: its ``WCSPHScheme`` (Tait EOS, continuity density,
-artificial and laminar viscosity, dummy wall particles with the Hughes-Graham
-correction; no density diffusion) is the peer of ``wcsph``; its ``EDACScheme``
+suite's weakly-compressible SPH: its ``WCSPHScheme`` (Tait EOS, continuity density
+with delta-SPH diffusion, artificial and laminar viscosity, dummy wall particles with
+the Hughes-Graham correction) is the peer of ``wcsph``; its ``EDACScheme``
 (Ramachandran & Puri 2019) is another weakly-compressible method, scored by the same
 gates. Each runs the case's own
 particles, walls and parameters as set up for ``wcsph`` (``peers/pysph_case.py``).
@@ -54,6 +54,7 @@ class PySPH(PeerSolver):
         g = math.hypot(*cfg.gravity)
         settings = {"dx": params.dx, "hdx": cfg.hdx, "rho0": cfg.rho0, "nu": cfg.nu,
                     "c0": cfg.c0_factor * cfg.U, "gamma": cfg.gamma, "alpha": cfg.alpha,
+                    "delta": cfg.delta,
                     "gravity": list(cfg.gravity), "g": g,
                     "t_end": params.t_end, "lo": list(setup.domain.lo),
                     "hi": list(setup.domain.hi), "periodic": list(setup.domain.periodic),

@@ -6,10 +6,10 @@ and wall particles (positions, velocities, masses, densities, pressures), its bo
 periodic axes, and the method's parameters (rho0, c0, nu, gravity, h / dx, the Tait
 exponent, the artificial viscosity), and runs them with one of PySPH's own schemes:
 
-* ``wcsph``: ``WCSPHScheme`` as PySPH's own dam-break example runs it: Tait EOS,
-  continuity density, the Hughes-Graham wall correction, Monaghan's artificial viscosity
-  and a laminar viscosity, no density diffusion (its delta-SPH option, Marrone et al.
-  2011, diverges within 43 steps in the periodic Poiseuille channel);
+* ``wcsph``: ``WCSPHScheme``: Tait EOS, continuity density with delta-SPH diffusion
+  (Marrone et al. 2011, PySPH's form of the density diffusion this suite's ``wcsph``
+  has), the Hughes-Graham wall correction, Monaghan's artificial viscosity and a
+  laminar viscosity;
 * ``edac``: ``EDACScheme`` (Ramachandran & Puri 2019), entropically damped artificial
   compressibility, with the free-surface form (background pressure 0).
 
@@ -43,7 +43,8 @@ def scheme_of(s, name):
     if name == "wcsph":
         return WCSPHScheme(["fluid"], ["solid"], dim=2, rho0=s["rho0"], c0=s["c0"], h0=h,
                            hdx=s["hdx"], gamma=s["gamma"], gx=gx, gy=gy,
-                           alpha=s["alpha"], beta=0.0, nu=s["nu"], hg_correction=True)
+                           alpha=s["alpha"], beta=0.0, nu=s["nu"], hg_correction=True,
+                           delta_sph=True, delta=s["delta"])
     return EDACScheme(["fluid"], ["solid"], dim=2, c0=s["c0"], nu=s["nu"], rho0=s["rho0"],
                       pb=0.0, gx=gx, gy=gy, h=h, alpha=s["alpha"], clamp_p=False)
 

@@ -20,10 +20,10 @@ It reads ``scene.json`` and ``scene.npz`` from the working folder.
 After every step that reaches a sample time the fluid state goes down the pipe named by
 ``--pipe``: a header [t, dt, final, rows, columns] and the rows x, y, u, v, rho, p, m
 (float64); p is NaN where the solver keeps no pressure (DFSPH keeps p / rho^2 only while
-its solvers iterate). A velocity damping named by the scene is applied after each step
-before its end time. SPlisHSPlasH keeps time in single precision: a step within 1e-6 of
-a sample time (or of the end) is taken as that time. ``status.json`` says how the run
-ended.
+its solvers iterate), and IISPH's p / rho0 is scaled back to p. A velocity damping named
+by the scene is applied after each step before its end time. SPlisHSPlasH keeps time in
+single precision: a step within 1e-6 of a sample time (or of the end) is taken as that
+time. ``status.json`` says how the run ended.
 """
 
 import argparse
@@ -39,6 +39,9 @@ import numpy as np
 import pysplishsplash as sph
 
 METHODS = {"wcsph": 0, "iisph": 3, "dfsph": 4}
+# what its "pressure" field holds, in units of p: IISPH keeps p / rho0 (measured: in the
+# settled column it is rho0 g (H - y) / rho0 to 4%), WCSPH p itself
+PRESSURE_UNIT = {"wcsph": "1", "iisph": "rho0"}
 _capsule = ctypes.pythonapi.PyCapsule_GetPointer
 _capsule.restype = ctypes.c_void_p
 _capsule.argtypes = [ctypes.py_object, ctypes.c_char_p]
@@ -90,8 +93,8 @@ def scene(s, name):
 class Fluid:
     """The fluid model's fields as NumPy views of SPlisHSPlasH's own arrays."""
 
-    def __init__(self, fm):
-        self.fm = fm
+    def __init__(self, fm, p_scale):
+        self.fm, self.p_scale = fm, p_scale
         self.fields = {fm.getField(k).name: fm.getField(k) for k in range(fm.numberOfFields())}
         self.m = np.array([fm.getMass(i) for i in range(fm.numActiveParticles())])
 
@@ -105,7 +108,8 @@ class Fluid:
         n = self.fm.numActiveParticles()
         x, v = self.view("position", 3), self.view("velocity", 3)
         rho = self.view("density", 1)[:, 0]
-        p = self.view("pressure", 1)[:, 0] if "pressure" in self.fields else np.full(n, np.nan)
+        p = self.view("pressure", 1)[:, 0] * self.p_scale if "pressure" in self.fields \
+            else np.full(n, np.nan)
         return np.column_stack([x[:, :2], v[:, :2], rho, p, self.m]).astype(np.float64)
 
 
@@ -142,7 +146,8 @@ def main():
     sim = sph.Simulation.getCurrent()
     fm = sim.getFluidModel(0)
     place(fm, np.load("scene.npz")["fluid"])
-    fluid, times = Fluid(fm), list(s["sample_times"])
+    scale = s["rho0"] if PRESSURE_UNIT.get(a.scheme) == "rho0" else 1.0
+    fluid, times = Fluid(fm, scale), list(s["sample_times"])
     lo, hi = np.array(s["lo"]), np.array(s["hi"])
     size = hi - lo
     clock = {"start": time.perf_counter(), "steps": 0, "status": "ok", "reason": ""}
