@@ -29,6 +29,8 @@ test: $(STAMP) tools
 	$(PY) -m ruff check sph validation cases tests
 	$(PY) -m pytest -q
 
+# the peer SPH codes (PySPH, SPlisHSPlasH) go into their own .venv-peers, installed from
+# PyPI by the first validate that runs them; SPH_SUITE_PEERS=none leaves them out
 validate: $(STAMP) tools
 	$(PY) -m validation validate $(if $(QUICK),--quick,)
 

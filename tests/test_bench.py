@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from validation.bench import ceiling, pysph_side, scene
+from validation.bench import ceiling, scene
 from validation.bench.suite import Size, run_bench
 
 
@@ -72,8 +72,13 @@ def _no_pysph(monkeypatch, tmp_path):
             raise subprocess.CalledProcessError(1, cmd)
         return real(cmd, *a, **k)
 
-    monkeypatch.setattr(pysph_side, "PEERS", tmp_path / "peers")
-    monkeypatch.setattr(pysph_side.subprocess, "run", fake)
+    from validation.solvers import peer
+
+    monkeypatch.delenv(peer.PEERS_ENV, raising=False)
+    monkeypatch.delenv(peer.INSTALL_ENV, raising=False)
+    monkeypatch.setattr(peer, "PEERS", tmp_path / "peers")
+    monkeypatch.setattr(peer.subprocess, "run", fake)
+    peer._installed.cache_clear()
 
 
 @pytest.mark.smoke

@@ -86,7 +86,7 @@ class PeerSolver(Solver):
         return {}
 
     def missing(self) -> str:
-        return _installed(self.name, tuple(self.packages), self.module,
+        return _installed(self.label, tuple(self.packages), self.module,
                           tuple(sorted(self.environment().items())))
 
     def python(self) -> Path:
