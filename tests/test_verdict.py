@@ -235,16 +235,17 @@ def _peer_run(across, error, status="ok"):
     return dict(r, solver="pysph", out=r["out"].replace("sph-", "pysph-"))
 
 
-@pytest.mark.parametrize("peer_error, finding", [(0.01, "this implementation"),
-                                                 (0.5, "the method")])
+@pytest.mark.parametrize("peer_error, status, finding", [
+    (0.01, "ok", "this implementation"), (0.5, "ok", "the method"),
+    (0.5, "diverged", "not established: the peer's run diverged")])
 def test_a_failing_gate_carries_its_peers_result_and_what_it_makes_of_it(peer_error,
-                                                                         finding):
-    judged, _ = V.judge([_run(30, 0.05, gated=True), _peer_run(30, peer_error)])
+                                                                         status, finding):
+    judged, _ = V.judge([_run(30, 0.05, gated=True), _peer_run(30, peer_error, status)])
     [ours] = [g for r in judged if r["solver"] == "sph" for g in r["gates"]]
     assert ours["counts"] and not ours["pass"]
     p = ours["peer_result"]
     assert p["method"] == "pysph-wcsph" and p["value"] == peer_error
-    assert p["finding"] == finding and p["pass"] == (peer_error <= GATE.limit)
+    assert p["finding"] == finding and p["pass"] == (status == "ok" and peer_error <= 0.02)
     [theirs] = [g for r in judged if r["solver"] == "pysph" for g in r["gates"]]
     assert not theirs["counts"]  # a second opinion never counts in the verdict
 
@@ -266,5 +267,13 @@ def test_the_ledgers_peer_fields_are_written_from_the_peers_runs(tmp_path, monke
     judged, _ = V.judge([_run(30, 0.05, gated=True), _peer_run(30, 0.5)])
     LG.write_peers(judged)
     [entry] = tomllib.loads((tmp_path / "poiseuille" / LG.LEDGER).read_text())["known_failure"]
-    assert entry["finding"] == "the method" and entry["peer"].startswith("pysph-wcsph 0.5")
+    assert entry["finding"] == "the method"
+    assert entry["peer"].startswith("pysph-wcsph at 30 across 0.5")
     assert entry["cause"] == "walls" and entry["level"] == [level]
+
+
+def test_a_peer_run_at_another_resolution_is_no_second_opinion():
+    judged, _ = V.judge([_run(30, 0.01, gated=True), _run(60, 0.05), _peer_run(30, 0.01)])
+    [finer] = [g for r in judged if r["solver"] == "sph" and V.across(r) == 60
+               for g in r["gates"]]
+    assert finer["counts"] and not finer["pass"] and finer["peer_result"] is None

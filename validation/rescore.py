@@ -133,62 +133,86 @@ def cross_check(results: list) -> list:
     return rows
 
 
-def _gated(results: list, name: str, solver: str, scheme: str):
-    return next((r for r in results if r["case"] == name and r["solver"] == solver
-                 and r["scheme"] == scheme and r.get("group") == "sweep" and r.get("gated")
-                 and (r.get("variant") or "plain") == "plain"), None)
+def _counted_runs(results: list, name: str, solver: str, scheme: str) -> list:
+    """This suite's plain runs of ``scheme`` on case ``name`` that have a counted gate
+    (judged results), or that are gated (results not judged yet)."""
+    return [r for r in results if r["case"] == name and r["solver"] == solver
+            and r["scheme"] == scheme and r.get("group") == "sweep"
+            and (r.get("variant") or "plain") == "plain"
+            and (r.get("gated") or any(g.get("counts") for g in r.get("gates", [])))]
+
+
+def _peer_run(results: list, name: str, peer, scheme: str, across: float):
+    from validation.ledger import same_level
+
+    return next((r for r in results if r["case"] == name and r["solver"] == peer.name
+                 and r["scheme"] == scheme and r.get("group") == "sweep"
+                 and same_level(peer.across(r), across)), None)
 
 
 def peer_check(results: list) -> list:
     """Each of this suite's schemes against the peer implementation of the same method
     (PySPH's WCSPH for ``wcsph``, SPlisHSPlasH's DFSPH for ``dfsph``, ...), on every case
-    both ran, at their gated runs: for each gate of the scheme, both values, whether each
-    passes, and whether their solutions agree within the gate's limit (the quantity of
-    the case's ``[agreement.<metric>]``, as the grid cross-check compares it)."""
+    both ran, at every resolution where this suite's gates count and the peer ran: for
+    each gate, both values, whether each passes, and whether their solutions agree within
+    the gate's limit (the quantity of the case's ``[agreement.<metric>]``, as the grid
+    cross-check compares it)."""
     from validation.ledger import case_verdict
     from validation.solvers.registry import own, peers
 
-    rows = []
+    rows, ours_solver = [], own()
     for name in sorted({r["case"] for r in results}):
         specs, case = case_verdict(name).agreement, get_case(name)
         for peer in peers():
-            for scheme in peer.scheme_names():
-                ours = peer.pair(scheme) and _gated(results, name, own().name, peer.pair(scheme))
-                theirs = _gated(results, name, peer.name, scheme)
-                if not ours or not theirs:
-                    continue
-                for g in own().check(case, ours):
-                    mine = next((x for x in theirs.get("gates", [])
-                                 if x["metric"] == g["metric"]), None)
-                    spec = specs.get(g["metric"])
-                    row = (agreement(ours, theirs, g["metric"], spec, g["limit"]) if spec
-                           else {"difference": math.nan, "limit": g["limit"], "agree": False,
-                                 "measured": "no quantity named for this metric"})
-                    rows.append(dict(row, case=name, metric=g["metric"],
-                                     methods=[of(ours).method(ours), peer.method(theirs)],
-                                     values=[g["value"], mine and mine["value"]],
-                                     passes=[g["pass"], bool(mine and mine["pass"])],
-                                     statuses=[ours["status"], theirs["status"]],
-                                     across=[of(ours).across(ours), peer.across(theirs)],
-                                     note=theirs.get("metric_notes", {}).get(g["metric"], "")))
+            for scheme in (s for s in peer.scheme_names() if peer.pair(s)):
+                for ours in _counted_runs(results, name, ours_solver.name, peer.pair(scheme)):
+                    theirs = _peer_run(results, name, peer, scheme, ours_solver.across(ours))
+                    if theirs is not None:
+                        rows += _pair_rows(case, specs, ours, theirs, peer)
+    return rows
+
+
+def _pair_rows(case, specs: dict, ours: dict, theirs: dict, peer) -> list:
+    rows = []
+    for g in of(ours).check(case, ours):
+        mine = next((x for x in theirs.get("gates", []) if x["metric"] == g["metric"]), None)
+        spec = specs.get(g["metric"])
+        row = (agreement(ours, theirs, g["metric"], spec, g["limit"]) if spec
+               else {"difference": math.nan, "limit": g["limit"], "agree": False,
+                     "measured": "no quantity named for this metric"})
+        rows.append(dict(row, case=case.NAME, metric=g["metric"],
+                         methods=[of(ours).method(ours), peer.method(theirs)],
+                         values=[g["value"], mine and mine["value"]],
+                         passes=[g["pass"], bool(mine and mine["pass"])],
+                         statuses=[ours["status"], theirs["status"]],
+                         across=[of(ours).across(ours), peer.across(theirs)],
+                         note=theirs.get("metric_notes", {}).get(g["metric"], "")))
     return rows
 
 
 def peer_result(rows: list, run: dict, metric: str) -> dict | None:
-    """The peer's result on the gate ``metric`` that ``run`` (of this suite) fails: the
-    peer's method, value and status, and what that makes of the failure: "the method"
-    when the peer fails the same gate, "this implementation" when it passes, "not
-    established" when it could not give the metric."""
-    method = of(run).method(run)
+    """The peer's result on the gate ``metric`` that ``run`` (of this suite) fails, at
+    the same resolution: the peer's method, value and status, and what that makes of the
+    failure: "the method" when the peer, finishing, fails the same gate; "this
+    implementation" when it passes; "not established" when it did not finish or could
+    not give the metric. None when no peer of the method ran at that resolution."""
+    from validation.ledger import same_level
+
+    method, level = of(run).method(run), of(run).across(run)
     row = next((x for x in rows if x["case"] == run["case"] and x["metric"] == metric
-                and x["methods"][0] == method), None)
+                and x["methods"][0] == method and same_level(x["across"][0], level)), None)
     if row is None:
         return None
-    value = row["values"][1]
-    finding = ("this implementation" if row["passes"][1] else
-               "not established" if value is None or value != value and row["note"] else
-               "the method")
-    return {"method": row["methods"][1], "value": value, "status": row["statuses"][1],
+    value, status = row["values"][1], row["statuses"][1]
+    if row["passes"][1]:
+        finding = "this implementation"
+    elif status != "ok":
+        finding = f"not established: the peer's run {status}"
+    elif value is None or value != value:
+        finding = f"not established: {row['note'] or 'the peer gives no value'}"
+    else:
+        finding = "the method"
+    return {"method": row["methods"][1], "value": value, "status": status,
             "across": row["across"][1], "pass": row["passes"][1], "finding": finding,
             "note": row["note"]}
 
@@ -196,9 +220,9 @@ def peer_result(rows: list, run: dict, metric: str) -> dict | None:
 def peer_text(p: dict | None) -> str:
     """A peer's result on a gate that this suite fails, and what it makes of it."""
     if not p:
-        return "no peer run of this method on this case."
-    return (f"{p['method']} {_short(p['value'])} ({p['status']}, "
-            f"{'passes' if p['pass'] else 'fails'}): {p['finding']}.")
+        return "no peer run of this method at this resolution."
+    return (f"{p['method']} at {_short(p['across'])} across {_short(p['value'])} "
+            f"({p['status']}, {'passes' if p['pass'] else 'fails'}): {p['finding']}.")
 
 
 def _short(v) -> str:

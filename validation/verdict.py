@@ -119,7 +119,6 @@ def judge(results: list, quick: bool = False) -> tuple[list, list]:
     cross-check rows)."""
     results = [without_self_reference(r) for r in results]
     cross = cross_check([r for r in results if r.get("group") == "sweep"])
-    second = peer_check([r for r in results if r.get("group") == "sweep"])
     not_gates = unconfirmed(cross, results)
     gated = _gated_levels(results)
     out = []
@@ -132,10 +131,13 @@ def judge(results: list, quick: bool = False) -> tuple[list, list]:
                 g.update(counts=False, verdict="not a gate", note=reason)
             elif g["counts"]:
                 g.update(judge_gate(r, g, "quick" if quick else "full"))
-                if not g["pass"] and of(r).own:
-                    g["peer_result"] = peer_result(second, r, g["metric"])
             gates.append(g)
         out.append(dict(r, gates=gates))
+    second = peer_check([r for r in out if r.get("group") == "sweep"])
+    for r in out:
+        for g in r["gates"]:
+            if g["counts"] and not g["pass"] and of(r).own:
+                g["peer_result"] = peer_result(second, r, g["metric"])
     return out, cross
 
 

@@ -39,6 +39,7 @@ PEERS_ENV = "SPH_SUITE_PEERS"  # a python with the peer codes in place of .venv-
 OFF = "none"  # or this: no peer code is run
 INSTALL_ENV = "SPH_SUITE_INSTALL_PEERS"  # "0": never install them
 PEER_RATE = 3.0  # a peer step costs about this many of ours (make bench: PySPH)
+PEER_BUDGET_S = 600.0  # the longest estimated peer run that a full validate makes
 
 
 def peers_python() -> Path:
@@ -102,13 +103,26 @@ class PeerSolver(Solver):
         return res.stdout.strip()
 
     def sizes(self, case, quick: bool) -> tuple:
-        """The case's own spacing, where this suite's gates count in a full validate;
-        in a quick one, the coarsest quick spacing of this suite's sweep."""
+        """This suite's sweep of ``case`` at every spacing whose run the estimate puts
+        within ``PEER_BUDGET_S`` (the gated spacing always): the levels where this suite's
+        gates count get their second opinion where time allows. A quick validate runs
+        the coarsest quick spacing only."""
         from validation.solvers.sph import levels
 
         factors, gated = levels(case, quick)
-        dx = case.Params().dx * (max(factors) if quick else gated)
-        return (dx,), dx
+        dx0 = case.Params().dx
+        if quick:
+            return (dx0 * max(factors),), dx0 * max(factors)
+        sizes = tuple(dx0 * f for f in factors
+                      if f == gated or self._affordable(case, dx0 * f))
+        return sizes, dx0 * gated
+
+    def _affordable(self, case, dx: float) -> bool:
+        from validation.params import build_params
+
+        job = self.job(case.NAME, self.default_scheme(), dx)
+        params = build_params(case.Params, job.overrides)
+        return self.estimate(case, params, job)["wall_s"] <= PEER_BUDGET_S
 
     def gates(self, case) -> list:
         return list(case.GATES)
