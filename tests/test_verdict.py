@@ -268,7 +268,7 @@ def test_the_ledgers_peer_fields_are_written_from_the_peers_runs(tmp_path, monke
     LG.write_peers(judged)
     [entry] = tomllib.loads((tmp_path / "poiseuille" / LG.LEDGER).read_text())["known_failure"]
     assert entry["finding"] == "the method"
-    assert entry["peer"].startswith("pysph-wcsph at 30 across 0.5")
+    assert entry["peer"].startswith("pysph-wcsph at 30 across: 0.5")
     assert entry["cause"] == "walls" and entry["level"] == [level]
 
 

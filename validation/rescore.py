@@ -221,8 +221,10 @@ def peer_text(p: dict | None) -> str:
     """A peer's result on a gate that this suite fails, and what it makes of it."""
     if not p:
         return "no peer run of this method at this resolution."
-    return (f"{p['method']} at {_short(p['across'])} across {_short(p['value'])} "
-            f"({p['status']}, {'passes' if p['pass'] else 'fails'}): {p['finding']}.")
+    value = _short(p["value"]) if p["value"] is not None and p["value"] == p["value"] \
+        else "no value"
+    return (f"{p['method']} at {_short(p['across'])} across: {value} ({p['status']}, "
+            f"{'passes' if p['pass'] else 'fails'}); {p['finding']}.")
 
 
 def _short(v) -> str:

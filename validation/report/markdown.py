@@ -10,6 +10,7 @@ from pathlib import Path
 from validation.case import case_names, get_case
 from validation.report import analysis as A
 from validation.rescore import peer_text
+from validation.solvers.registry import of
 
 
 def _num(v) -> str:
@@ -184,7 +185,7 @@ def dfsph_block(data: dict) -> str:
              "resolution:", "",
              "| case | across | status | main error | gates met | mean iterations (density, "
              "divergence) | steps | wall s |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for r in (r for r in sweep if r["scheme"] == "dfsph" and r.get("gated")):
+    for r in (r for r in sweep if r["scheme"] == "dfsph" and r.get("gated") and of(r).own):
         gates = [g for g in r["gates"] if g.get("counts")]
         it = r.get("solver_iterations", {})
         mean = ", ".join(_num(it.get(k, {}).get("mean")) for k in

@@ -32,6 +32,11 @@ def style(runs: list) -> str:
     return "s--" if solver.family == "particles" and not solver.own else "o-"
 
 
+def _floats(values) -> np.ndarray:
+    """A stored list as floats, null (a value a solver does not give) as NaN."""
+    return np.asarray([np.nan if v is None else v for v in values], dtype=float)
+
+
 def _save(fig, path):
     fig.tight_layout()
     fig.savefig(path, dpi=90)
@@ -141,8 +146,9 @@ def profile_plot(runs: list, names: list, exact, xlabel: str, ylabel: str, path,
         if not done:
             continue
         r = done[-1]
-        peak = max(max(abs(np.asarray(r["profiles"][n]["value"])), default=0.0)
-                   for n in names if n in r["profiles"])
+        peak = max((float(np.nanmax(np.abs(values), initial=0.0)) for n in names
+                    if n in r["profiles"] and (values := _floats(r["profiles"][n]["value"]))
+                    .size), default=0.0)
         label = f"{m} ({across(r):.0f} across)"
         if vlim and peak > vlim[1]:
             label += f", up to {peak:.3g}: off scale"
@@ -150,7 +156,7 @@ def profile_plot(runs: list, names: list, exact, xlabel: str, ylabel: str, path,
             prof = r["profiles"].get(name)
             if not prof:
                 continue
-            c, v = np.asarray(prof["coord"]), np.asarray(prof["value"])
+            c, v = _floats(prof["coord"]), _floats(prof["value"])
             xy = (v, c) if transpose else (c, v)
             ax.plot(*xy, markers[k % len(markers)], ms=3, mfc="none", color=colour(rs),
                     label=label if k == 0 else None)
