@@ -265,11 +265,13 @@ def test_the_ledgers_peer_fields_are_written_from_the_peers_runs(tmp_path, monke
         "method": "sph-wcsph", "metric": "u_l2_steady", "cause": "walls", "established": "x",
         "peer": "not run yet", "level": [level]}]))
     judged, _ = V.judge([_run(30, 0.05, gated=True), _peer_run(30, 0.5)])
-    LG.write_peers(judged)
+    LG.write_peers(judged, "full")
     [entry] = tomllib.loads((tmp_path / "poiseuille" / LG.LEDGER).read_text())["known_failure"]
-    assert entry["finding"] == "the method"
-    assert entry["peer"].startswith("pysph-wcsph at 30 across: 0.5")
-    assert entry["cause"] == "walls" and entry["level"] == [level]
+    [written] = entry["level"]
+    assert written["finding"] == "the method"
+    assert written["peer"].startswith("pysph-wcsph at 30 across: 0.5")
+    assert entry["cause"] == "walls" and written == dict(level, peer=written["peer"],
+                                                         finding="the method")
 
 
 def test_a_peer_run_at_another_resolution_is_no_second_opinion():

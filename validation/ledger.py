@@ -52,6 +52,8 @@ class Level:
     spread_from: str
     suite: str = "full"  # the suite whose runs it was measured in: full or quick
     also: tuple = ()  # statuses other builds ended with when it was measured
+    peer: str = ""  # the peer code's result at this resolution (validation.ledger_update)
+    finding: str = ""  # "the method" (the peer fails it too) or "this implementation"
 
     @property
     def bound(self) -> float:
@@ -72,8 +74,7 @@ class KnownFailure:
     cause: str
     established: str
     levels: tuple = ()
-    peer: str = ""  # the peer code's result on the same gate (validation.ledger_update)
-    finding: str = ""  # "the method" (the peer fails it too) or "this implementation"
+    peer: str = ""  # a note on peer codes written by hand (each level has its own result)
 
     def level(self, across: float, suite: str = "full") -> Level | None:
         return next((lv for lv in self.levels if same_level(lv.across, across)
@@ -115,7 +116,8 @@ def _level(entry: dict, where: str) -> Level:
     also = tuple(entry.get("other_builds_ended", ()))
     return Level(float(_need(entry, "across", where)), status,
                  float(_need(entry, "value", where)), spread,
-                 str(_need(entry, "spread_from", where)), suite, also)
+                 str(_need(entry, "spread_from", where)), suite, also,
+                 str(entry.get("peer", "")), str(entry.get("finding", "")))
 
 
 def parse(data: dict, name: str, ledger: dict | None = None) -> CaseVerdict:
@@ -129,7 +131,7 @@ def parse(data: dict, name: str, ledger: dict | None = None) -> CaseVerdict:
         known.append(KnownFailure(_need(entry, "method", where), _need(entry, "metric", where),
                                   _need(entry, "cause", where),
                                   _need(entry, "established", where), levels,
-                                  entry.get("peer", ""), entry.get("finding", "")))
+                                  entry.get("peer", "")))
     floor = data.get("convergence", {})
     return CaseVerdict(tuple(known), dict(data.get("agreement", {})),
                        dict(data.get("measured_against", {})),

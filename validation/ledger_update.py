@@ -29,14 +29,15 @@ def render_ledger(entries: list) -> str:
     """The text of a ``known_failures.toml`` holding ``entries`` (dicts in the TOML's
     layout: the entry's fields and a list of ``level`` tables)."""
     lines = ["# Known failures of this case: written by `python -m validation ledger` from a",
-             "# validate's results (the levels, as measured; peer and finding from the peer",
-             "# SPH code's run of the same method); cause and established are written by hand",
-             "# and kept. Bound = value + spread (validation/ledger.py).", ""]
+             "# validate's results (the levels, as measured; each level's peer and finding",
+             "# from the peer SPH code's run of the same method there); cause and established",
+             "# are written by hand and kept. Bound = value + spread (validation/ledger.py).",
+             ""]
     for e in entries:
         lines.append("[[known_failure]]")
         lines += [f"{k} = {_toml_value(e[k])}" for k in ("method", "metric", "cause",
-                                                          "established", "peer", "finding")
-                  if k in e]
+                                                          "established", "peer")
+                  if e.get(k)]
         for lv in e["level"]:
             lines += ["", "[[known_failure.level]]"]
             lines += [f"{k} = {_toml_value(v)}" for k, v in lv.items()]
@@ -97,16 +98,15 @@ def write_ledgers(results: list, spreads: dict, suite: str) -> list:
             levels = [lv for lv in e.get("level", []) if lv.get("suite", "full") != suite
                       or not any(same_level(lv["across"], a) for a in ran.get((name, meth),
                                                                               []))]
-            for r, _ in found.get((name, meth, metric), []):
+            for r, g in found.get((name, meth, metric), []):
                 quantity = bounded_metric(metric, r["status"])
                 value = r["metrics"].get(quantity)
                 s, how = spreads.get((run_id(r), quantity), (0.0, "not measured"))
                 level = {"suite": suite, "across": round(across(r), 6), "status": r["status"],
                          "value": math.nan if value is None else float(value),
-                         "spread": float(s), "spread_from": how}
+                         "spread": float(s), "spread_from": how, **peer_fields([g], {})}
                 other = sorted(set(spreads.get((run_id(r), "statuses"), ())) - {r["status"]})
                 levels.append(dict(level, other_builds_ended=other) if other else level)
-            e.update(peer_fields([g for _, g in found.get((name, meth, metric), [])], e))
             if levels:
                 entries.append(dict(e, level=sorted(levels, key=lambda lv: (
                     lv.get("suite", "full"), lv["across"]))))
@@ -117,16 +117,16 @@ def write_ledgers(results: list, spreads: dict, suite: str) -> list:
     return written
 
 
-def peer_fields(gates: list, entry: dict) -> dict:
-    """The ledger's ``peer`` and ``finding`` from the peer result of a failing gate of
-    this suite (:func:`validation.rescore.peer_result`): the peer's method, value and
-    status, and "the method" or "this implementation"; unchanged for a grid solver's
-    entry, which has no peer."""
+def peer_fields(gates: list, level: dict) -> dict:
+    """A ledger level's ``peer`` and ``finding`` from the peer result of its failing gate
+    of this suite (:func:`validation.rescore.peer_result`): the peer's method, value and
+    status there, and "the method" or "this implementation"; the level's own (none) for a
+    grid solver's level, which has no peer."""
     from validation.rescore import peer_text
 
     judged = [g for g in gates if "peer_result" in g]
     if not judged:
-        return {k: entry[k] for k in ("peer", "finding") if k in entry}
+        return {k: level[k] for k in ("peer", "finding") if k in level}
     p = judged[0]["peer_result"]
     return {"peer": peer_text(p).rstrip("."), "finding": p["finding"] if p else "no peer run"}
 
@@ -169,11 +169,13 @@ def measure_spreads(results: list, workers: int = 0) -> dict:
     return out
 
 
-def write_peers(results: list) -> list:
-    """Every case's ledger with only its ``peer`` and ``finding`` fields rewritten from
-    the peer results of the failing gates of judged ``results``; the levels as they are.
-    Returns the paths written."""
+def write_peers(results: list, suite: str = "full") -> list:
+    """Every case's ledger with only the ``peer`` and ``finding`` of its levels of
+    ``suite`` (that of judged ``results``: full or quick) rewritten, from the peer
+    results of their failing gates; everything else as it is. Returns the paths
+    written."""
     from validation.case import case_names
+    from validation.verdict import across
 
     found, written = failing(results), []
     for name in case_names():
@@ -182,8 +184,11 @@ def write_peers(results: list) -> list:
         if not entries:
             continue
         for e in entries:
-            e.update(peer_fields([g for _, g in found.get((name, e["method"], e["metric"]),
-                                                          [])], e))
+            rows = found.get((name, e["method"], e["metric"]), [])
+            for lv in e.get("level", []):
+                if lv.get("suite", "full") == suite:
+                    lv.update(peer_fields([g for r, g in rows
+                                           if same_level(across(r), lv["across"])], lv))
         path.write_text(render_ledger(entries))
         written.append(path)
     return written
@@ -200,7 +205,7 @@ def rewrite(path: Path, peers_only: bool = False) -> int:
         raise InputError(f"{path}: cannot read its runs ({exc}); run make validate "
                          "first") from None
     suite = "quick" if quick else "full"
-    done = write_peers(results) if peers_only else \
+    done = write_peers(results, suite) if peers_only else \
         write_ledgers(results, measure_spreads(results), suite)
     for written in done:
         print(f"wrote {written}")

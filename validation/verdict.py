@@ -95,7 +95,8 @@ def judge_gate(r: dict, g: dict, suite: str = "full") -> dict:
     if level is None:
         return {"verdict": "new failure", "note": f"run {r['status']}: "
                 f"{r.get('reason') or 'the gate fails'}" if r["status"] != "ok" else ""}
-    out = {"cause": known.cause, "established": known.established, "peer": known.peer,
+    out = {"cause": known.cause, "established": known.established,
+           "peer": level.peer or known.peer, "finding": level.finding,
            "bound": level.bound, "bounded": bounded_metric(g["metric"], level.status)}
     if r["status"] in level.also:
         return dict(out, verdict="known failure", note=f"the run ended {r['status']}, as "

@@ -62,8 +62,8 @@ class PeerSolver(Solver):
         return {scheme: {} for scheme in self.schemes_of}
 
     def jobs(self, case_name: str, quick: bool) -> list:
-        """A validate's runs: each scheme at the case's spacing; a quick one runs only
-        the schemes that pair with one of this suite's, at the coarsest quick spacing."""
+        """A validate's runs: each scheme at each of :meth:`sizes`; a quick one runs only
+        the schemes that pair with one of this suite's, at its gated spacing."""
         return [j for j in super().jobs(case_name, quick)
                 if not quick or self.pair(j.scheme)]
 
@@ -106,13 +106,13 @@ class PeerSolver(Solver):
         """This suite's sweep of ``case`` at every spacing whose run the estimate puts
         within ``PEER_BUDGET_S`` (the gated spacing always): the levels where this suite's
         gates count get their second opinion where time allows. A quick validate runs
-        the coarsest quick spacing only."""
+        its gated spacing only."""
         from validation.solvers.sph import levels
 
         factors, gated = levels(case, quick)
         dx0 = case.Params().dx
         if quick:
-            return (dx0 * max(factors),), dx0 * max(factors)
+            return (dx0 * gated,), dx0 * gated
         sizes = tuple(dx0 * f for f in factors
                       if f == gated or self._affordable(case, dx0 * f))
         return sizes, dx0 * gated
