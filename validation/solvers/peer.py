@@ -50,7 +50,7 @@ class PeerSolver(Solver):
     family = "particles"
     expected_order = OwnSPH.expected_order  # the same discretisation
     judged = False  # a second opinion: its gates are shown, not counted in the verdict
-    packages = ()  # what pip installs into .venv-peers
+    packages = ()  # what pip installs into .venv-peers, one after the other, the code last
     module = ""  # what the peer's python must import
     script = ""  # the script of peers/ that runs a case
     schemes_of = {}  # {scheme: (this suite's scheme of the same method, same method?)}
@@ -247,7 +247,10 @@ def _installed(name: str, packages: tuple, module: str, env: tuple) -> str:
     try:
         if not py.exists():
             subprocess.run([sys.executable, "-m", "venv", str(PEERS)], check=True)
-        subprocess.run([str(py), "-m", "pip", "install", "--quiet", *packages], check=True)
+        pip = [str(py), "-m", "pip", "install", "--quiet"]
+        subprocess.run(pip + ["--upgrade", "pip", "setuptools", "wheel"], check=True)
+        for package in packages:  # in order: a build may need the ones before it
+            subprocess.run(pip + [package], check=True)
     except (OSError, subprocess.CalledProcessError) as exc:
         return f"{name} could not be installed into {PEERS}: {exc}"
     return "" if imports() else f"{name} was installed into {PEERS} but does not import"
