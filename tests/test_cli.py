@@ -37,6 +37,8 @@ def _run(*args):
         (["sweep", "poiseuille", "--solver", "interfoam", "--cells", "2"],
          "--cells must be an integer >= 4"),
         (["sweep", "poiseuille", "--solver", "sphh", "--dx", "1e-4"], "unknown solver"),
+        (["run", "dam_break", "--solver", "pysph", "--option", "cfl=0.2"],
+         "--solver pysph takes none"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(args, needle):

@@ -35,14 +35,14 @@ def _ledger(monkeypatch, *levels, method="sph-wcsph"):
 
 
 def _verdicts(results):
-    judged, _ = V.judge(results)
+    judged, _, _ = V.judge(results)
     return [(V.across(r), g["verdict"]) for r in judged for g in r["gates"] if g["counts"]]
 
 
 def test_a_gate_on_a_run_that_did_not_finish_fails_and_names_its_status():
     [g] = _run(30, 0.001, status="diverged", gated=True)["gates"]
     assert g["value"] <= g["limit"] and not g["pass"] and g["status"] == "diverged"
-    judged, _ = V.judge([_run(30, 0.001, status="diverged", gated=True)])
+    judged, _, _ = V.judge([_run(30, 0.001, status="diverged", gated=True)])
     [g] = judged[0]["gates"]
     assert g["verdict"] == "new failure" and "diverged" in g["note"]
     assert "diverged" in V.failure_table([(judged[0], g)])
@@ -73,7 +73,7 @@ def test_every_finer_level_counts_and_a_coarser_one_does_not():
 
 def test_a_known_failure_within_its_bound_passes_the_suite(monkeypatch):
     _ledger(monkeypatch, Level(30, "ok", 0.030, 0.001, "builds"))
-    judged, _ = V.judge([_run(30, 0.0305, gated=True)])
+    judged, _, _ = V.judge([_run(30, 0.0305, gated=True)])
     [g] = judged[0]["gates"]
     assert g["verdict"] == "known failure" and g["bound"] == pytest.approx(0.031)
     assert g["cause"] == "a cause" and not V.counted(judged, V.RED)
@@ -88,7 +88,7 @@ def test_a_known_failure_within_its_bound_passes_the_suite(monkeypatch):
 def test_the_suite_fails_on_what_the_ledger_does_not_account_for(monkeypatch, level,
                                                                  error, verdict):
     _ledger(monkeypatch, level)
-    judged, _ = V.judge([_run(30, error, gated=True)])
+    judged, _, _ = V.judge([_run(30, error, gated=True)])
     [g] = judged[0]["gates"]
     assert g["verdict"] == verdict and V.counted(judged, V.RED)
 
@@ -102,20 +102,20 @@ def test_a_status_another_build_ended_with_is_known(monkeypatch):
 
 def test_a_ledger_bound_tightened_below_its_failure_fails_the_suite(monkeypatch):
     _ledger(monkeypatch, Level(30, "ok", 0.029, 0.0005, "builds"))
-    judged, _ = V.judge([_run(30, 0.0300, gated=True)])
+    judged, _, _ = V.judge([_run(30, 0.0300, gated=True)])
     assert [g["verdict"] for g in judged[0]["gates"]] == ["beyond bound"]
 
 
 def test_a_gate_tightened_below_a_passing_value_fails_the_suite():
     tight = Gate("u_l2_steady", 0.005, "tightened")
-    judged, _ = V.judge([_run(30, 0.01, gated=True, gate=tight)])
+    judged, _, _ = V.judge([_run(30, 0.01, gated=True, gate=tight)])
     assert [g["verdict"] for g in judged[0]["gates"]] == ["new failure"]
 
 
 def test_a_ledger_level_that_no_counted_gate_meets_is_stale(monkeypatch):
     _ledger(monkeypatch, Level(30, "ok", 0.030, 0.001, "builds"),
             Level(120, "ok", 0.030, 0.001, "builds"), Level(12, "ok", 0.1, 0.0, "q", "quick"))
-    judged, _ = V.judge([_run(30, 0.0305, gated=True)])
+    judged, _, _ = V.judge([_run(30, 0.0305, gated=True)])
     [line] = V.stale(judged)
     assert "at 120 across" in line and "sph-wcsph u_l2_steady" in line
     assert "at 12 across" in V.stale(judged, quick=True)[0]
@@ -140,7 +140,7 @@ def _grid(solver, front_gap):
 
 def test_a_solver_is_not_scored_against_its_own_output():
     assert case_verdict("dam_break").measured_against["front_vs_reference"] == "interfoam"
-    judged, _ = V.judge([_grid("interfoam", 0.0), _grid("gerris", 0.01)])
+    judged, _, _ = V.judge([_grid("interfoam", 0.0), _grid("gerris", 0.01)])
     foam = next(r for r in judged if r["solver"] == "interfoam")
     assert foam["metrics"]["front_vs_reference"] is None
     assert not any(g["metric"] == "front_vs_reference" for g in foam["gates"])
@@ -150,7 +150,7 @@ def test_a_solver_is_not_scored_against_its_own_output():
 def test_an_unconfirmed_grid_reference_is_reported_but_is_not_a_gate():
     foam, gerris = _grid("interfoam", 0.0), _grid("gerris", 0.05)
     gerris["series"]["front"]["y"] = [0.07, 0.12, 0.18]  # a front far from interFoam's
-    judged, cross = V.judge([foam, gerris])
+    judged, cross, _ = V.judge([foam, gerris])
     [row] = [c for c in cross if c["metric"] == "front_vs_reference"]
     assert not row["agree"]
     [g] = next(r for r in judged if r["solver"] == "gerris")["gates"]
@@ -198,7 +198,7 @@ def test_the_ledger_is_rewritten_from_results_keeping_what_was_written_by_hand(
                    "spread": 0.0, "spread_from": "y"},
                   {"suite": "full", "across": 30.0, "status": "ok", "value": 0.09,
                    "spread": 0.0, "spread_from": "y"}]}]))
-    judged, _ = V.judge([_run(15, 0.5), _run(30, 0.01, gated=True), _run(60, 0.03)])
+    judged, _, _ = V.judge([_run(15, 0.5), _run(30, 0.01, gated=True), _run(60, 0.03)])
     out = judged[2]["out"]
     LG.write_ledgers(judged, {(out, "u_l2_steady"): (2e-4, "builds")}, "full")
     data = tomllib.loads((tmp_path / "poiseuille" / LG.LEDGER).read_text())
@@ -240,7 +240,7 @@ def _peer_run(across, error, status="ok"):
     (0.5, "diverged", "not established: the peer's run diverged")])
 def test_a_failing_gate_carries_its_peers_result_and_what_it_makes_of_it(peer_error,
                                                                          status, finding):
-    judged, _ = V.judge([_run(30, 0.05, gated=True), _peer_run(30, peer_error, status)])
+    judged, _, _ = V.judge([_run(30, 0.05, gated=True), _peer_run(30, peer_error, status)])
     [ours] = [g for r in judged if r["solver"] == "sph" for g in r["gates"]]
     assert ours["counts"] and not ours["pass"]
     p = ours["peer_result"]
@@ -264,7 +264,7 @@ def test_the_ledgers_peer_fields_are_written_from_the_peers_runs(tmp_path, monke
     (tmp_path / "poiseuille" / LG.LEDGER).write_text(LG.render_ledger([{
         "method": "sph-wcsph", "metric": "u_l2_steady", "cause": "walls", "established": "x",
         "peer": "not run yet", "level": [level]}]))
-    judged, _ = V.judge([_run(30, 0.05, gated=True), _peer_run(30, 0.5)])
+    judged, _, _ = V.judge([_run(30, 0.05, gated=True), _peer_run(30, 0.5)])
     LG.write_peers(judged, "full")
     [entry] = tomllib.loads((tmp_path / "poiseuille" / LG.LEDGER).read_text())["known_failure"]
     [written] = entry["level"]
@@ -275,7 +275,7 @@ def test_the_ledgers_peer_fields_are_written_from_the_peers_runs(tmp_path, monke
 
 
 def test_a_peer_run_at_another_resolution_is_no_second_opinion():
-    judged, _ = V.judge([_run(30, 0.01, gated=True), _run(60, 0.05), _peer_run(30, 0.01)])
+    judged, _, _ = V.judge([_run(30, 0.01, gated=True), _run(60, 0.05), _peer_run(30, 0.01)])
     [finer] = [g for r in judged if r["solver"] == "sph" and V.across(r) == 60
                for g in r["gates"]]
     assert finer["counts"] and not finer["pass"] and finer["peer_result"] is None

@@ -162,13 +162,6 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _int_arg(name: str, text) -> int:
-    try:
-        return int(text)
-    except (TypeError, ValueError):
-        raise InputError(f"{name}: expected an integer, got {text!r}") from None
-
-
 def key_values(flag: str, items) -> dict:
     """{key: text} of repeated ``flag KEY=VALUE`` arguments."""
     out = {}
@@ -224,6 +217,17 @@ def _options(args) -> dict:
     return {**chosen, **scheme_options(key_values("--option", args.option))}
 
 
+def _own_options(solver, args) -> dict:
+    """The scheme options of ``--variant`` and ``--option``: this suite's schemes' only,
+    a one-line error for another solver, whose own set-up decides them."""
+    if solver.own:
+        return _options(args)
+    if args.option or args.variant != "plain":
+        raise InputError(f"--option and --variant set this suite's scheme options; "
+                         f"--solver {solver.name} takes none")
+    return {}
+
+
 def cmd_run(args, argv) -> int:
     case = get_case(args.case)
     solver = registry.solver(args.solver)
@@ -260,9 +264,7 @@ def _run_job(case, solver, params, args):
     else:
         text = getattr(args, solver.size, None)
         size = solver.parse_size(text) if text else solver.default_size(case)
-    options = _options(args) if solver.own else scheme_options(
-        key_values("--option", args.option))
-    job = solver.job(case.NAME, args.scheme, size, options)
+    job = solver.job(case.NAME, args.scheme, size, _own_options(solver, args))
     return dataclasses.replace(job, out=str(args.out)) if args.out else job
 
 
@@ -338,7 +340,7 @@ def _dispatch(args, argv) -> int:
 
         solver = registry.solver(args.solver)
         args.scheme = solver.check_scheme(get_case(args.case), args.scheme)
-        options = _options(args) if solver.own else {}
+        options = _own_options(solver, args)
         return run_sweep(args.case, args.solver, args.scheme, getattr(args, solver.size),
                          options=options, max_wall=_bound("--max-wall", args.max_wall),
                          max_memory=_bound("--max-memory", args.max_memory),

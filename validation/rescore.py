@@ -15,9 +15,9 @@ from validation.solvers.registry import grid_solvers, of
 
 
 def reference_solver():
-    """The grid solver whose finest run on a case is every run's reference there: the
-    first registered grid solver whose case parts define ``score_series`` runs against
-    it (interFoam)."""
+    """The grid solver whose finest run on a case is the reference that a case's
+    ``score_series`` scores every run against: the first registered grid solver
+    (interFoam)."""
     return grid_solvers()[0]
 
 
@@ -94,9 +94,13 @@ def solution_gap(a: dict, b: dict, metric: str, spec: dict) -> tuple:
     return float(gap.mean() / np.abs(yb).mean()), f"the {spec['series']} series, signed"
 
 
-def agreement(a: dict, b: dict, metric: str, spec: dict, limit: float) -> dict:
+def agreement(a: dict, b: dict, metric: str, spec: dict | None, limit: float) -> dict:
     """Whether runs ``a`` and ``b`` agree on the solution behind ``metric``: their
-    :func:`solution_gap` within ``limit``."""
+    :func:`solution_gap` within ``limit``; never where the case names no quantity
+    (``spec`` None) to compare."""
+    if not spec:
+        return {"difference": math.nan, "measured": "no quantity named for this metric",
+                "limit": limit, "agree": False}
     gap, how = solution_gap(a, b, metric, spec)
     return {"difference": gap, "measured": how, "limit": limit,
             "agree": bool(math.isfinite(gap) and gap <= limit)}
@@ -123,10 +127,7 @@ def cross_check(results: list) -> list:
         a, b = finest
         for metric in sorted(set(limits[0]) | set(limits[1])):
             both = [lim[metric] for lim in limits if metric in lim]
-            spec = specs.get(metric)
-            row = (agreement(a, b, metric, spec, min(both)) if spec else
-                   {"difference": math.nan, "limit": min(both), "agree": False,
-                    "measured": "no quantity named for this metric"})
+            row = agreement(a, b, metric, specs.get(metric), min(both))
             rows.append(dict(row, case=name, metric=metric,
                              values=[r.get("metrics", {}).get(metric) for r in (a, b)],
                              across=[r.get("cells_across") for r in (a, b)]))
@@ -176,10 +177,7 @@ def _pair_rows(case, specs: dict, ours: dict, theirs: dict, peer) -> list:
     rows = []
     for g in of(ours).check(case, ours):
         mine = next((x for x in theirs.get("gates", []) if x["metric"] == g["metric"]), None)
-        spec = specs.get(g["metric"])
-        row = (agreement(ours, theirs, g["metric"], spec, g["limit"]) if spec
-               else {"difference": math.nan, "limit": g["limit"], "agree": False,
-                     "measured": "no quantity named for this metric"})
+        row = agreement(ours, theirs, g["metric"], specs.get(g["metric"]), g["limit"])
         rows.append(dict(row, case=case.NAME, metric=g["metric"],
                          methods=[of(ours).method(ours), peer.method(theirs)],
                          values=[g["value"], mine and mine["value"]],

@@ -205,11 +205,9 @@ def finish(results: list, digest: str, quick: bool, report_dir: Path, foam_note:
     """Judge ``results``, write ``results.json`` and the report, print the gates that
     make the suite fail; 1 when any does."""
     from validation.report import write_report
-    from validation.rescore import peer_check
     from validation.verdict import RED, counted, failure_table, judge, stale, tally
 
-    results, cross = judge(results, quick)
-    second = peer_check([r for r in results if r.get("group") == "sweep"])
+    results, cross, second = judge(results, quick)
     found = tally(results)
     red, unmet = counted(results, RED), stale(results, quick)
     summary = {"code": digest, "quick": quick, "runs": len(results),

@@ -114,10 +114,11 @@ def judge_gate(r: dict, g: dict, suite: str = "full") -> dict:
     return dict(out, verdict="known failure")
 
 
-def judge(results: list, quick: bool = False) -> tuple[list, list]:
+def judge(results: list, quick: bool = False) -> tuple[list, list, list]:
     """(the results with every gate marked ``counts`` and, where it counts, given its
-    verdict against the ledgers' levels of the full or the ``quick`` suite; the grid
-    cross-check rows)."""
+    verdict against the ledgers' levels of the full or the ``quick`` suite, and a failing
+    one of this suite's its peer's result; the grid cross-check rows; the rows of each
+    scheme against its peer)."""
     results = [without_self_reference(r) for r in results]
     cross = cross_check([r for r in results if r.get("group") == "sweep"])
     not_gates = unconfirmed(cross, results)
@@ -139,7 +140,7 @@ def judge(results: list, quick: bool = False) -> tuple[list, list]:
         for g in r["gates"]:
             if g["counts"] and not g["pass"] and of(r).own:
                 g["peer_result"] = peer_result(second, r, g["metric"])
-    return out, cross
+    return out, cross, second
 
 
 def tally(results: list) -> dict:

@@ -20,7 +20,7 @@ from pathlib import Path
 from validation.case import check_gates, get_case
 from validation.job import Job
 from validation.params import InputError, suggest
-from validation.result import particle_folder
+from validation.result import option_suffix, particle_folder
 
 
 class Solver:
@@ -50,7 +50,7 @@ class Solver:
         """Whether the solver can run ``case``."""
         return True
 
-    def schemes(self, case) -> tuple:
+    def schemes(self, case) -> dict:
         """The schemes (or variants) a validate runs ``case`` with: {name: options}."""
         return {self.name: {}}
 
@@ -95,11 +95,13 @@ class Solver:
 
     def job(self, case_name: str, scheme: str, size, options: dict | None = None,
             **kw) -> Job:
-        """A run of ``case_name`` at ``size`` in its usual folder."""
+        """A run of ``case_name`` at ``size`` with scheme ``options`` over the case's own,
+        in its usual folder (the options it sets named in the folder's name)."""
+        options = dict(options or {})
         overrides = {"dx": size} if self.family == "particles" else {}
-        return Job(case_name, self.name, scheme, str(self.folder(case_name, scheme, size)),
-                   overrides=overrides, size=size, scheme_overrides=dict(options or {}),
-                   **kw)
+        folder = self.folder(case_name, scheme, size, option_suffix(options))
+        return Job(case_name, self.name, scheme, str(folder), overrides=overrides, size=size,
+                   scheme_overrides=options, **kw)
 
     def jobs(self, case_name: str, quick: bool) -> list:
         """The runs of a validate: each scheme at each size, the gated size marked."""

@@ -22,7 +22,6 @@ from pathlib import Path
 
 import jinja2
 
-from validation.case import check_gates
 from validation.params import InputError
 from validation.result import envelope, tail, write_json
 from validation.solvers.grid import GridSolver
@@ -107,7 +106,7 @@ def run_gerris(case, params, level: int, out_dir: Path, argv=None, timeout=None,
                                                      timeout)
     result = envelope(
         case, "gerris", "gerris", params, status, reason, metrics,
-        check_gates(getattr(part, "GATES", []), metrics, status=status), argv, level=level,
+        SOLVER.check(case, {"metrics": metrics, "status": status}), argv, level=level,
         cells_across=part.cells_across(params, level), t_end=params.t_end, wall_s=wall,
         series=series, gerris=version, input_key=input_key(files, version),
         post_key=SOLVER.post_key(case), case_dir="case", **(extra or {}))

@@ -11,19 +11,17 @@ from __future__ import annotations
 import hashlib
 import importlib.util
 import json
-import math
 from pathlib import Path
 
 from validation.case import (
     RUN_METRICS,
     case_names,
-    check_gates,
     get_case,
     optional_part,
     solver_part,
 )
 from validation.job import Job
-from validation.params import build_params
+from validation.params import InputError, build_params
 from validation.result import grid_folder, write_json
 from validation.reuse import cached
 from validation.solvers.base import Solver
@@ -56,8 +54,6 @@ class GridSolver(Solver):
         return f"{int(job.size)} {self.size}"
 
     def parse_size(self, text: str) -> int:
-        from validation.params import InputError
-
         low, high = self.size_range
         if not str(text).isdigit() or not low <= int(text) <= (high or int(text)):
             allowed = f"an integer >= {low}" if high is None else \
@@ -102,7 +98,7 @@ class GridSolver(Solver):
                 and case_dir.is_dir():
             result = self.reread(case, params, result, case_dir)
             result["post_key"] = self.post_key(case)
-            result["gates"] = check_gates(self.gates(case), result["metrics"], status="ok")
+            result["gates"] = self.check(case, result)
             write_json(Path(out) / "result.json", result)
         return self.completed(case, params, result, Path(out))
 
@@ -114,9 +110,6 @@ class GridSolver(Solver):
 
     def method(self, run: dict) -> str:
         return self.name
-
-    def check(self, case, run: dict) -> list:
-        return check_gates(self.gates(case), run["metrics"], status=run["status"])
 
     def check_scheme(self, case, scheme: str | None) -> str:
         return self.name  # one method: --scheme does not apply
@@ -191,10 +184,7 @@ class GridSolver(Solver):
             finest = max(data["header"][self.summary_sizes])
             for r in data["runs"]:
                 r = rescored(case, r)
-                metrics = {k: math.nan if v is None else v for k, v in r["metrics"].items()}
-                out.append(dict(r, reused=True, group="sweep",
-                                gates=check_gates(self.gates(case), metrics,
-                                                  status=r["status"]),
+                out.append(dict(r, reused=True, group="sweep", gates=self.check(case, r),
                                 gated=r[self.result_size] == finest,
                                 source=f"committed summary {path.name} "
                                        f"({data['header'][self.version_key()]})"))

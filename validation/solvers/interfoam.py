@@ -12,7 +12,6 @@ import math
 import traceback
 from pathlib import Path
 
-from validation.case import check_gates
 from validation.foam.generate import case_key, render_case
 from validation.foam.tool import foam_version, missing_tools, run_case, steps
 from validation.params import InputError
@@ -69,7 +68,7 @@ def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv
         foam, params, spec, files, case_dir, nprocs, timeout)
     result = envelope(
         case, "interfoam", "interfoam", params, status, reason, metrics,
-        check_gates(getattr(foam, "GATES", []), metrics, status=status), argv,
+        SOLVER.check(case, {"metrics": metrics, "status": status}), argv,
         cells_across=cells, cells=spec.n_cells, nprocs=nprocs, steps=steps(case_dir),
         t_end=spec.t_end, wall_s=wall, series=series, profiles=profiles, openfoam=version,
         post_key=SOLVER.post_key(case), case_dir="case", input_key=key, **(extra or {}))
@@ -128,8 +127,7 @@ def with_companions(case, params, result: dict, out_dir: Path, timeout=None) -> 
     if not changed:
         return result
     result = dict(result, metrics=metrics, metric_notes=notes, companions=done,
-                  gates=check_gates(getattr(foam, "GATES", []), metrics,
-                                    status=result["status"]))
+                  gates=SOLVER.check(case, {"metrics": metrics, "status": result["status"]}))
     write_json(Path(out_dir) / "result.json", result)
     return result
 

@@ -97,10 +97,8 @@ class PeerSolver(Solver):
     def version(self) -> str:
         if self.missing() or not self.packages:
             return ""
-        res = subprocess.run([str(self.python()), "-c", f"import importlib.metadata as m; "
-                              f"print(m.version({self.packages[-1]!r}))"],
-                             capture_output=True, text=True, env=self.environment())
-        return res.stdout.strip()
+        return _version(str(self.python()), self.packages[-1],
+                        tuple(sorted(self.environment().items())))
 
     def sizes(self, case, quick: bool) -> tuple:
         """This suite's sweep of ``case`` at every spacing whose run the estimate puts
@@ -123,9 +121,6 @@ class PeerSolver(Solver):
         job = self.job(case.NAME, self.default_scheme(), dx)
         params = build_params(case.Params, job.overrides)
         return self.estimate(case, params, job)["wall_s"] <= PEER_BUDGET_S
-
-    def gates(self, case) -> list:
-        return list(case.GATES)
 
     def check(self, case, run: dict) -> list:
         return check_gates(case.GATES, run["metrics"], self.counterpart(run["scheme"]),
@@ -153,9 +148,9 @@ class PeerSolver(Solver):
     def execute(self, job, case, params, estimate: dict | None) -> tuple:
         why = self.missing()
         if why:  # one line, and the run ends failed: the rest goes on
+            failed = {"scheme": job.scheme, "metrics": {}, "status": "failed"}
             result = envelope(case, self.name, job.scheme, params, "failed", why, {},
-                              check_gates(case.GATES, {}, self.counterpart(job.scheme),
-                                          None, "failed"), None, input_key="")
+                              self.check(case, failed), None, input_key="")
             write_json(Path(job.out) / "result.json", result)
             return result, False
         key = self.key(job, params)
@@ -192,7 +187,7 @@ class PeerSolver(Solver):
             metrics["unfinished"] = unfinished(status, sim.t, params.t_end)
         result = envelope(
             case, self.name, job.scheme, params, status, reason, metrics,
-            check_gates(case.GATES, metrics, self.counterpart(job.scheme), None, status),
+            self.check(case, {"scheme": job.scheme, "metrics": metrics, "status": status}),
             None, peer_of=self.pair(job.scheme), counterpart=self.counterpart(job.scheme),
             particles=int(setup.particles.n), fluid_particles=int(sim.nf if sim else 0),
             steps=peer.get("steps", 0), t_end=params.t_end,
@@ -225,6 +220,16 @@ class PeerSolver(Solver):
             tail = (out / "log.txt").read_text(errors="replace").strip().splitlines()[-6:]
             return "failed", f"{self.label} exited with {rc}: " + " | ".join(tail), peer, sim
         return peer["status"], peer.get("reason", ""), peer, sim
+
+
+@functools.cache
+def _version(python: str, package: str, env: tuple) -> str:
+    """The installed version of ``package`` in ``python``, asked once per process (every
+    run's reuse key holds it)."""
+    res = subprocess.run([python, "-c", "import importlib.metadata as m; "
+                          f"print(m.version({package!r}))"], capture_output=True,
+                         text=True, env=dict(env))
+    return res.stdout.strip()
 
 
 @functools.cache

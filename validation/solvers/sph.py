@@ -14,7 +14,6 @@ from pathlib import Path
 from validation.case import check_gates, get_case
 from validation.job import Job
 from validation.params import as_dict
-from validation.result import option_suffix
 from validation.reuse import cached, code_digest
 from validation.solvers.base import Solver
 
@@ -73,13 +72,6 @@ class OwnSPH(Solver):
                 for scheme in self.scheme_names()
                 for options in variants(case_name, scheme).values() for dx in sizes]
 
-    def job(self, case_name: str, scheme: str, size, options: dict | None = None,
-            **kw) -> Job:
-        options = dict(options or {})
-        folder = self.folder(case_name, scheme, size, option_suffix(options))
-        return Job(case_name, self.name, scheme, str(folder), overrides={"dx": size},
-                   scheme_overrides=options, size=size, **kw)
-
     def method(self, run: dict) -> str:
         """``sph-<scheme>``, with ``+<variant>`` for a named variant other than plain."""
         variant = run.get("variant") or "plain"
@@ -117,11 +109,10 @@ class OwnSPH(Solver):
     def run(self, case, params, job: Job, args, argv, estimate: dict | None) -> tuple:
         from validation.runner import run_sph
 
-        out = args.out or job.out
-        result = run_sph(case, job.scheme, params, out, argv=argv,
+        result = run_sph(case, job.scheme, params, job.out, argv=argv,
                          show_progress=not args.quiet, health=args.health_bounds,
                          scheme_overrides=job.scheme_overrides, estimate=estimate)
-        return result, out
+        return result, job.out
 
 
 def key_of(job: Job, params, digest: str) -> str:
