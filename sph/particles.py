@@ -8,6 +8,7 @@ import numpy as np
 
 FLUID = 0
 WALL = 1
+OUTER = 2  # a surrounding fluid phase, for a peer code whose equations need one
 
 
 def _owned(a, shape, dtype) -> np.ndarray:
@@ -17,9 +18,11 @@ def _owned(a, shape, dtype) -> np.ndarray:
 @dataclass
 class Particles:
     """Structure of arrays: position ``x`` (n, dim), velocity ``v`` (n, dim), ``mass``,
-    ``rho`` (density), ``p`` (pressure) and ``kind`` (0 = fluid, 1 = wall).
+    ``rho`` (density), ``p`` (pressure) and ``kind`` (0 = fluid, 1 = wall, 2 = a
+    surrounding fluid phase, which this core does not run).
 
-    Fluid particles are kept first: ``x[:n_fluid]`` is the fluid, the rest are walls.
+    Fluid particles are kept first: ``x[:n_fluid]`` is the fluid, the rest are walls
+    (then the surrounding phase).
     """
 
     x: np.ndarray
@@ -82,16 +85,18 @@ def lattice(lo, hi, dx: float) -> np.ndarray:
     return np.stack([g.ravel() for g in grid], axis=1)
 
 
-def disc_rings(radius: float, dx: float) -> tuple[np.ndarray, np.ndarray]:
+def disc_rings(radius: float, dx: float, beyond: int = 0) -> tuple[np.ndarray, np.ndarray]:
     """A 2D disc as a centre particle and concentric rings: ring k at k dr with
     round(2 pi k) particles (every other ring turned by half a spacing), dr chosen so the
     outer ring lies dr/2 inside the rim. Returns the positions and each particle's area
-    (its share of the annulus, so the areas sum to pi radius^2). Unlike a cut lattice the
-    rim is smooth, with no steps of one spacing."""
+    (its share of the annulus, so the areas of the disc's own particles sum to
+    pi radius^2). Unlike a cut lattice the rim is smooth, with no steps of one spacing.
+    ``beyond`` more rings continue the same spacing outside the rim, after the disc's
+    particles."""
     rings = max(int(round(radius / dx)), 1)
     dr = radius / (rings - 0.5) if rings > 1 else 2 * radius
     xs, areas = [np.zeros((1, 2))], [np.array([np.pi * (0.5 * dr) ** 2])]
-    for k in range(1, rings):
+    for k in range(1, rings + beyond):
         count = int(round(2 * np.pi * k))
         theta = (np.arange(count) + 0.5 * (k % 2)) * 2 * np.pi / count
         xs.append(k * dr * np.c_[np.cos(theta), np.sin(theta)])

@@ -44,3 +44,24 @@ def test_band_curvature_of_a_ring_disc_is_one_over_its_radius():
     assert np.all(kappa[rim] != 0) and np.all(kappa[~rim] == 0)
     assert band[rim].mean() == pytest.approx(1.0 / r.max(), rel=1e-3)
     np.testing.assert_allclose(band[rim], 1.0 / r.max(), rtol=0.05)
+
+
+def test_a_drop_in_a_surrounding_fluid_keeps_its_own_particles_and_areas():
+    from cases.droplet_oscillation import WALL_RINGS, Params, ellipse
+    from sph.particles import FLUID, OUTER, WALL
+
+    p = Params(dx=0.1)
+    alone, surrounded = ellipse(p, 0.05), ellipse(p, 0.05, rho_out=0.5)
+    nf = alone.n
+    assert surrounded.n_fluid == nf and np.array_equal(surrounded.x[:nf], alone.x)
+    area = surrounded.mass / surrounded.rho
+    rings = round(p.R / p.dx)
+    dr = p.R / (rings - 0.5)
+    last = int(3 * p.R / dr - 0.5)
+    assert np.isclose(area[surrounded.kind == FLUID].sum(), np.pi * p.R**2)
+    assert np.isclose(area.sum(), np.pi * ((last + 0.5) * dr) ** 2)  # out to the box
+    assert np.isclose(area[surrounded.kind == WALL].sum(),
+                      np.pi * (last + 0.5) ** 2 * dr**2
+                      - np.pi * (last + 0.5 - WALL_RINGS) ** 2 * dr**2)
+    outer = surrounded.kind == OUTER
+    assert np.all(surrounded.rho[outer] == 0.5) and np.all(surrounded.p[outer] == 0.0)

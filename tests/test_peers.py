@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 from conftest import fake_peers
 
+from validation.analytic import drop_period_2d
 from validation.case import get_case
 from validation.solvers.registry import solver
 
@@ -77,8 +78,40 @@ def test_a_missing_peer_says_so_in_one_line_and_the_run_ends_failed(tmp_path):
     assert len(r["reason"].splitlines()) == 1
 
 
+def test_the_drop_in_pysph_runs_in_a_surrounding_fluid_with_its_companion(tmp_path):
+    proc = _run(tmp_path, "droplet_oscillation", "--solver", "pysph", "--dx", "0.125",
+                "--out", "out")
+    r = json.loads((tmp_path / "out" / "result.json").read_text())
+    case = get_case("droplet_oscillation")
+    assert r["scheme"] == "csf" and r["peer_of"] == "wcsph", proc.stdout + proc.stderr
+    assert set(r["metrics"]) >= set(case.METRICS) | {"unfinished"}
+    # Lamb's period with the same density outside the drop
+    p = case.Params()
+    assert r["metrics"]["period_ref"] == drop_period_2d(p.sigma, p.R, p.rho0, p.nu, p.rho0)
+    assert r["fluid_particles"] == case.ellipse(case.Params(dx=0.125), 0.05).n
+    assert r["particles"] > 4 * r["fluid_particles"]  # the surrounding fluid and walls
+    # the companion drop at rest ran in the peer too: its start holds the Laplace jump
+    # sigma / R against the surrounding fluid's p = 0, read from both phases
+    assert (tmp_path / "out" / "at_rest" / "status.json").exists()
+    assert r["metrics"]["laplace_jump_error"] < 1e-9
+
+
+def test_the_drop_in_splishsplash_names_its_surface_tension_model(tmp_path):
+    peer = solver("splishsplash")
+    proc = _run(tmp_path, "droplet_oscillation", "--solver", "splishsplash", "--dx",
+                "0.125", "--out", "out")
+    r = json.loads((tmp_path / "out" / "result.json").read_text())
+    if "GL" in peer.missing():  # the machine lacks the GL libraries it imports with
+        assert r["status"] == "failed" and "apt-get install libgl1" in r["reason"]
+        return
+    assert r["status"] == "ok", proc.stdout + proc.stderr
+    assert r["surface_tension"] == "Jeske et al. 2023"
+    assert (tmp_path / "out" / "at_rest" / "status.json").exists()
+    assert "model coefficient" in peer.differs(get_case("droplet_oscillation"), "dfsph")
+
+
 def test_a_case_a_peer_cannot_express_is_left_out_of_its_runs():
-    assert solver("pysph").jobs("droplet_oscillation", quick=False) == []
+    assert {j.scheme for j in solver("pysph").jobs("droplet_oscillation", False)} == {"csf"}
     assert solver("splishsplash").jobs("poiseuille", quick=False) == []
     full = {j.scheme for j in solver("pysph").jobs("dam_break", quick=False)}
     quick = {j.scheme for j in solver("pysph").jobs("dam_break", quick=True)}

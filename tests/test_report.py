@@ -37,13 +37,17 @@ def test_the_peers_are_second_opinions_paired_with_their_methods(quick_report):
     data = json.loads((work / "reports" / "results.json").read_text())
     peers = [r for r in data["runs"] if r["solver"] == "pysph"]
     assert {r["case"] for r in peers} == {"hydrostatic_column", "poiseuille", "dam_break",
-                                          "dam_break_impact"}
+                                          "dam_break_impact", "droplet_oscillation"}
     assert not any(g.get("counts") for r in peers for g in r["gates"])
     pairs = {(c["case"], tuple(c["methods"])) for c in data["peer_check"]}
     assert ("hydrostatic_column", ("sph-wcsph", "pysph-wcsph")) in pairs
     column = next(c for c in data["peer_check"] if c["case"] == "hydrostatic_column"
                   and c["methods"][1] == "pysph-wcsph")
     assert column["passes"][1] and column["measured"]
+    # the drop's peer runs in a surrounding fluid: shown, but it decides nothing
+    drop = [c for c in data["peer_check"] if c["case"] == "droplet_oscillation"
+            and c["methods"] == ["sph-wcsph", "pysph-csf"]]
+    assert drop and all("two-phase" in c["differs"] for c in drop)
     page = (work / "reports" / "index.html").read_text()
     assert "SPH against its peer" in page and "pysph-wcsph" in page
     failing = [g for r in data["runs"] for g in r["gates"] if g.get("counts")

@@ -133,7 +133,7 @@ def test_the_peers_express_the_cases_they_can():
     assert express["hydrostatic_column"] == (True, True)
     assert express["dam_break"] == (True, True)
     assert express["poiseuille"] == (True, False)  # SPlisHSPlasH has no periodic axis
-    assert express["droplet_oscillation"] == (False, False)  # no surface-tension scheme
+    assert express["droplet_oscillation"] == (True, True)  # with their surface tension
 
 
 def test_an_unknown_peer_scheme_is_one_line():
@@ -146,15 +146,6 @@ def test_sample_times_cover_every_probe():
     probes = [Series("s", lambda s: 0.0, 0.25), AtTimes("a", lambda s: 0.0, [0.1, 5.0]),
               Damping(0.1, 0.5)]
     assert sample_times(probes, 1.0) == [0.0, 0.1, 0.25, 0.5, 0.75, 1.0]
-
-
-class _Setup:
-    def __init__(self, probes):
-        self.probes = probes
-
-        class D:
-            dim = 2
-        self.domain = D()
 
 
 def _pipe(samples) -> io.BytesIO:
@@ -173,7 +164,7 @@ def test_replayed_states_feed_the_probes_as_a_simulation_would():
     moved = rows.copy()
     moved[:, 0] += 1.0
     sim = replay(_pipe([(0.0, rows, False), (0.5, moved, False), (1.0, moved, False),
-                        (1.0, moved, True)]), _Setup([series, held, Damping(1, 1)]),
+                        (1.0, moved, True)]), 2, [series, held, Damping(1, 1)],
                  PeerScheme("wcsph", 0.1))
     t, y = series.as_arrays()
     assert t.tolist() == [0.0, 0.5, 1.0] and y.tolist() == [0.0, 1.0, 1.0]
@@ -185,5 +176,5 @@ def test_replayed_states_feed_the_probes_as_a_simulation_would():
 def test_a_pipe_cut_short_ends_the_replay_at_the_last_whole_sample():
     rows = np.ones((4, 7))
     data = _pipe([(0.0, rows, False), (0.5, rows * 2, False)]).getvalue()
-    sim = replay(io.BytesIO(data[:-8]), _Setup([]), PeerScheme("dfsph", 0.1))
+    sim = replay(io.BytesIO(data[:-8]), 2, [], PeerScheme("dfsph", 0.1))
     assert sim.t == 0.0 and sim.state.rho.tolist() == [1.0] * 4

@@ -38,7 +38,11 @@ class CaseModule(Protocol):
     * ``GATES``: a list of :class:`Gate`.
 
     Optional: ``profiles(params, sim, setup) -> dict`` (profiles at the end, for the
-    report), ``REFERENCES`` (names of tables in ``validation/reference`` the page cites),
+    report), ``companions(params) -> {name: Companion}`` (further runs of the same
+    solver and scheme whose end states the metrics read, e.g. a drop at rest beside the
+    oscillating one: each solver runs them, and ``metrics`` then takes them as
+    ``companions={name: CompanionRun}``), ``REFERENCES`` (names of tables in
+    ``validation/reference`` the page cites),
     ``FREE_SURFACE`` (True: the page shows particle snapshots), ``ORDER`` (an integer
     placing the case in lists; default 100, then by name).
 
@@ -129,6 +133,36 @@ class Setup:
     # the fluid starts at the pressure its particles carry: the runner sets their density
     # from it with the built scheme's EOS (:func:`sph.eos.start_at_pressure`)
     start_at_pressure: bool = False
+
+
+@dataclass
+class Companion:
+    """A further run of a case, by the same solver and scheme as the main run: its
+    parameters, its end time and the probes it feeds."""
+
+    params: object
+    t_end: float
+    probes: list = field(default_factory=list)
+
+
+@dataclass
+class CompanionRun:
+    """A companion as its run left it: the simulation (or a peer's replay of it, None
+    when nothing ran), how it ended and its probes."""
+
+    sim: object
+    status: str
+    reason: str
+    probes: list
+
+
+def case_metrics(case, params, sim, setup, run_companion) -> dict:
+    """``case.metrics`` at the end of a run, its companions first run by
+    ``run_companion(Companion) -> CompanionRun`` (the solver's own way of running)."""
+    if not hasattr(case, "companions"):
+        return case.metrics(params, sim, setup)
+    done = {name: run_companion(name, c) for name, c in case.companions(params).items()}
+    return case.metrics(params, sim, setup, companions=done)
 
 
 def check_case(module) -> None:

@@ -174,7 +174,7 @@ def peer_check(results: list) -> list:
 
 
 def _pair_rows(case, specs: dict, ours: dict, theirs: dict, peer) -> list:
-    rows = []
+    rows, differs = [], peer.differs(case, theirs["scheme"])
     for g in of(ours).check(case, ours):
         mine = next((x for x in theirs.get("gates", []) if x["metric"] == g["metric"]), None)
         row = agreement(ours, theirs, g["metric"], specs.get(g["metric"]), g["limit"])
@@ -184,7 +184,8 @@ def _pair_rows(case, specs: dict, ours: dict, theirs: dict, peer) -> list:
                          passes=[g["pass"], bool(mine and mine["pass"])],
                          statuses=[ours["status"], theirs["status"]],
                          across=[of(ours).across(ours), peer.across(theirs)],
-                         note=theirs.get("metric_notes", {}).get(g["metric"], "")))
+                         differs=differs,
+                         note=differs or theirs.get("metric_notes", {}).get(g["metric"], "")))
     return rows
 
 
@@ -192,8 +193,9 @@ def peer_result(rows: list, run: dict, metric: str) -> dict | None:
     """The peer's result on the gate ``metric`` that ``run`` (of this suite) fails, at
     the same resolution: the peer's method, value and status, and what that makes of the
     failure: "the method" when the peer, finishing, fails the same gate; "this
-    implementation" when it passes; "not established" when it did not finish or could
-    not give the metric. None when no peer of the method ran at that resolution."""
+    implementation" when it passes; "not established" when it did not finish, could
+    not give the metric or models the case's physics otherwise. None when no peer of
+    the method ran at that resolution."""
     from validation.ledger import same_level
 
     method, level = of(run).method(run), of(run).across(run)
@@ -202,7 +204,9 @@ def peer_result(rows: list, run: dict, metric: str) -> dict | None:
     if row is None:
         return None
     value, status = row["values"][1], row["statuses"][1]
-    if row["passes"][1]:
+    if row.get("differs"):
+        finding = f"not established: {row['differs']}"
+    elif row["passes"][1]:
         finding = "this implementation"
     elif status != "ok":
         finding = f"not established: the peer's run {status}"

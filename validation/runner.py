@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
 import math
 import signal
 import threading
@@ -18,7 +19,7 @@ from sph.output import write_log
 from sph.registry import UnknownName
 from sph.schemes import SCHEMES, make_scheme, variant_of
 from sph.simulation import LOG_COLUMNS, Health, Simulation
-from validation.case import check_gates
+from validation.case import CompanionRun, case_metrics, check_gates
 from validation.diagnosis import diagnose
 from validation.geometry import chosen_options
 from validation.params import InputError
@@ -82,17 +83,27 @@ def stop_on_signals(sim):
             signal.signal(s, h)
 
 
-def score_run(case, params, sim, setup, status: str, reason: str, out_dir: Path):
-    """(metrics, profiles, status, reason) at the end of a run. A metric that cannot be
-    computed makes the run ``failed`` (with the traceback in ``metrics_error.txt``);
-    it is never a crash of the command."""
+def score_run(case, params, sim, setup, status: str, reason: str, out_dir: Path,
+              run_companion):
+    """(metrics, profiles, status, reason) at the end of a run, the case's companion
+    runs made by ``run_companion`` (:func:`validation.case.case_metrics`). A metric that
+    cannot be computed makes the run ``failed`` (with the traceback in
+    ``metrics_error.txt``); it is never a crash of the command."""
     try:
-        metrics = case.metrics(params, sim, setup)
+        metrics = case_metrics(case, params, sim, setup, run_companion)
         profiles = case.profiles(params, sim, setup) if hasattr(case, "profiles") else {}
     except Exception as exc:
         (Path(out_dir) / "metrics_error.txt").write_text(traceback.format_exc())
         return {}, {}, "failed" if status == "ok" else status, reason or f"metrics: {exc!r}"
     return metrics, profiles, status, reason
+
+
+def run_companion(case, scheme_name: str, scheme_overrides, health, name: str, companion):
+    """A companion run of ``case`` (:class:`validation.case.Companion`) with this
+    suite's scheme, built as the main run was."""
+    sim, _ = build_simulation(case, scheme_name, companion.params, scheme_overrides, health)
+    res = sim.run(companion.t_end, callbacks=companion.probes)
+    return CompanionRun(sim, res.status, res.reason, companion.probes)
 
 
 def unfinished(status: str, t_reached: float, t_end: float) -> float:
@@ -134,8 +145,9 @@ def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progr
     if bar:
         bar.close()
     write_log(out_dir / "log.csv", res.log, LOG_COLUMNS + sim.scheme.log_columns)
-    metrics, profiles, status, reason = score_run(case, params, sim, setup, res.status,
-                                                  res.reason, out_dir)
+    metrics, profiles, status, reason = score_run(
+        case, params, sim, setup, res.status, res.reason, out_dir,
+        functools.partial(run_companion, case, scheme_name, scheme_overrides, health))
     metrics["unfinished"] = unfinished(status, res.t, params.t_end)
     variant = variant_of(scheme_name, scheme_overrides)
     result = envelope(

@@ -14,6 +14,10 @@ onto the ellipse by (x (1 + eps), y / (1 + eps)), which keeps each particle's ar
 lattice cut to an ellipse has a rim of steps one spacing high; their curvature noise is
 of order 1/dx, which the CSF model turns into a force of order sigma / dx^2 on the rim;
 the rings have no steps.
+The drop at rest is a companion run (:func:`companions`), which every particle solver
+runs with the main run's scheme. A peer whose surface tension is written for two phases
+runs the drop in a surrounding fluid on the rings that continue the drop's
+(:func:`surrounded`), scored against Lamb's period for that outer density.
 Modelled: pressure, laminar viscosity, surface tension; no gravity, no walls, and no
 density diffusion for wcsph: with Molteni's term the finest drops of the sweep diverge
 within two periods, whatever its coefficient (the mechanism is not established).
@@ -29,10 +33,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from sph import Domain
-from sph.particles import Particles, disc_rings
+from sph.particles import FLUID, OUTER, WALL, Particles, disc_rings
 from validation import metrics as M
 from validation.analytic import drop_decay_rate_2d, drop_period_2d
-from validation.case import Gate, Setup
+from validation.case import Companion, Gate, Setup
 from validation.params import require_non_negative, require_positive, require_resolution
 from validation.probes import Series
 
@@ -87,14 +91,27 @@ GATES = [
 ]
 
 
-def ellipse(p: Params, eps: float) -> Particles:
+WALL_RINGS = 3  # wall rings around a surrounding phase: a kernel support of 2.6 dx
+
+
+def ellipse(p: Params, eps: float, rho_out: float = 0.0) -> Particles:
     """The drop at rest at the Laplace pressure sigma / R (its density is set from that
     pressure once the scheme is built, :func:`sph.eos.start_at_pressure`); each particle
-    keeps its area, so the drop's is pi R^2."""
-    x, area = disc_rings(p.R, p.dx)
+    keeps its area, so the drop's is pi R^2. With ``rho_out`` > 0 the rings continue
+    outside the drop as a surrounding fluid of that density at rest at p = 0, out to the
+    box, the last ``WALL_RINGS`` of them wall particles; the same map makes them
+    elliptic."""
+    rings = max(int(round(p.R / p.dx)), 1)  # as disc_rings counts them
+    dr = p.R / (rings - 0.5) if rings > 1 else 2 * p.R
+    last = int(3 * p.R / dr - 0.5) if rho_out > 0 else rings - 1  # the box's edge
+    x, area = disc_rings(p.R, p.dx, last + 1 - rings)
     x[:, 0] *= 1 + eps
     x[:, 1] /= 1 + eps
-    return Particles(x=x, v=0.0, mass=p.rho0 * area, rho=p.rho0, p=p.sigma / p.R)
+    ring = np.concatenate([[0]] + [[k] * round(2 * np.pi * k) for k in range(1, last + 1)])
+    kind = np.where(ring < rings, FLUID, np.where(ring > last - WALL_RINGS, WALL, OUTER))
+    rho = np.where(kind == FLUID, p.rho0, rho_out)
+    pressure = np.where(kind == FLUID, p.sigma / p.R, 0.0)
+    return Particles(x=x, v=0.0, mass=rho * area, rho=rho, p=pressure, kind=kind)
 
 
 def semi_axis(sim):
@@ -114,6 +131,16 @@ def _opts(p: Params, scheme: str):
 def _domain(p: Params) -> Domain:
     L = 3 * p.R
     return Domain(lo=(-L, -L), hi=(L, L))
+
+
+def surrounded(p: Params, scheme: str, rho_out: float) -> Setup:
+    """The set-up of :func:`setup` with the drop in a surrounding fluid of density
+    ``rho_out`` (:func:`ellipse`), for a solver whose surface tension needs a second
+    phase: the metrics then take Lamb's period with that density outside."""
+    out = setup(p, scheme)
+    out.particles = ellipse(p, p.eps, rho_out)
+    out.notes["rho_out"] = rho_out
+    return out
 
 
 def probe_interval(p: Params) -> float:
@@ -153,26 +180,26 @@ def static_metrics(p: Params, jump: float, max_speed: float) -> dict:
             "spurious_speed": max_speed * mu / p.sigma if mu > 0 else math.nan}
 
 
-def _static_drop(p: Params, scheme: str) -> dict:
-    """The circular drop (eps = 0) built as the runner builds any case, run for
-    ``STATIC_TIME`` of t_end, with its largest speed over the run."""
-    import sys
+def companions(p: Params) -> dict:
+    """The circular drop (eps = 0), built as any run of the case, run for
+    ``STATIC_TIME`` of t_end with its largest speed sampled ten times a probe interval."""
     from dataclasses import replace
 
-    from validation.runner import build_simulation
-
-    sim, _ = build_simulation(sys.modules[__name__], scheme, replace(p, eps=0.0))
     fastest = Series("speed", lambda s: np.linalg.norm(s.state.v[: s.nf], axis=1).max(),
                      probe_interval(p) / 10)
-    res = sim.run(STATIC_TIME * p.t_end, callbacks=[fastest])
-    if res.status != "ok":
-        why = f"the drop at rest {res.status}: {res.reason}"
+    return {"at_rest": Companion(replace(p, eps=0.0), STATIC_TIME * p.t_end, [fastest])}
+
+
+def _static_drop(p: Params, still) -> dict:
+    """The Laplace jump and the spurious speed of the drop at rest (its companion run)."""
+    if still.status != "ok":
+        why = f"the drop at rest {still.status}: {still.reason}"
         return {"laplace_jump_error": math.nan, "spurious_speed": math.nan,
                 "_why": {"laplace_jump_error": why, "spurious_speed": why}}
-    x, nf = sim.state.x[: sim.nf], sim.nf
-    r = np.linalg.norm(x - x.mean(axis=0), axis=1)
-    jump = pressure_jump(sim.state.p[:nf], sim.state.m[:nf] / sim.state.rho[:nf], r, p.R)
-    return static_metrics(p, jump, float(np.max(fastest.as_arrays()[1])))
+    state, nf = still.sim.state, still.sim.nf  # rows past nf: a surrounding phase
+    r = np.linalg.norm(state.x - state.x[:nf].mean(axis=0), axis=1)
+    jump = pressure_jump(state.p, state.m / state.rho, r, p.R)
+    return static_metrics(p, jump, float(np.max(still.probes[0].as_arrays()[1])))
 
 
 def score(p: Params, t, a, area_drift: float, rho_out: float = 0.0) -> dict:
@@ -201,12 +228,13 @@ def score(p: Params, t, a, area_drift: float, rho_out: float = 0.0) -> dict:
     return out
 
 
-def metrics(p: Params, sim, setup: Setup) -> dict:
+def metrics(p: Params, sim, setup: Setup, companions: dict) -> dict:
     t, a = setup.probes[0].as_arrays()
-    area0 = float(np.sum(setup.particles.mass / setup.particles.rho))
+    fluid = setup.particles.kind == FLUID
+    area0 = float(np.sum(setup.particles.mass[fluid] / setup.particles.rho[fluid]))
     area = float(np.sum(sim.state.m[: sim.nf] / sim.state.rho[: sim.nf]))
-    out = score(p, t, a, (area - area0) / area0)
-    still = _static_drop(p, sim.scheme.name)
+    out = score(p, t, a, (area - area0) / area0, setup.notes.get("rho_out", 0.0))
+    still = _static_drop(p, companions["at_rest"])
     why = {**out.pop("_why", {}), **still.pop("_why", {})}
     out.update(still)
     return {**out, "_why": why} if why else out

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from validation.case import check_gates
-from validation.params import as_dict
+from validation.params import InputError, as_dict
 from validation.probes import Damping, probe_series
 from validation.result import envelope, write_json
 from validation.reuse import cached, code_digest
@@ -69,6 +69,18 @@ class PeerSolver(Solver):
 
     def default_scheme(self) -> str:
         return next(iter(self.schemes_of))
+
+    def check_scheme(self, case, scheme: str | None) -> str:
+        """As any solver's, within the schemes that run ``case`` (its first by default):
+        a scheme without the case's physics is a one-line error."""
+        fits = list(self.schemes(case))
+        if scheme is None:
+            return fits[0] if fits else self.default_scheme()
+        scheme = super().check_scheme(case, scheme)
+        if scheme not in fits:
+            raise InputError(f"--solver {self.name} --scheme {scheme} cannot run "
+                             f"{case.NAME}; allowed there: {', '.join(fits) or 'none'}")
+        return scheme
 
     def counterpart(self, scheme: str) -> str:
         """This suite's scheme whose set-up and gates this peer's ``scheme`` takes."""
@@ -166,24 +178,17 @@ class PeerSolver(Solver):
 
     def run_case(self, case, params, job, key: str, estimate) -> dict:
         """Run ``job`` in the peer and score it by the case; the result, also on disk."""
-        out = Path(job.out)
-        out.mkdir(parents=True, exist_ok=True)
-        settings, arrays, setup = self.scene(case, params, job.scheme)
-        damping = [p for p in setup.probes if isinstance(p, Damping)]
-        settings.update(sample_times=sample_times(setup.probes, params.t_end),
-                        damping=[damping[0].tau, damping[0].until] if damping else None)
-        (out / "scene.json").write_text(json.dumps(settings))
-        np.savez(out / "scene.npz", **arrays)
-        start = time.perf_counter()
-        status, reason, peer, sim = self.spawn(out, job.scheme, setup, PeerScheme(
-            self.counterpart(job.scheme), settings["cutoff"]))
+        out, start = Path(job.out), time.perf_counter()
+        status, reason, peer, sim, setup = self.run_scene(out, case, params, job.scheme,
+                                                          params.t_end)
         wall = time.perf_counter() - start
         metrics, profiles = {}, {}
         if sim is not None:
             from validation.runner import score_run, unfinished
 
-            metrics, profiles, status, reason = score_run(case, params, sim, setup, status,
-                                                          reason, out)
+            metrics, profiles, status, reason = score_run(
+                case, params, sim, setup, status, reason, out,
+                functools.partial(self.run_companion, out, case, job.scheme))
             metrics["unfinished"] = unfinished(status, sim.t, params.t_end)
         result = envelope(
             case, self.name, job.scheme, params, status, reason, metrics,
@@ -194,15 +199,58 @@ class PeerSolver(Solver):
             t_reached=sim.t if sim else 0.0, wall_s=peer.get("wall_s", wall),
             series=probe_series(setup.probes), profiles=profiles,
             scheme_overrides=dict(job.scheme_overrides), input_key=key,
-            **{self.name: peer.get("version", "")})
+            **{self.name: peer.get("version", "")}, **self.described(case, job.scheme))
         result["metric_notes"].update(self.notes(job.scheme, result["metrics"]))
         if estimate:
             result["estimate"] = estimate
         write_json(out / "result.json", result)
         return result
 
-    def spawn(self, out: Path, scheme: str, setup, peer_scheme: PeerScheme) -> tuple:
-        """(status, reason, the peer's status.json, the replayed simulation or None)."""
+    def described(self, case, scheme: str) -> dict:
+        """What a result records of the peer's model beyond its scheme's name."""
+        return {}
+
+    def differs(self, case, scheme: str) -> str:
+        """How ``scheme``, paired with this suite's scheme of the same method, differs
+        from it in ``case`` (a model of its own for physics the pair's names do not
+        cover), so that their gates say nothing of each other there; '' when it does
+        not."""
+        return ""
+
+    def run_companion(self, out: Path, case, scheme: str, name: str, companion):
+        """A companion run of the case (:class:`validation.case.Companion`) in the peer,
+        in its own folder beside the main run's files."""
+        from validation.case import CompanionRun
+
+        status, reason, _, sim, _ = self.run_scene(out / name, case, companion.params,
+                                                   scheme, companion.t_end,
+                                                   companion.probes)
+        if sim is None and status == "ok":
+            status, reason = "failed", f"{self.label} sent no state"
+        return CompanionRun(sim, status, reason, companion.probes)
+
+    def run_scene(self, out: Path, case, params, scheme: str, t_end: float,
+                  probes: list | None = None) -> tuple:
+        """(status, reason, the peer's status.json, the replayed simulation or None, the
+        set-up) of the case at ``params`` run by the peer to ``t_end``, its states fed to
+        ``probes`` (the set-up's own when None)."""
+        out.mkdir(parents=True, exist_ok=True)
+        settings, arrays, setup = self.scene(case, params, scheme)
+        probes = setup.probes if probes is None else probes
+        damping = [p for p in setup.probes if isinstance(p, Damping)]
+        settings.update(t_end=t_end, sample_times=sample_times(probes, t_end),
+                        damping=[damping[0].tau, damping[0].until] if damping else None)
+        (out / "scene.json").write_text(json.dumps(settings))
+        np.savez(out / "scene.npz", **arrays)
+        status, reason, peer, sim = self.spawn(out, scheme, setup, probes,
+                                               PeerScheme(self.counterpart(scheme),
+                                                          settings["cutoff"]))
+        return status, reason, peer, sim, setup
+
+    def spawn(self, out: Path, scheme: str, setup, probes: list,
+              peer_scheme: PeerScheme) -> tuple:
+        """(status, reason, the peer's status.json, the replayed simulation or None): the
+        peer sends the set-up's fluid first, then any surrounding phase."""
         read, write = os.pipe()
         script = Path(__file__).parent / "peers" / self.script
         cmd = [str(Path(self.python()).absolute()), str(script), "--scheme", scheme,
@@ -212,7 +260,8 @@ class PeerSolver(Solver):
                                     pass_fds=(write,), env=self.environment())
             os.close(write)
             with os.fdopen(read, "rb") as pipe:
-                sim = replay(pipe, setup, peer_scheme)
+                sim = replay(pipe, setup.domain.dim, probes, peer_scheme,
+                             setup.particles.n_fluid)
             rc = proc.wait()
         status_file = out / "status.json"
         peer = json.loads(status_file.read_text()) if status_file.exists() else {}

@@ -83,13 +83,16 @@ def _read(pipe):
     return head, np.frombuffer(body, dtype=np.float64).reshape(rows, cols)
 
 
-def replay(pipe, setup, scheme: PeerScheme) -> Replayed | None:
-    """Feed each sample read from ``pipe`` to the probes of ``setup``; the simulation as
+def replay(pipe, dim: int, probes: list, scheme: PeerScheme,
+           nf: int | None = None) -> Replayed | None:
+    """Feed each sample read from ``pipe`` to ``probes`` (a damping among them is the
+    peer's to apply); the ``dim``-dimensional simulation as
     the last sample left it (None when the peer sent none). Each sample is a header
     [t, dt, final, rows, columns] and the fluid's rows x, v (one column per axis), rho,
-    p, m, all float64; the final sample is the state where the run ended."""
-    dim = setup.domain.dim
-    sim, probes = None, [p for p in setup.probes if not isinstance(p, Damping)]
+    p, m, all float64; the final sample is the state where the run ended. The first
+    ``nf`` rows (all when None) are the case's fluid, any after them a surrounding
+    phase that the peer needed."""
+    sim, probes = None, [p for p in probes if not isinstance(p, Damping)]
     while True:
         head, data = _read(pipe)
         if head is None:
@@ -97,7 +100,8 @@ def replay(pipe, setup, scheme: PeerScheme) -> Replayed | None:
         state = State(x=data[:, :dim].copy(), v=data[:, dim:2 * dim].copy(),
                       rho=data[:, 2 * dim].copy(), p=data[:, 2 * dim + 1].copy(),
                       m=data[:, 2 * dim + 2].copy())
-        sim = Replayed(t=float(head[0]), dt=float(head[1]), nf=len(data), state=state,
+        sim = Replayed(t=float(head[0]), dt=float(head[1]), nf=len(data) if nf is None
+                       else nf, state=state,
                        scheme=scheme)
         for probe in probes:  # the final state too: a probe takes a time only once
             probe(sim)

@@ -7,9 +7,18 @@ the case's size with SPlisHSPlasH's own boundary particles (Akinci et al. 2012) 
 case's density, gravity and viscosity (``peers/splishsplash_case.py``).
 
 It imports only with the system's GL libraries preloaded (``apt-get install libgl1
-libopengl0``). It expresses the 2D cases in a closed box (no periodic axis: it has no
-periodic boundaries), without surface tension, whose probes it can feed. Its DFSPH keeps
+libopengl0``). It expresses the 2D cases without a periodic axis (it has no periodic
+boundaries) whose probes it can feed; a case without walls has none. Its DFSPH keeps
 no pressure field, so a metric of pressure is not available from it.
+
+Surface tension is its implicit model of Jeske et al. (2023), written for its pressure
+solvers, with the case's sigma as its coefficient. None of its models takes the
+physical sigma: run with sigma itself, the circular drop at rest of the oscillating-drop
+case holds 1% (Jeske et al. 2023, Akinci et al. 2013, Becker & Teschner 2007) or 62%
+(He et al. 2014) of the Laplace jump sigma / R in its WCSPH, and its DFSPH drop
+oscillates with 4.7 times the Rayleigh-Lamb period (Jeske et al. 2023; the others are
+all but still), measured at R / 20. Its drop is then a second opinion on the pressure
+solver and the drop's stability, never on this suite's surface tension.
 """
 
 from __future__ import annotations
@@ -24,6 +33,7 @@ from validation.solvers.replay import replayable
 
 GL_LIBRARIES = ("libGLdispatch.so.0", "libGLX.so.0", "libOpenGL.so.0", "libGL.so.1")
 LIB_DIRS = ("/usr/lib/x86_64-linux-gnu", "/usr/lib64", "/usr/lib")
+TENSION = "jeske2023"  # its surface-tension model for a case with sigma > 0
 NO_PRESSURE = ("dfsph",)  # its solver keeps p / rho^2 only while it iterates
 
 
@@ -60,7 +70,7 @@ class SPlisHSPlasH(PeerSolver):
     def expresses(self, case) -> bool:
         setup = case.setup(case.Params(), "dfsph")
         return setup.domain.dim == 2 and not any(setup.domain.periodic) and \
-            replayable(setup.probes) and not setup.scheme_options.get("sigma", 0.0)
+            replayable(setup.probes)
 
     def scene(self, case, params, scheme: str) -> tuple:
         from sph.eos import start_at_pressure
@@ -77,9 +87,20 @@ class SPlisHSPlasH(PeerSolver):
         settings = {"dx": params.dx, "rho0": cfg.rho0, "nu": cfg.nu, "c0": cfg.c0_factor * cfg.U,
                     "gravity": list(cfg.gravity), "g": math.hypot(*cfg.gravity),
                     "t_end": params.t_end, "lo": list(setup.domain.lo),
-                    "hi": list(setup.domain.hi),
+                    "hi": list(setup.domain.hi), "walls": cfg.walls != "none",
+                    "sigma": cfg.sigma, "tension": TENSION,
                     "cutoff": 2.0 * params.dx}  # SPlisHSPlasH's support radius: 4 r
         return settings, {"fluid": columns[fluid]}, setup
+
+    def described(self, case, scheme: str) -> dict:
+        sigma = case.setup(case.Params(), "dfsph").scheme_options.get("sigma", 0.0)
+        return {"surface_tension": "Jeske et al. 2023"} if sigma else {}
+
+    def differs(self, case, scheme: str) -> str:
+        if not self.described(case, scheme):
+            return ""
+        return ("its surface tension (Jeske et al. 2023) takes a model coefficient, not "
+                "the physical sigma")
 
     def notes(self, scheme: str, metrics: dict) -> dict:
         if scheme not in NO_PRESSURE:

@@ -11,9 +11,18 @@ exponent, the artificial viscosity), and runs them with one of PySPH's own schem
   has), the Hughes-Graham wall correction, Monaghan's artificial viscosity and a
   laminar viscosity;
 * ``edac``: ``EDACScheme`` (Ramachandran & Puri 2019), entropically damped artificial
-  compressibility, with the free-surface form (background pressure 0).
+  compressibility, with the free-surface form (background pressure 0);
+* ``csf``: PySPH's two-phase surface-tension equations of Morris (2000) (its
+  ``get_surface_tension_equations``, the form its oscillating-rod example runs):
+  summation density, Tait EOS over the background pressure rho0 c0^2, the colour
+  function (1 in the case's fluid, 0 in the surrounding phase) smoothed, its gradient
+  and curvature, Morris's pressure and viscous forces and the CSF force, advanced by
+  its predictor-corrector with the transport-velocity step. The state it sends holds
+  the case's fluid, then the surrounding phase.
 
-Wendland C2 (PySPH's ``WendlandQuintic``) at the scene's h / dx. After every step that
+The scene names the kernel and h / dx: Wendland C2 (PySPH's ``WendlandQuintic``) at
+this suite's h / dx, or for ``csf`` the quintic spline at h = 1.5 dx of PySPH's
+example. After every step that
 reaches a sample time the fluid state goes down the pipe named by ``--pipe`` (a header
 [t, dt, final, rows, columns] and the rows x, v, rho, p, m of the fluid particles, all
 float64);
@@ -49,31 +58,118 @@ def scheme_of(s, name):
                       pb=0.0, gx=gx, gy=gy, h=h, alpha=s["alpha"], clamp_p=False)
 
 
+TENSION_PROPS = ["V", "color", "scolor", "cx", "cy", "cz", "cx2", "cy2", "cz2", "nx", "ny",
+                 "nz", "ddelta", "uhat", "vhat", "what", "auhat", "avhat", "awhat", "ax",
+                 "ay", "az", "wij", "vmag2", "N", "wij_sum", "rho0", "u0", "v0", "w0", "x0",
+                 "y0", "z0", "kappa", "arho", "nu", "wg", "ug", "vg", "pi00", "pi01",
+                 "pi02", "pi10", "pi11", "pi12", "pi20", "pi21", "pi22", "alpha"]
+
+
 def time_step(s, name):
-    h = s["hdx"] * s["dx"]
+    """The smallest of the acoustic, gravity, viscous and capillary (Brackbill et al.
+    1992) limits, each with PySPH's usual factor."""
+    h = smoothing(s)
     limits = [0.25 * h / (s["c0"] * (1 + 0.1)), 0.25 * math.sqrt(h / max(s["g"], 1e-12))]
     if s["nu"] > 0:
         limits.append(0.125 * h * h / s["nu"])
+    if s.get("sigma"):
+        limits.append(0.25 * math.sqrt(s["rho0"] * h ** 3 / (2 * math.pi * s["sigma"])))
     return min(limits)
 
 
+def kernel_of(s):
+    """The scene's kernel: ``quintic`` (the quintic spline) or ``wendland`` (C2)."""
+    from pysph.base.kernels import QuinticSpline, WendlandQuintic
+
+    return QuinticSpline(dim=2) if s["kernel"] == "quintic" else WendlandQuintic(dim=2)
+
+
+def smoothing(s):
+    return s["hdx"] * s["dx"]
+
+
+def tension_equations(s):
+    from pysph.sph.surface_tension import get_surface_tension_equations
+
+    h = smoothing(s)
+    return get_surface_tension_equations(
+        ["fluid"], ["solid"], "morris", s["rho0"], s["rho0"] * s["c0"] ** 2, s["c0"], 0,
+        1.0, 1.0, s["nu"], s["sigma"], 2, 0.01 / h, s["gamma"], real=True)
+
+
+def tension_arrays(s, arrays, h):
+    """The case's fluid (colour 1) and its surrounding phase (colour 0) as one PySPH
+    fluid, and the walls, with the properties its surface-tension equations use."""
+    from pysph.base.utils import get_particle_array
+
+    f = np.vstack([arrays["fluid"], arrays["outer"]])
+    w = arrays["wall"]
+    fluid = get_particle_array(name="fluid", x=f[:, 0], y=f[:, 1], u=f[:, 2], v=f[:, 3],
+                               rho=f[:, 4], m=f[:, 6], h=h, cs=s["c0"],
+                               additional_props=TENSION_PROPS,
+                               constants={"max_ddelta": np.zeros(1)})
+    fluid.color[: len(arrays["fluid"])] = 1.0
+    fluid.alpha[:] = s["sigma"]
+    fluid.nu[:] = s["nu"]
+    solid = get_particle_array(name="solid", x=w[:, 0], y=w[:, 1], rho=w[:, 4], m=w[:, 6],
+                               h=h, cs=s["c0"], additional_props=TENSION_PROPS)
+    at_rest(s, [fluid, solid], np.concatenate([f[:, 4], w[:, 4]]))
+    return [fluid, solid]
+
+
+def at_rest(s, arrays, rho):
+    """Masses m_i = rho_i / sum_j W_ij, with which PySPH's summation density starts at
+    each particle's own density on the rings (their areas as its kernel sums them)."""
+    from pysph.sph.equation import Group
+    from pysph.sph.surface_tension import SummationDensitySourceMass
+    from pysph.tools.sph_evaluator import SPHEvaluator
+
+    names = [a.name for a in arrays]
+    for a in arrays:
+        a.m[:] = 1.0
+    SPHEvaluator(arrays, [Group([SummationDensitySourceMass(dest=n, sources=names)
+                                 for n in names])], dim=2,
+                 kernel=kernel_of(s)).evaluate()
+    start = 0
+    for a in arrays:
+        target = rho[start:start + a.get_number_of_particles()]
+        a.m[:] = target / a.rho
+        a.rho[:] = target
+        start += len(target)
+
+
 def app_class(s, arrays, name, pipe):
-    from pysph.base.kernels import WendlandQuintic
     from pysph.base.nnps import DomainManager
     from pysph.base.utils import get_particle_array
     from pysph.solver.application import Application
 
-    h = s["hdx"] * s["dx"]
+    h = smoothing(s)
     times = list(s["sample_times"])
 
     class Case(Application):
         def create_scheme(self):
-            return scheme_of(s, name)
+            return None if name == "csf" else scheme_of(s, name)
 
         def configure_scheme(self):
-            self.scheme.configure_solver(kernel=WendlandQuintic(dim=2), tf=s["t_end"],
-                                         dt=time_step(s, name), adaptive_timestep=False,
-                                         pfreq=10**9)
+            if name != "csf":
+                self.scheme.configure_solver(kernel=kernel_of(s), tf=s["t_end"],
+                                             dt=time_step(s, name),
+                                             adaptive_timestep=False, pfreq=10**9)
+
+        def create_solver(self):
+            if name != "csf":
+                return super().create_solver()
+            from pysph.solver.solver import Solver
+            from pysph.sph.integrator import PECIntegrator
+            from pysph.sph.integrator_step import TransportVelocityStep
+
+            return Solver(kernel=kernel_of(s), dim=2,
+                          integrator=PECIntegrator(fluid=TransportVelocityStep()),
+                          dt=time_step(s, name), tf=s["t_end"], adaptive_timestep=False,
+                          pfreq=10**9)
+
+        def create_equations(self):
+            return tension_equations(s) if name == "csf" else super().create_equations()
 
         def create_domain(self):
             lo, hi = s["lo"], s["hi"]
@@ -82,6 +178,8 @@ def app_class(s, arrays, name, pipe):
             return DomainManager(xmin=lo[0], xmax=hi[0], periodic_in_x=True)
 
         def create_particles(self):
+            if name == "csf":
+                return tension_arrays(s, arrays, h)
             f, w = arrays["fluid"], arrays["wall"]
             fluid = get_particle_array(name="fluid", x=f[:, 0], y=f[:, 1], u=f[:, 2],
                                        v=f[:, 3], rho=f[:, 4], p=f[:, 5], m=f[:, 6], h=h)

@@ -7,9 +7,12 @@ It reads ``scene.json`` and ``scene.npz`` from the working folder.
 * Tank: SPlisHSPlasH's unit box scaled to the case's box widened by half a spacing on
   each side. Its boundary particles (Akinci et al. 2012) sit on the wall's surface, a
   whole spacing from the first fluid row, where the case's first row lies half a
-  spacing from its wall.
-* Fluid: a block that SPlisHSPlasH fills with exactly the case's lattice, its particles
-  then moved to the case's own positions and velocities (the masses stay its own).
+  spacing from its wall. A case without walls has none.
+* Fluid: blocks that SPlisHSPlasH fills with as many particles as the case's fluid (one
+  block of exactly the case's lattice where the fluid is one), its particles then moved
+  to the case's own positions and velocities (the masses stay its own).
+* Surface tension, for a case with sigma > 0: the model the scene names (Jeske et al.
+  2023 by default, ``validation/solvers/splishsplash.py``) with sigma as coefficient.
 * Particle radius dx / 2, Wendland C2 (2D) kernel, the case's density, gravity and
   kinematic viscosity (SPlisHSPlasH's standard viscosity, on the walls too; none for an
   inviscid case), CFL time steps of at most 5 ms (and 0.4 dx / c0 for WCSPH).
@@ -39,6 +42,7 @@ import numpy as np
 import pysplishsplash as sph
 
 METHODS = {"wcsph": 0, "iisph": 3, "dfsph": 4}
+TENSION = {"becker2007": 1, "akinci2013": 2, "he2014": 3, "jeske2023": 4}
 # what its "pressure" field holds, in units of p: IISPH keeps p / rho0 (measured: in the
 # settled column it is rho0 g (H - y) / rho0 to 4%), WCSPH p itself
 PRESSURE_UNIT = {"wcsph": "1", "iisph": "rho0"}
@@ -47,28 +51,68 @@ _capsule.restype = ctypes.c_void_p
 _capsule.argtypes = [ctypes.py_object, ctypes.c_char_p]
 
 
-def block(fluid, dx):
-    """(start, end) of a FluidBlock that SPlisHSPlasH fills with exactly the case's
-    lattice: its regular sampling puts a particle every 2 r = dx from one spacing past
-    the start to one spacing before the end."""
+def shapes(n: int) -> list:
+    """Block shapes [(columns, rows)] holding ``n`` particles in all, each at least 2 by
+    2 (SPlisHSPlasH leaves a block of one row or column empty): one near-square block,
+    and a block of two rows beside it where ``n`` has no such factors."""
+    for extra in (0, *range(2, n // 2)):
+        m = n - 2 * extra
+        sides = [a for a in range(2, int(math.isqrt(m)) + 1) if m % a == 0]
+        if sides:
+            return [(m // sides[-1], sides[-1])] + ([(extra, 2)] if extra else [])
+    raise SystemExit(f"{n} fluid particles cannot be laid out in blocks")
+
+
+def blocks(fluid, dx):
+    """[(start, end)] of the FluidBlocks that SPlisHSPlasH fills with as many particles
+    as the case's fluid: its regular sampling puts a particle every 2 r = dx from one
+    spacing past a block's start to one spacing before its end. A fluid that is one
+    lattice block is that block; any other (a disc of rings) is a set of blocks whose
+    particles :func:`place` then moves to the case's own."""
     counts = [len(np.unique(np.round(fluid[:, k] / dx, 3))) for k in (0, 1)]
-    if counts[0] * counts[1] != len(fluid):
-        raise SystemExit(f"the case's fluid is not one lattice block ({len(fluid)} "
-                         f"particles on {counts[0]} x {counts[1]} rows)")
     start = fluid[:, :2].min(axis=0) - dx
-    return start, start + (np.array(counts) + 1.25) * dx
+    lattice = counts[0] * counts[1] == len(fluid) and min(counts) >= 2
+    out = []
+    for shape in [tuple(counts)] if lattice else shapes(len(fluid)):
+        out.append((start, start + (np.array(shape) + 1.25) * dx))
+        start = start + np.array([0.0, (shape[1] + 2) * dx])
+    return out
+
+
+def tension(s) -> dict:
+    """The material's surface-tension model: the one the scene names (an index of
+    SPlisHSPlasH's list, :data:`TENSION`) with the case's sigma as its coefficient, or
+    none for a case without surface tension."""
+    if not s.get("sigma"):
+        return {"surfaceTensionMethod": 0}
+    return {"surfaceTensionMethod": TENSION[s["tension"]], "surfaceTension": s["sigma"],
+            "surfaceTensionBoundary": 0.0}
+
+
+def walls(s) -> list:
+    """SPlisHSPlasH's unit box scaled to the case's box widened by half a spacing on
+    each side (its boundary particles sit a whole spacing from the first fluid row), or
+    none for a case without walls."""
+    if not s["walls"]:
+        return []
+    r = 0.5 * s["dx"]
+    lo, hi = np.array(s["lo"]) - r, np.array(s["hi"]) + r
+    box = os.path.join(os.path.dirname(sys.executable), "data", "models", "UnitBox.obj")
+    return [{"geometryFile": box, "translation": [*((lo + hi) / 2), 0.0],
+             "rotationAxis": [1, 0, 0], "rotationAngle": 0, "scale": [*(hi - lo), 1.0],
+             "isDynamic": False, "isWall": True, "mapInvert": True, "mapThickness": 0.0,
+             "mapResolution": [40, 40, 20]}]
 
 
 def scene(s, name):
-    r = 0.5 * s["dx"]
-    lo, hi = np.array(s["lo"]) - r, np.array(s["hi"]) + r  # walls a spacing from the fluid
-    start, end = block(np.load("scene.npz")["fluid"], s["dx"])
-    box = os.path.join(os.path.dirname(sys.executable), "data", "models", "UnitBox.obj")
     c0 = s["c0"]
     dt_max = min(0.005, 0.4 * s["dx"] / c0 if name == "wcsph" else 1.0)
+    fluid = [{"denseMode": 0, "start": [*start, -1.0], "end": [*end, 1.0],
+              "translation": [0.0, 0.0, 0.0], "scale": [1, 1, 1]}
+             for start, end in blocks(np.load("scene.npz")["fluid"], s["dx"])]
     return {
         "Configuration": {
-            "pause": False, "sim2D": True, "particleRadius": r,
+            "pause": False, "sim2D": True, "particleRadius": 0.5 * s["dx"],
             "simulationMethod": METHODS[name], "kernel": 1, "gradKernel": 1,
             "gravitation": [*s["gravity"], 0.0], "cflMethod": 1, "cflFactor": 0.5,
             "cflMaxTimeStepSize": dt_max, "boundaryHandlingMethod": 0,
@@ -79,14 +123,9 @@ def scene(s, name):
                        "viscosityMethod": 1 if s["nu"] > 0 else 0,
                        "viscosity": s["nu"], "viscosityBoundary": s["nu"],
                        "vorticityMethod": 0, "stiffness": s["rho0"] * c0 * c0 / 7.0,
-                       "exponent": 7}],
-        "RigidBodies": [{"geometryFile": box, "translation": [*((lo + hi) / 2), 0.0],
-                         "rotationAxis": [1, 0, 0], "rotationAngle": 0,
-                         "scale": [*(hi - lo), 1.0], "isDynamic": False, "isWall": True,
-                         "mapInvert": True, "mapThickness": 0.0,
-                         "mapResolution": [40, 40, 20]}],
-        "FluidBlocks": [{"denseMode": 0, "start": [*start, -1.0], "end": [*end, 1.0],
-                         "translation": [0.0, 0.0, 0.0], "scale": [1, 1, 1]}],
+                       "exponent": 7, **tension(s)}],
+        "RigidBodies": walls(s),
+        "FluidBlocks": fluid,
     }
 
 
