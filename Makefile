@@ -9,7 +9,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 export WM_PROJECT_DIR ?= /usr/share/openfoam
 
-.PHONY: test validate bench openfoam-refs gerris-refs regression-update ledger lint clean tools
+.PHONY: test validate bench docs openfoam-refs gerris-refs regression-update ledger lint clean tools
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -37,6 +37,12 @@ validate: $(STAMP) tools
 # PySPH goes into its own .venv-peers (created by the benchmark), never into .venv.
 bench: $(STAMP)
 	$(PY) -m validation bench $(if $(QUICK),--quick,)
+
+# after a validate (and a bench): the measured tables of docs/results.md, the generated
+# blocks of the README and the docs, and the summary picture, from reports/
+docs: $(STAMP)
+	$(PY) -m validation report --markdown docs/results.md \
+		--blocks README.md docs/schemes.md docs/bench.md --picture docs/summary.png
 
 openfoam-refs: $(STAMP) tools
 	$(PY) -m validation openfoam-refs

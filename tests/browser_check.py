@@ -25,7 +25,13 @@ f.onload = () => {
       undecoded: imgs.filter(i => !(i.naturalWidth > 0)).map(i => i.getAttribute("src")),
       gate_rows: [...d.querySelectorAll("table.gates")].map(
         t => t.querySelectorAll("tr").length - 1),
-      h1: d.querySelectorAll("h1").length}); });
+      h1: d.querySelectorAll("h1").length,
+      matrix: (t => t ? {first: d.querySelector("table") === t,
+                         methods: t.rows[0].querySelectorAll("th.m").length,
+                         cases: [...t.rows].slice(1).map(r => r.cells[0].textContent),
+                         cells: [...t.rows].slice(1).map(
+                           r => r.querySelectorAll("td[data-method]").length)}
+                     : null)(d.getElementById("verdict-matrix"))}); });
 };
 f.src = page; document.body.appendChild(f);
 </script></body></html>"""
@@ -49,7 +55,9 @@ def serve(folder: Path):
 
 
 def inspect(browser: str, folder: Path, server, page: str, profile: Path) -> dict:
-    """{"images", "undecoded", "gate_rows", "h1", "console_errors"} of ``page``."""
+    """{"images", "undecoded", "gate_rows", "h1", "matrix", "console_errors"} of
+    ``page`` ("matrix": the verdict matrix's methods, cases and cells per row, and
+    whether it is the page's first table; null when the page has none)."""
     (folder / "_check.html").write_text(HARNESS)
     url = f"http://127.0.0.1:{server.server_address[1]}/_check.html?page={page}"
     proc = subprocess.run([browser, *FLAGS, f"--user-data-dir={profile}", "--dump-dom", url],

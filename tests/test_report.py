@@ -114,6 +114,7 @@ def test_pages_load_in_headless_chromium(quick_report):
             assert not seen["console_errors"], (name, seen["console_errors"])
             if name == "index":
                 assert seen["gate_rows"], "the summary page has a gate table"
+                _check_matrix(seen["matrix"], work)
     finally:
         server.shutdown()
     flags = ["--headless", "--no-sandbox", "--disable-gpu", "--allow-file-access-from-files"]
@@ -121,6 +122,20 @@ def test_pages_load_in_headless_chromium(quick_report):
     subprocess.run([browser, *flags, f"--screenshot={shot}", "--window-size=1200,2400",
                     (reports / "index.html").as_uri()], capture_output=True, timeout=120)
     assert shot.exists() and shot.stat().st_size > 10_000
+
+
+def _check_matrix(matrix: dict, work: Path) -> None:
+    """The summary page opens on the verdict matrix, with a cell for every case and
+    every method that ran it at its gate resolution."""
+    from validation.verdict import method
+
+    runs = json.loads((work / "reports" / "results.json").read_text())["runs"]
+    gated = [r for r in runs if r.get("group") == "sweep" and r.get("gated")]
+    methods = {method(r) for r in gated}
+    assert matrix and matrix["first"], "the summary page opens on the verdict matrix"
+    assert matrix["methods"] == len(methods) and len(methods) >= 8
+    assert matrix["cases"] == [c for c in case_names() if any(r["case"] == c for r in gated)]
+    assert matrix["cells"] == [len(methods)] * len(matrix["cases"])
 
 
 def test_report_command_rewrites_the_pages_from_results_json(quick_report):

@@ -116,7 +116,10 @@ def test_the_variants_table_links_each_gated_run(tmp_path, monkeypatch):
 
 
 def test_the_readme_block_is_rewritten_between_its_markers_only(tmp_path, monkeypatch):
-    from validation.report.markdown import BEGIN, END, write_markdown
+    from validation.report.blocks import VARIANTS
+    from validation.report.markdown import write_markdown
+
+    BEGIN, END = VARIANTS
 
     monkeypatch.chdir(tmp_path)
     runs = [{"case": "dam_break", "solver": "sph", "scheme": "muller", "variant": "clamped",
@@ -137,7 +140,8 @@ def test_the_readme_block_is_rewritten_between_its_markers_only(tmp_path, monkey
 
 
 def test_the_speed_block_comes_from_bench_json(tmp_path):
-    from validation.report.markdown import SPEED, write_markdown
+    from validation.report.blocks import SPEED
+    from validation.report.markdown import write_markdown
 
     bench = {"quick": False, "machine": {"cpu": "cpu-x", "cores": 2},
              "targets": {"roofline_multiple": {"limit": 3.0, "bound": "<="}},

@@ -136,9 +136,12 @@ def _parser() -> argparse.ArgumentParser:
     rep = sub.add_parser("report", help="rewrite the report from reports/results.json")
     rep.add_argument("--markdown", metavar="FILE",
                      help="also write the measured tables as Markdown to FILE")
-    rep.add_argument("--readme", metavar="FILE",
-                     help="with --markdown: also rewrite the measured block of the scheme "
-                          "variants in FILE (between its markers)")
+    rep.add_argument("--blocks", metavar="FILE", nargs="+", default=[],
+                     help="with --markdown: also rewrite the generated blocks (verdicts, "
+                          "variants, DFSPH, speed) in each FILE, between their markers")
+    rep.add_argument("--picture", metavar="PNG",
+                     help="with --markdown: also write the verdict-matrix picture to PNG "
+                          "(the verdict block shows it)")
     led = sub.add_parser("ledger", help="rewrite each case's known_failures.toml from the "
                          "failing gates of reports/results.json, spreads measured")
     led.add_argument("--results", default="reports/results.json", metavar="FILE",
@@ -287,7 +290,7 @@ def _preflight(case, params, solver, job, args):
 
 
 def cmd_report(folder: Path = Path("reports"), markdown: str | None = None,
-               readme: str | None = None) -> int:
+               blocks: tuple = (), picture: str | None = None) -> int:
     """The report from an existing results.json, without running anything."""
     import json
 
@@ -304,7 +307,9 @@ def cmd_report(folder: Path = Path("reports"), markdown: str | None = None,
     if markdown:
         from validation.report.markdown import write_markdown
 
-        print(f"wrote {write_markdown(data, Path(markdown), Path(readme) if readme else None)}")
+        written = write_markdown(data, Path(markdown), [Path(b) for b in blocks],
+                                 folder / "bench.json", Path(picture) if picture else None)
+        print(f"wrote {written}")
     return 0
 
 
@@ -334,7 +339,7 @@ def _dispatch(args, argv) -> int:
                         max_memory=_bound("--max-memory", args.max_memory),
                         dry_run=args.dry_run, scheduler=args.scheduler)
     if args.command == "report":
-        return cmd_report(markdown=args.markdown, readme=args.readme)
+        return cmd_report(markdown=args.markdown, blocks=args.blocks, picture=args.picture)
     if args.command == "sweep":
         from validation.sweep import run_sweep
 

@@ -9,9 +9,10 @@ import numpy as np
 REFERENCE_DIR = Path(__file__).resolve().parent / "reference"
 
 
-def load_table(name: str) -> tuple[dict[str, np.ndarray], list[str]]:
-    """Columns of ``name``.csv by header name, and its '#' header lines (the citation)."""
-    path = REFERENCE_DIR / f"{name}.csv"
+def load_table(name) -> tuple[dict[str, np.ndarray], list[str]]:
+    """Columns of ``name``.csv by header name, and its '#' header lines (the citation);
+    ``name`` is a table of ``validation/reference`` or the path of a case's own."""
+    path = name if isinstance(name, Path) else REFERENCE_DIR / f"{name}.csv"
     header, rows, columns = [], [], None
     for line in path.read_text().splitlines():
         if line.startswith("#"):

@@ -18,6 +18,7 @@ from validation.ledger import chaotic
 from validation.references import source_of
 from validation.report import analysis as A
 from validation.report import plots as P
+from validation.report.prose import prose
 from validation.report.snapshots import snapshot_figure
 from validation.solvers.registry import grid_solvers, of, peers
 from validation.stability import stability_maps
@@ -46,7 +47,8 @@ def _env():
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
                              autoescape=jinja2.select_autoescape(["html"]))
     env.filters["num"] = _num
-    env.globals.update(method=A.method, across=A.across, verdict_class=verdict_class)
+    env.globals.update(method=A.method, across=A.across, verdict_class=verdict_class,
+                       short=P.SHORT)
     return env
 
 
@@ -75,7 +77,7 @@ def case_page(name: str, runs: list, folder: Path) -> dict:
     cheapest = [(t, {m: A.cheapest_to(rs, t) for m, rs in groups.items()}) for t in targets]
     return {
         "name": name,
-        "doc": (case.__doc__ or "").strip(),
+        "doc": prose(case.__doc__ or ""),
         "primary": case.PRIMARY,
         "metrics_doc": case.METRICS,
         "gates": case.GATES,
@@ -155,6 +157,7 @@ def write_report(results: list, summary: dict, folder: Path, cross: list,
                 page=page, summary=summary))
             pages.append(page)
     prov = next((r["provenance"] for r in results if "provenance" in r), {})
+    matrix = A.verdict_matrix(sweep, folder)
     index = folder / "index.html"
     index.write_text(env.get_template("index.html.j2").render(
         pages=pages, runs=sweep, summary=summary,
@@ -165,6 +168,7 @@ def write_report(results: list, summary: dict, folder: Path, cross: list,
                         if g.get("counts") and g["verdict"] == v]
                     for v in ("new failure", "beyond bound", "fixed")},
         known=A.known_groups(sweep),
+        matrix=matrix, matrix_png=P.verdict_matrix(matrix, folder / "verdict_matrix.png"),
         variants=A.variants_table(results, folder),
         time_to_accuracy=A.time_to_accuracy(sweep),
         provenance=prov))

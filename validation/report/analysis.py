@@ -11,7 +11,7 @@ import numpy as np
 from validation.case import case_names, get_case
 from validation.ledger import case_verdict
 from validation.solvers.registry import of
-from validation.verdict import across, counted, method
+from validation.verdict import RED, across, counted, method
 
 CLASSES = ("stable, accurate", "stable, inaccurate", "unstable", "too slow")
 
@@ -249,3 +249,61 @@ def variants_table(results: list, folder) -> list:
             rows.append({"variant": v, "options": named[v], "cells": cells})
         out.append({"scheme": scheme, "cases": cases, "rows": rows})
     return out
+
+
+MATRIX_CLASSES = {"pass": "pass", "known failure": "known", "new failure": "fail",
+                  "passes (not counted)": "peer", "fails (not counted)": "peerfail",
+                  "no gate": "", "not run": "none"}
+
+
+def cell_verdict(r: dict | None) -> str:
+    """A run's verdict as one word: the worst of its counted gates (a new failure, a
+    failure beyond its bound or a fixed ledger entry reads "new failure"), or for a
+    solver whose gates never count (a peer) whether they pass."""
+    if r is None:
+        return "not run"
+    if not of(r).judged:
+        gates = r.get("gates", [])
+        if not gates:
+            return "no gate"
+        return "passes (not counted)" if all(g["pass"] for g in gates) else \
+            "fails (not counted)"
+    verdicts = {g.get("verdict") for g in r.get("gates", []) if g.get("counts")}
+    if verdicts & set(RED):
+        return "new failure"
+    if "known failure" in verdicts:
+        return "known failure"
+    return "pass" if verdicts else "no gate"
+
+
+def verdict_matrix(sweep: list, folder) -> dict:
+    """The cases against the methods (this suite's schemes and variants, the grid
+    solvers, the peers, in the registry's order): each cell the gated run's main error,
+    its verdict (:func:`cell_verdict`) and a link to its result."""
+    import os
+
+    from validation.solvers.registry import all_solvers
+
+    gated = [r for r in sweep if r.get("gated")]
+    order = {s.name: k for k, s in enumerate(all_solvers())}
+    methods = sorted({method(r) for r in gated},
+                     key=lambda m: (order.get(_solver_of(gated, m), 99), m))
+    rows = []
+    for name in case_names():
+        if not any(r["case"] == name for r in gated):
+            continue
+        cells = []
+        for m in methods:
+            r = next((r for r in gated if r["case"] == name and method(r) == m), None)
+            verdict = cell_verdict(r)
+            link = os.path.relpath(Path(r["out"]) / "result.json", folder) \
+                if r is not None and r.get("out") else ""
+            cells.append({"method": m, "verdict": verdict, "cls": MATRIX_CLASSES[verdict],
+                          "error": error(r) if r else math.nan, "link": link,
+                          "status": r["status"] if r else ""})
+        rows.append({"case": name, "metric": get_case(name).PRIMARY, "cells": cells})
+    return {"methods": methods, "rows": rows}
+
+
+def _solver_of(runs: list, m: str) -> str:
+    return next(r["solver"] for r in runs if method(r) == m)

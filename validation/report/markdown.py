@@ -151,7 +151,7 @@ def _maps(data: dict) -> list[str]:
 
 
 def variants_block(data: dict) -> str:
-    """The measured part of the README's section on scheme variants."""
+    """The measured part of the section on scheme variants (docs/schemes.md)."""
     sweep = [r for r in data["runs"] if r.get("group") == "sweep"]
     s = data["summary"]
     return "\n".join([
@@ -176,7 +176,7 @@ def _time_to_accuracy(sweep: list) -> list[str]:
 
 
 def dfsph_block(data: dict) -> str:
-    """The measured part of the README's section on dfsph: each case at its gate
+    """The measured part of the section on dfsph (docs/schemes.md): each case at its gate
     resolution, and the time to accuracy of every method."""
     sweep = [r for r in data["runs"] if r.get("group") == "sweep"]
     s = data["summary"]
@@ -227,138 +227,15 @@ def markdown(data: dict) -> str:
     return "\n".join(out) + "\n"
 
 
-BEGIN, END = "<!-- measured variants: begin -->", "<!-- measured variants: end -->"
-SPEED = ("<!-- measured speed: begin -->", "<!-- measured speed: end -->")
-DFSPH = ("<!-- measured dfsph: begin -->", "<!-- measured dfsph: end -->")
-
-
-def speed_block(bench: dict) -> str:
-    """The measured part of the README's speed section, from ``reports/bench.json``:
-    every target with its figure, and the roofline's bandwidth, flop rate and step
-    multiple at each thread count."""
-    m = bench.get("machine", {})
-    lines = [f"Measured by `make bench`{' (quick: a pipeline check)' if bench.get('quick') else ''}"
-             f" on {m.get('cpu', '?')}, {m.get('cores', '?')} cores:", "",
-             "| target | measured | limit | met |", "| --- | --- | --- | --- |"]
-    for name, v in bench.get("verdicts", {}).items():
-        target = bench.get("targets", {}).get(name.split(" ")[0], {})
-        limit = f"{target.get('bound', '')} {_num(target.get('limit'))}" if target else "—"
-        met = "yes" if v.get("met") else "no"
-        if v.get("front_no_worse") is False:
-            met += ", front error worse"
-        lines.append(f"| {name} | {_num(v.get('value'))} | {limit} | {met} |")
-    roof = bench.get("roofline")
-    if roof:
-        lines += ["", "| threads | bandwidth (GB/s) | peak flop rate (GFLOP/s) | pair loops' "
-                  "flop rates (GFLOP/s) | step / roofline bound | step / bound with the peak "
-                  "rate |", "| --- | --- | --- | --- | --- | --- |"]
-        for t, mult in roof["step_multiple"].items():
-            loops = ", ".join(f"{k} {_num(v / 1e9)}"
-                              for k, v in roof.get("pair_loop_flops_per_s", {}).get(t, {}).items())
-            lines.append(f"| {t} | {_num(roof['bandwidth_bytes_per_s'][t] / 1e9)} | "
-                         f"{_num(roof['flops_per_s'][t] / 1e9)} | {loops or '—'} | {_num(mult)} | "
-                         f"{_num(roof.get('step_multiple_peak', {}).get(t))} |")
-    fusion = bench.get("fused_pass")
-    if fusion:
-        lines += ["", "| fused pass, threads | two passes (s per step) | fused (s per step) | "
-                  "speed-up |", "| --- | --- | --- | --- |"]
-        for r in fusion["speed"]:
-            lines.append(f"| {r['threads']} | {_num(r['two_passes']['s_per_step'])} | "
-                         f"{_num(r['fused']['s_per_step'])} | {_num(r['speedup'])} |")
-        diffs = [f"{name} {m} {_num(d)}" for name, row in fusion["accuracy"].items()
-                 for m, d in row["relative_difference"].items()]
-        lines += ["", "Relative change of the gated metrics with the fused pass: "
-                  + "; ".join(diffs) + "."]
-    lines += _trials_lines(bench.get("loop_trials") or {})
-    lines += _scaling_lines(bench.get("scaling") or {})
-    lines += _blocking_lines(bench.get("record_blocking") or {})
-    return "\n".join(lines)
-
-
-def _trials_lines(tried: dict) -> list:
-    """One row per loop option: its speed-up over the loops without it at each thread
-    count, the largest relative change of a gated metric, and whether wcsph has it by
-    default."""
-    if not tried:
-        return []
-    threads = [r["threads"] for r in next(iter(tried.values()))["speed"]]
-    lines = ["", "| loop option | " + " | ".join(f"speed-up, {t} thread(s)" for t in threads)
-             + " | largest change of a gated metric | wcsph's default |",
-             "| --- |" + " --- |" * (len(threads) + 2)]
-    for t in tried.values():
-        opt = ", ".join(f"{k}={v}" for k, v in t["options"].items())
-        ups = " | ".join(_num(r["speedup"]) for r in t["speed"])
-        lines.append(f"| {opt} | {ups} | {_num(t['largest_relative_difference'])} | "
-                     f"{'yes' if t['is_default'] else 'no'} |")
-    return lines
-
-
-def _scaling_lines(scaling: dict) -> list:
-    """The exponent of cost against N over each decade, and the cell-order A/B."""
-    lines = []
-    if scaling.get("exponent") is not None:
-        lines.append(f"2D, fitted over every size: exponent {_num(scaling['exponent'])} against "
-                     f"all particles, {_num(scaling.get('exponent_fluid'))} against the fluid "
-                     f"particles (the sizes take turns, {scaling.get('rounds', 1)} windows "
-                     f"each, median).")
-    for row in scaling.get("per_decade", []):
-        fluid = (f" ({_num(row['exponent_fluid'])} against the fluid particles)"
-                 if "exponent_fluid" in row else "")
-        lines.append(f"{row['dim']}D, {int(row['from']):,} to {int(row['to']):,} particles: "
-                     f"exponent {_num(row['exponent'])}{fluid}.")
-    order = scaling.get("cell_order")
-    if order and "error" not in order:
-        lines.append(f"{order['dim']}D, {order['particles']:,} particles in a shuffled order: "
-                     f"{_num(order['unordered_s_per_step'])} s per step as they lie, "
-                     f"{_num(order.get('rows_s_per_step'))} s kept in order of cell rows, "
-                     f"{_num(order['ordered_s_per_step'])} s in order of tiles of cells "
-                     f"(speed-up {_num(order['speedup'])}; tiles over rows "
-                     f"{_num(order.get('tiles_over_rows'))}).")
-        tiles = order.get("tiles") or {}
-        if tiles and "error" not in tiles:
-            lines.append(f"{tiles['dim']}D, {tiles['particles']:,} particles: "
-                         f"{_num(tiles['rows_s_per_step'])} s per step in rows of cells, "
-                         f"{_num(tiles['tiles_s_per_step'])} s in tiles (speed-up "
-                         f"{_num(tiles['speedup'])}).")
-    return [""] + [f"- {x}" for x in lines] if lines else []
-
-
-def _blocking_lines(b: dict) -> list:
-    """What a finer blocking of the record could save at the largest size."""
-    if not b:
-        return []
-    lo, hi = b["sizes"][0], b["sizes"][-1]
-    ratios = " and ".join(f"{_num(v)}x ({k})" for k, v in b["cost_ratio"].items())
-    return ["", f"- Record blocking, bounded ({hi['dim']}D): the density and force passes "
-                f"cost {ratios} as much per recorded pair at {hi['particles']:,} particles as at "
-                f"{lo['particles']:,}, whose record fits in the caches; a finer blocking could "
-                f"save at most {_num(100 * b['bound_share_of_step'])}% of the larger step."]
-
-
-def replace_block(text: str, markers: tuple, body: str) -> str:
-    """``text`` with what lies between the two ``markers`` replaced by ``body``
-    (unchanged when it lacks them)."""
-    begin, end = markers
-    if begin not in text or end not in text:
-        return text
-    head, rest = text.split(begin, 1)
-    return f"{head}{begin}\n{body}\n{end}{rest.split(end, 1)[1]}"
-
-
-def write_markdown(data: dict, path: Path, readme: Path | None = None,
-                   bench_file: Path = Path("reports") / "bench.json") -> Path:
-    """``path`` from ``data``; in ``readme`` (when given and it has the markers) the
-    variants block is rewritten with :func:`variants_block`, the dfsph block with
-    :func:`dfsph_block` and, when ``bench_file``
-    (the last ``make bench``) exists, the speed block with :func:`speed_block`."""
-    import json
+def write_markdown(data: dict, path: Path, blocks=(),
+                   bench_file: Path = Path("reports") / "bench.json",
+                   picture: Path | None = None) -> Path:
+    """``path`` from ``data``; then the generated blocks of each file of ``blocks``
+    (:func:`validation.report.blocks.write_blocks`; a single path is one file)."""
+    from validation.report.blocks import write_blocks
 
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(markdown(data))
-    if readme is not None and readme.exists():
-        text = replace_block(readme.read_text(), (BEGIN, END), variants_block(data))
-        text = replace_block(text, DFSPH, dfsph_block(data))
-        if Path(bench_file).exists():
-            text = replace_block(text, SPEED, speed_block(json.loads(Path(bench_file).read_text())))
-        readme.write_text(text)
+    files = [blocks] if isinstance(blocks, (str, Path)) else list(blocks)
+    write_blocks(data, files, picture, bench_file)
     return path

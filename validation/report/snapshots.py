@@ -8,11 +8,26 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from validation.report.analysis import across, by_method
 from validation.report.plots import _save, plt
 from validation.solvers.registry import grid_solvers, of
 
 FRACTIONS = (1 / 3, 2 / 3, 1.0)
+PERCENTILES = (2, 98)  # the colour scale: a few acoustic spikes do not set it
+
+
+def robust_range(values) -> tuple:
+    """The colour range of a snapshot: the ``PERCENTILES`` of its finite values, so
+    that the few most extreme pressures (an impact's acoustic spike) saturate instead of
+    flattening every other particle's colour."""
+    finite = np.asarray(values, float)
+    finite = finite[np.isfinite(finite)]
+    if not finite.size:
+        return None, None
+    low, high = np.percentile(finite, PERCENTILES)
+    return (float(low), float(high)) if high > low else (None, None)
 
 
 def _sph_snapshot(run: dict, t: float):
@@ -67,7 +82,9 @@ def snapshot_figure(name: str, runs: list, folder: Path) -> dict | None:
         for col, frac in enumerate(FRACTIONS):
             ax = axes[row, col]
             t_hit, x, p = _sph_snapshot(r, frac * t_end)
-            sc = ax.scatter(x[:, 0], x[:, 1], c=p, s=2, cmap="viridis", linewidths=0)
+            low, high = robust_range(p)
+            sc = ax.scatter(x[:, 0], x[:, 1], c=p, s=2, cmap="viridis", linewidths=0,
+                            vmin=low, vmax=high)
             title = f"{m} ({across(r):.0f} across), t = {t_hit:.4g} s"
             if r["status"] != "ok":
                 title += f" [{r['status']} at t = {r.get('t_reached', t_hit):.3g}]"
@@ -79,5 +96,7 @@ def snapshot_figure(name: str, runs: list, folder: Path) -> dict | None:
                           f"t = {tf:.4g}")
             ax.set_title(title, fontsize=7)
             ax.set_aspect("equal")
-            fig.colorbar(sc, ax=ax, shrink=0.8, label="p (Pa)")
-    return {"png": _save(fig, folder / f"{name}_snapshots.png"), "note": note}
+            fig.colorbar(sc, ax=ax, shrink=0.8, extend="both",
+                         label=f"p (Pa), percentiles {PERCENTILES[0]} to {PERCENTILES[1]}")
+    return {"png": _save(fig, folder / f"{name}_snapshots.png"), "note": note,
+            "percentiles": PERCENTILES}

@@ -1,0 +1,188 @@
+"""The generated blocks of the README and the docs: each lies between its two markers
+and is rewritten from the results (``python -m validation report --markdown FILE
+--blocks FILE...``), so no measured figure in them is typed by hand: the verdicts
+(the summary picture and a table of the methods against the cases), the scheme
+variants, DFSPH, and the speed of the last ``make bench``."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+from pathlib import Path
+
+from validation.report import analysis as A
+
+
+def _num(v) -> str:
+    return "—" if v is None or (isinstance(v, float) and not math.isfinite(v)) else f"{v:.4g}"
+
+
+VARIANTS = ("<!-- measured variants: begin -->", "<!-- measured variants: end -->")
+SPEED = ("<!-- measured speed: begin -->", "<!-- measured speed: end -->")
+DFSPH = ("<!-- measured dfsph: begin -->", "<!-- measured dfsph: end -->")
+VERDICTS = ("<!-- measured verdicts: begin -->", "<!-- measured verdicts: end -->")
+
+
+def speed_block(bench: dict) -> str:
+    """The measured part of docs/bench.md, from ``reports/bench.json``:
+    every target with its figure, and the roofline's bandwidth, flop rate and step
+    multiple at each thread count."""
+    m = bench.get("machine", {})
+    lines = [f"Measured by `make bench`{' (quick: a pipeline check)' if bench.get('quick') else ''}"
+             f" on {m.get('cpu', '?')}, {m.get('cores', '?')} cores:", "",
+             "| target | measured | limit | met |", "| --- | --- | --- | --- |"]
+    for name, v in bench.get("verdicts", {}).items():
+        target = bench.get("targets", {}).get(name.split(" ")[0], {})
+        limit = f"{target.get('bound', '')} {_num(target.get('limit'))}" if target else "—"
+        met = "yes" if v.get("met") else "no"
+        if v.get("front_no_worse") is False:
+            met += ", front error worse"
+        lines.append(f"| {name} | {_num(v.get('value'))} | {limit} | {met} |")
+    roof = bench.get("roofline")
+    if roof:
+        lines += ["", "| threads | bandwidth (GB/s) | peak flop rate (GFLOP/s) | pair loops' "
+                  "flop rates (GFLOP/s) | step / roofline bound | step / bound with the peak "
+                  "rate |", "| --- | --- | --- | --- | --- | --- |"]
+        for t, mult in roof["step_multiple"].items():
+            loops = ", ".join(f"{k} {_num(v / 1e9)}"
+                              for k, v in roof.get("pair_loop_flops_per_s", {}).get(t, {}).items())
+            lines.append(f"| {t} | {_num(roof['bandwidth_bytes_per_s'][t] / 1e9)} | "
+                         f"{_num(roof['flops_per_s'][t] / 1e9)} | {loops or '—'} | {_num(mult)} | "
+                         f"{_num(roof.get('step_multiple_peak', {}).get(t))} |")
+    fusion = bench.get("fused_pass")
+    if fusion:
+        lines += ["", "| fused pass, threads | two passes (s per step) | fused (s per step) | "
+                  "speed-up |", "| --- | --- | --- | --- |"]
+        for r in fusion["speed"]:
+            lines.append(f"| {r['threads']} | {_num(r['two_passes']['s_per_step'])} | "
+                         f"{_num(r['fused']['s_per_step'])} | {_num(r['speedup'])} |")
+        diffs = [f"{name} {m} {_num(d)}" for name, row in fusion["accuracy"].items()
+                 for m, d in row["relative_difference"].items()]
+        lines += ["", "Relative change of the gated metrics with the fused pass: "
+                  + "; ".join(diffs) + "."]
+    lines += _trials_lines(bench.get("loop_trials") or {})
+    lines += _scaling_lines(bench.get("scaling") or {})
+    lines += _blocking_lines(bench.get("record_blocking") or {})
+    return "\n".join(lines)
+
+
+def _trials_lines(tried: dict) -> list:
+    """One row per loop option: its speed-up over the loops without it at each thread
+    count, the largest relative change of a gated metric, and whether wcsph has it by
+    default."""
+    if not tried:
+        return []
+    threads = [r["threads"] for r in next(iter(tried.values()))["speed"]]
+    lines = ["", "| loop option | " + " | ".join(f"speed-up, {t} thread(s)" for t in threads)
+             + " | largest change of a gated metric | wcsph's default |",
+             "| --- |" + " --- |" * (len(threads) + 2)]
+    for t in tried.values():
+        opt = ", ".join(f"{k}={v}" for k, v in t["options"].items())
+        ups = " | ".join(_num(r["speedup"]) for r in t["speed"])
+        lines.append(f"| {opt} | {ups} | {_num(t['largest_relative_difference'])} | "
+                     f"{'yes' if t['is_default'] else 'no'} |")
+    return lines
+
+
+def _scaling_lines(scaling: dict) -> list:
+    """The exponent of cost against N over each decade, and the cell-order A/B."""
+    lines = []
+    if scaling.get("exponent") is not None:
+        lines.append(f"2D, fitted over every size: exponent {_num(scaling['exponent'])} against "
+                     f"all particles, {_num(scaling.get('exponent_fluid'))} against the fluid "
+                     f"particles (the sizes take turns, {scaling.get('rounds', 1)} windows "
+                     f"each, median).")
+    for row in scaling.get("per_decade", []):
+        fluid = (f" ({_num(row['exponent_fluid'])} against the fluid particles)"
+                 if "exponent_fluid" in row else "")
+        lines.append(f"{row['dim']}D, {int(row['from']):,} to {int(row['to']):,} particles: "
+                     f"exponent {_num(row['exponent'])}{fluid}.")
+    order = scaling.get("cell_order")
+    if order and "error" not in order:
+        lines.append(f"{order['dim']}D, {order['particles']:,} particles in a shuffled order: "
+                     f"{_num(order['unordered_s_per_step'])} s per step as they lie, "
+                     f"{_num(order.get('rows_s_per_step'))} s kept in order of cell rows, "
+                     f"{_num(order['ordered_s_per_step'])} s in order of tiles of cells "
+                     f"(speed-up {_num(order['speedup'])}; tiles over rows "
+                     f"{_num(order.get('tiles_over_rows'))}).")
+        tiles = order.get("tiles") or {}
+        if tiles and "error" not in tiles:
+            lines.append(f"{tiles['dim']}D, {tiles['particles']:,} particles: "
+                         f"{_num(tiles['rows_s_per_step'])} s per step in rows of cells, "
+                         f"{_num(tiles['tiles_s_per_step'])} s in tiles (speed-up "
+                         f"{_num(tiles['speedup'])}).")
+    return [""] + [f"- {x}" for x in lines] if lines else []
+
+
+def _blocking_lines(b: dict) -> list:
+    """What a finer blocking of the record could save at the largest size."""
+    if not b:
+        return []
+    lo, hi = b["sizes"][0], b["sizes"][-1]
+    ratios = " and ".join(f"{_num(v)}x ({k})" for k, v in b["cost_ratio"].items())
+    return ["", f"- Record blocking, bounded ({hi['dim']}D): the density and force passes "
+                f"cost {ratios} as much per recorded pair at {hi['particles']:,} particles as at "
+                f"{lo['particles']:,}, whose record fits in the caches; a finer blocking could "
+                f"save at most {_num(100 * b['bound_share_of_step'])}% of the larger step."]
+
+
+def replace_block(text: str, markers: tuple, body: str) -> str:
+    """``text`` with what lies between the two ``markers`` replaced by ``body``
+    (unchanged when it lacks them)."""
+    begin, end = markers
+    if begin not in text or end not in text:
+        return text
+    head, rest = text.split(begin, 1)
+    return f"{head}{begin}\n{body}\n{end}{rest.split(end, 1)[1]}"
+
+
+def verdict_block(data: dict, picture: str) -> str:
+    """The verdict matrix transposed for reading in Markdown: a row per method, a column
+    per case, each cell the main error at the gate resolution and its verdict; the
+    picture of the same matrix above it."""
+    matrix = A.verdict_matrix([r for r in data["runs"] if r.get("group") == "sweep"], ".")
+    s = data["summary"]
+    cases = [row["case"] for row in matrix["rows"]]
+    lines = [f"![Each case against each method: main error and verdict]({picture})", "",
+             f"Measured by `make validate` (code {s.get('code', '?')}, "
+             f"{'quick' if s.get('quick') else 'full'} suite): each method's main error at "
+             "each case's gate resolution, and its verdict (a peer code's gates never "
+             "count).", "", "| method | " + " | ".join(cases) + " |",
+             "| --- " * (len(cases) + 1) + "|"]
+    for k, m in enumerate(matrix["methods"]):
+        cells = [row["cells"][k] for row in matrix["rows"]]
+        lines.append(f"| {m} | " + " | ".join(
+            "not run" if c["verdict"] == "not run" else f"{_num(c['error'])} {SHORT[c['verdict']]}"
+            for c in cells) + " |")
+    return "\n".join(lines)
+
+
+SHORT = {"pass": "pass", "known failure": "known", "new failure": "**NEW**",
+         "no gate": "(no gate)", "passes (not counted)": "(passes)",
+         "fails (not counted)": "(fails)", "not run": "not run"}
+
+
+def write_blocks(data: dict, files, picture: Path | None = None,
+                 bench_file: Path = Path("reports") / "bench.json",
+                 matrix_png: Path = Path("reports") / "verdict_matrix.png") -> None:
+    """Rewrite every generated block found in each of ``files``; ``picture`` (when
+    given) receives the report's verdict-matrix picture, which the verdict block shows."""
+    from validation.report.markdown import dfsph_block, variants_block
+
+    bench = json.loads(Path(bench_file).read_text()) if Path(bench_file).exists() else None
+    if picture is not None and Path(matrix_png).exists():
+        Path(picture).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(matrix_png, picture)
+    for path in map(Path, files):
+        if not path.exists():
+            continue
+        shown = os.path.relpath(picture, path.parent) if picture is not None \
+            else "docs/summary.png"
+        text = replace_block(path.read_text(), VARIANTS, variants_block(data))
+        text = replace_block(text, DFSPH, dfsph_block(data))
+        text = replace_block(text, VERDICTS, verdict_block(data, Path(shown).as_posix()))
+        if bench is not None:
+            text = replace_block(text, SPEED, speed_block(bench))
+        path.write_text(text)
