@@ -32,7 +32,7 @@ test: $(STAMP) tools
 # the peer SPH codes (PySPH, SPlisHSPlasH) go into their own .venv-peers, installed from
 # PyPI by the first validate that runs them; SPH_SUITE_PEERS=none leaves them out
 validate: $(STAMP) tools
-	$(PY) -m validation validate $(if $(QUICK),--quick,)
+	$(PY) -m validation validate $(if $(QUICK),--quick,) $(if $(FULL),--full,)
 
 # PySPH goes into its own .venv-peers (created by the benchmark), never into .venv.
 bench: $(STAMP)

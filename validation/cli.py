@@ -110,6 +110,9 @@ def _parser() -> argparse.ArgumentParser:
                     help="the schemes instead: their parts and every option with its default")
     val = sub.add_parser("validate", help="every case with both schemes, gates checked")
     val.add_argument("--quick", action="store_true", help="coarser CI-size resolutions")
+    val.add_argument("--full", action="store_true",
+                     help="every run: the grid runs over the main job's budget and the "
+                          "peers at every resolution too (default: the main job)")
     val.add_argument("--case", nargs="+", default=[], choices=case_names(), metavar="CASE",
                      help="only these cases (default: all)")
     _bounds_args(val)
@@ -337,7 +340,7 @@ def _dispatch(args, argv) -> int:
         return validate(quick=args.quick, cases=args.case or None,
                         max_wall=_bound("--max-wall", args.max_wall),
                         max_memory=_bound("--max-memory", args.max_memory),
-                        dry_run=args.dry_run, scheduler=args.scheduler)
+                        dry_run=args.dry_run, scheduler=args.scheduler, full=args.full)
     if args.command == "report":
         return cmd_report(markdown=args.markdown, blocks=args.blocks, picture=args.picture)
     if args.command == "sweep":
@@ -349,7 +352,7 @@ def _dispatch(args, argv) -> int:
         return run_sweep(args.case, args.solver, args.scheme, getattr(args, solver.size),
                          options=options, max_wall=_bound("--max-wall", args.max_wall),
                          max_memory=_bound("--max-memory", args.max_memory),
-                         dry_run=args.dry_run, scheduler=args.scheduler)
+                         dry_run=args.dry_run, scheduler=args.scheduler, full=args.full)
     if args.command == "bench":
         return cmd_bench(args.quick)
     refs = [s for s in registry.all_solvers() if s.refs_command == args.command]

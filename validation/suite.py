@@ -18,6 +18,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from sph.loops import cache_dir
+from validation.budget import main_job
 from validation.case import get_case
 from validation.job import Job
 from validation.params import as_dict, build_params
@@ -157,18 +158,24 @@ def _crashed(job: Job, exc: Exception) -> dict:
 
 def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: int = 0,
              stability: bool = True, cases=None, max_wall=None, max_memory=None,
-             dry_run: bool = False, scheduler: str | None = None) -> int:
+             dry_run: bool = False, scheduler: str | None = None, full: bool = False) -> int:
     """Every run of the plan (only those of ``cases`` when given), the gates judged against
     the known-failure ledgers and the report written; 1 on a new failure, a known failure
     beyond its bound or a ledger entry that now passes (:mod:`validation.verdict`). A
     solver that cannot run here stands in with its committed summary, or is left out,
-    and the report says which."""
+    and the report says which; without ``full``, the main job's budget applies
+    (:mod:`validation.budget`)."""
     here = [s for s in all_solvers() if not s.missing()]
     jobs = sweep_jobs(quick, cases, here)
     if stability:
         jobs += stability_jobs(quick)
     jobs += thread_jobs()
     jobs = [j for j in jobs if cases is None or j.case in cases]
+    stand_ins, notes = [], []
+    if not full:
+        jobs, stand_ins, notes = main_job(jobs)
+        for note in notes:
+            print(f"note: {note}")
     jobs, estimates, skipped = preflight(jobs, max_wall, max_memory, dry_run)
     if dry_run:
         return 0
@@ -185,8 +192,7 @@ def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: i
     results = run_all(single, workers, single_est, scheduler)
     if multi:  # one at a time, on a worker with the cores they use
         results += run_all(multi, 1, multi_est, scheduler, cores=max(j.cores for j in multi))
-    results += skipped
-    notes = []
+    results += skipped + stand_ins
     for absent in (s for s in all_solvers() if s not in here):
         stand_in = [r for r in absent.committed() if cases is None or r["case"] in cases]
         notes.append(f"{absent.missing()}: " + (

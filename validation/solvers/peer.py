@@ -128,11 +128,13 @@ class PeerSolver(Solver):
         return sizes, dx0 * gated
 
     def _affordable(self, case, dx: float) -> bool:
+        """Whether each scheme that runs ``case`` is estimated within the budget at
+        ``dx``."""
         from validation.params import build_params
 
-        job = self.job(case.NAME, self.default_scheme(), dx)
-        params = build_params(case.Params, job.overrides)
-        return self.estimate(case, params, job)["wall_s"] <= PEER_BUDGET_S
+        jobs = [self.job(case.NAME, scheme, dx) for scheme in self.schemes(case)]
+        return all(self.estimate(case, build_params(case.Params, job.overrides),
+                                 job)["wall_s"] <= PEER_BUDGET_S for job in jobs)
 
     def check(self, case, run: dict) -> list:
         return check_gates(case.GATES, run["metrics"], self.counterpart(run["scheme"]),

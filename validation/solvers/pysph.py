@@ -57,9 +57,11 @@ class PySPH(PeerSolver):
         est = super().estimate(case, params, job)
         if job.scheme not in self.TENSION:
             return est
+        from validation.preflight import START_S
+
         n = case.surrounded(params, self.counterpart(job.scheme), 1.0).particles.n
         scale = n / est["particles"] * TENSION_RATE
-        return dict(est, particles=n, wall_s=est["wall_s"] * scale,
+        return dict(est, particles=n, wall_s=START_S + (est["wall_s"] - START_S) * scale,
                     source=f"{est['source']}, times {scale:.3g} for its surrounded set-up")
 
     def differs(self, case, scheme: str) -> str:

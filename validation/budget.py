@@ -1,0 +1,62 @@
+"""The main job's budget: ``make validate`` finishes in about half an hour on a 2-core
+machine. It runs this suite's SPH in full (every scheme, variant and resolution: the
+verdicts are judged on them), each grid solver's runs whose estimate is within
+``RUN_BUDGET_S`` or that are already finished here, and the peer SPH codes at the gate
+resolution only. A grid run over the budget is read from its solver's committed summary
+(``validation/reference/<solver>``, named with the tool's version on every page), as
+when the tool is missing. ``make validate FULL=1`` (``validate --full``) runs
+everything.
+"""
+
+from __future__ import annotations
+
+from validation.case import get_case
+from validation.params import build_params
+from validation.solvers.registry import solver
+
+RUN_BUDGET_S = 60.0  # the longest estimated grid run the main job makes
+
+
+def main_job(jobs: list) -> tuple:
+    """(the jobs the main job runs, the committed results that stand in for the grid
+    runs it does not, one note per solver on what it left out)."""
+    keep, stand_ins, left = [], [], {}
+    for job in jobs:
+        s = solver(job.solver)
+        if s.own:
+            keep.append(job)
+        elif s.family == "grid":
+            committed = _over_budget(s, job)
+            if committed is None:
+                keep.append(job)
+            else:
+                stand_ins.append(committed)
+                left.setdefault(s, []).append(committed["source"])
+        elif job.gated:
+            keep.append(job)
+        else:
+            left.setdefault(s, [])
+    return keep, stand_ins, [_note(s, sources) for s, sources in left.items()]
+
+
+def _over_budget(s, job):
+    """The committed result that stands in for grid ``job`` when its estimate is over
+    the budget and no finished run of it is here; None when the job runs."""
+    case = get_case(job.case)
+    params = build_params(case.Params, job.overrides)
+    if s.estimate(case, params, job)["wall_s"] <= RUN_BUDGET_S or \
+            s.reused(case, params, job.size, job.out) is not None:
+        return None
+    return next((dict(r, reason=r.get("reason", "")) for r in s.committed_runs()
+                 if r["case"] == job.case and r[s.result_size] == job.size), None)
+
+
+def _note(s, sources: list) -> str:
+    if not sources:
+        return (f"the {s.label} runs are at the gate resolution only (make validate FULL=1 "
+                "runs every resolution)")
+    versions = ", ".join(sorted({src.rsplit("(", 1)[-1].rstrip(")") for src in sources}))
+    return (f"{len(sources)} {s.label} runs estimated over the main job's budget of "
+            f"{RUN_BUDGET_S:g} s each are read from its committed summary in "
+            f"validation/reference/{s.name} ({s.label} {versions}), not run here (make "
+            "validate FULL=1 runs them)")
