@@ -352,7 +352,7 @@ def _dispatch(args, argv) -> int:
         return run_sweep(args.case, args.solver, args.scheme, getattr(args, solver.size),
                          options=options, max_wall=_bound("--max-wall", args.max_wall),
                          max_memory=_bound("--max-memory", args.max_memory),
-                         dry_run=args.dry_run, scheduler=args.scheduler, full=args.full)
+                         dry_run=args.dry_run, scheduler=args.scheduler)
     if args.command == "bench":
         return cmd_bench(args.quick)
     refs = [s for s in registry.all_solvers() if s.refs_command == args.command]

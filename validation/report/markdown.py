@@ -9,8 +9,8 @@ from pathlib import Path
 
 from validation.case import case_names, get_case
 from validation.report import analysis as A
+from validation.report.blocks import dfsph_block, variants_block
 from validation.rescore import peer_text
-from validation.solvers.registry import of
 
 
 def _num(v) -> str:
@@ -102,100 +102,6 @@ def _case(name: str, runs: list) -> list[str]:
         lines.append(f"| {m} | {order} | {c['points']} | {_num(c['span'])} | "
                      f"{_num(A.expected_order(case, rs)[0])} |")
     return lines + [""]
-
-
-def _variants(runs: list) -> list[str]:
-    """Each scheme's variants table: a row per variant, a column per case, each cell the
-    case's main error at its gate resolution and the run's status."""
-    lines = []
-    for t in A.variants_table(runs, Path("reports")):
-        lines += [f"Scheme `{t['scheme']}`, at each case's gate resolution (main error, "
-                  "status):", "",
-                  "| variant | " + " | ".join(t["cases"]) + " |",
-                  "| --- | " + " | ".join("---" for _ in t["cases"]) + " |"]
-        for row in t["rows"]:
-            cells = []
-            for c in row["cells"]:
-                if "note" in c:
-                    cells.append(c["note"])
-                elif c["status"] == "ok":
-                    cells.append(f"{c['metric']} {_num(c['error'])}")
-                else:
-                    reached = 1 - (c.get("unfinished") or 1.0)
-                    cells.append(f"{c['status']} at {100 * reached:.0f}% of t_end")
-            lines.append(f"| {row['variant']} | " + " | ".join(cells) + " |")
-        lines.append("")
-    return lines
-
-
-def _every_level(runs: list) -> list[str]:
-    """One line per gate that counts at every resolution: how many runs met it."""
-    seen: dict = {}
-    for r in runs:
-        for g in r.get("gates", []):
-            if g.get("every_level"):
-                key = (r["case"], A.method(r), g["metric"])
-                seen.setdefault(key, []).append((A.across(r), g["pass"]))
-    return [f"- {case}, {m}: `{metric}` met at {sum(ok for _, ok in v)} of {len(v)} "
-            f"resolutions ({', '.join(f'{n:.3g}' for n, _ in sorted(v))} across)"
-            for (case, m, metric), v in sorted(seen.items())]
-
-
-def _maps(data: dict) -> list[str]:
-    from validation.report import stability_counts
-
-    lines = []
-    for _, title, found in stability_counts(data["runs"], data["summary"].get("quick")):
-        lines.append(f"- {title}: " + ", ".join(f"{k} {v}" for k, v in found.items()))
-    return lines
-
-
-def variants_block(data: dict) -> str:
-    """The measured part of the section on scheme variants (docs/schemes.md)."""
-    sweep = [r for r in data["runs"] if r.get("group") == "sweep"]
-    s = data["summary"]
-    return "\n".join([
-        f"Measured by `make validate` (code {s.get('code', '?')}, "
-        f"{'quick' if s.get('quick') else 'full'} suite):", "", *_variants(sweep),
-        "Gates that count at every resolution:", "", *_every_level(sweep), "",
-        "Stability maps (runs in each class):", "", *_maps(data)])
-
-
-def _time_to_accuracy(sweep: list) -> list[str]:
-    lines = ["| case | error within | fastest | every method: wall s (across) |",
-             "| --- | --- | --- | --- |"]
-    for t in A.time_to_accuracy(sweep):
-        cells = "; ".join(
-            f"{row['method']} {_num(row['wall_s'])} s ({_num(row['across'])})"
-            if row["wall_s"] is not None else
-            f"{row['method']} not reached (best {_num(row['best_error'])})" for row in t["rows"])
-        note = " (reported, not a gate: its reference is unconfirmed)" if t["note"] else ""
-        lines.append(f"| {t['case']} | {t['metric']} <= {_num(t['limit'])}{note} | "
-                     f"{t['fastest'] or 'none reached it'} | {cells} |")
-    return lines
-
-
-def dfsph_block(data: dict) -> str:
-    """The measured part of the section on dfsph (docs/schemes.md): each case at its gate
-    resolution, and the time to accuracy of every method."""
-    sweep = [r for r in data["runs"] if r.get("group") == "sweep"]
-    s = data["summary"]
-    lines = [f"Measured by `make validate` (code {s.get('code', '?')}, "
-             f"{'quick' if s.get('quick') else 'full'} suite), `dfsph` at each case's gate "
-             "resolution:", "",
-             "| case | across | status | main error | gates met | mean iterations (density, "
-             "divergence) | steps | wall s |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for r in (r for r in sweep if r["scheme"] == "dfsph" and r.get("gated") and of(r).own):
-        gates = [g for g in r["gates"] if g.get("counts")]
-        it = r.get("solver_iterations", {})
-        mean = ", ".join(_num(it.get(k, {}).get("mean")) for k in
-                         ("density_iterations", "divergence_iterations"))
-        lines.append(f"| {r['case']} | {_num(A.across(r))} | {r['status']} | "
-                     f"{get_case(r['case']).PRIMARY} {_num(A.error(r))} | "
-                     f"{sum(g['pass'] for g in gates)} of {len(gates)} | {mean} | "
-                     f"{r.get('steps')} | {_num(r.get('wall_s'))} |")
-    return "\n".join(lines + ["", "Time to accuracy, every method, from the same sweep:", "",
-                              *_time_to_accuracy(sweep)])
 
 
 def markdown(data: dict) -> str:
