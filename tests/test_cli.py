@@ -1,8 +1,10 @@
 """Bad input gets a one-line error naming the field and exit code 2."""
 
 import json
+import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -98,3 +100,31 @@ def test_sweep_prints_the_order_of_synthetic_results(order, monkeypatch, capsys)
     assert run_sweep("poiseuille", "sph", "wcsph", ["1e-4", "5e-5", "2.5e-5"]) == 0
     out = capsys.readouterr().out
     assert f"observed order {order:.2f}" in out, out
+
+
+@pytest.mark.parametrize("content", ["[]", "null", '{"runs": 3}', "\udcff"])
+def test_report_of_a_results_file_that_is_no_validate_is_one_line(tmp_path, content):
+    (tmp_path / "reports").mkdir()
+    (tmp_path / "reports" / "results.json").write_bytes(
+        content.encode("utf-8", "surrogateescape"))
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[1])}
+    proc = subprocess.run([sys.executable, "-m", "validation", "report"], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=120, env=env)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "reports/results.json" in lines[0], proc.stderr
+
+
+def test_list_schemes_gives_each_summary_in_whole_sentences():
+    proc = _run("list", "--schemes")
+    heads = [line for line in proc.stdout.splitlines() if line[:1].isalpha() and ":" in line
+             and not line.startswith("options")]
+    assert {h.split(":")[0] for h in heads} == {"wcsph", "muller", "dfsph"}
+    assert all(h.endswith(".") for h in heads), heads
+
+
+def test_validate_help_lists_the_cases_it_takes():
+    proc = _run("validate", "--help")
+    from validation.case import case_names
+
+    assert all(name in proc.stdout for name in case_names())

@@ -61,6 +61,11 @@ def _bound(flag: str, text):
     return value
 
 
+def _cases_arg(p):
+    p.add_argument("--case", nargs="+", default=[], choices=case_names(), metavar="CASE",
+                   help=f"only these cases (default: all): {', '.join(case_names())}")
+
+
 def _case_arg(p):
     names = case_names()
     p.add_argument("case", choices=names, metavar="CASE",
@@ -113,8 +118,7 @@ def _parser() -> argparse.ArgumentParser:
     val.add_argument("--full", action="store_true",
                      help="every run: the grid runs over the main job's budget and the "
                           "peers at every resolution too (default: the main job)")
-    val.add_argument("--case", nargs="+", default=[], choices=case_names(), metavar="CASE",
-                     help="only these cases (default: all)")
+    _cases_arg(val)
     _bounds_args(val)
     _scheduler_arg(val)
     run = sub.add_parser("run", help="run one case")
@@ -134,8 +138,7 @@ def _parser() -> argparse.ArgumentParser:
     for tool, folder in ((s.refs_command, s.name) for s in registry.all_solvers()
                          if s.refs_command):
         refs = sub.add_parser(tool, help=f"rerun and rewrite validation/reference/{folder}")
-        refs.add_argument("--case", nargs="+", default=[], choices=case_names(),
-                          metavar="CASE", help="only these cases (default: all)")
+        _cases_arg(refs)
     rep = sub.add_parser("report", help="rewrite the report from reports/results.json")
     rep.add_argument("--markdown", metavar="FILE",
                      help="also write the measured tables as Markdown to FILE")
@@ -163,8 +166,7 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("--quick", action="store_true", help="the small version (minutes)")
     reg = sub.add_parser("regression-update", help="rerun the regression runs and rewrite "
                          "cases/<case>/regression.json")
-    reg.add_argument("--case", nargs="+", default=[], choices=case_names(), metavar="CASE",
-                     help="only these cases (default: all)")
+    _cases_arg(reg)
     return p
 
 
@@ -302,8 +304,12 @@ def cmd_report(folder: Path = Path("reports"), markdown: str | None = None,
     path = folder / "results.json"
     try:
         data = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError) as exc:
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise InputError(f"{path}: cannot read it ({exc}); run make validate first") from None
+    if not (isinstance(data, dict) and isinstance(data.get("runs"), list)
+            and isinstance(data.get("summary"), dict)):
+        raise InputError(f"{path}: not the results of a validate (an object with 'runs' "
+                         "and 'summary'); run make validate first")
     index = write_report(data["runs"], data["summary"], folder, data.get("cross_check", []),
                          data.get("peer_check", []))
     print(f"wrote {index}")

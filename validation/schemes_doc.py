@@ -12,13 +12,19 @@ def _value(v) -> str:
     return repr(v) if not isinstance(v, float) else f"{v:g}"
 
 
+def summary(doc: str) -> str:
+    """The first paragraph of a docstring, on one line: whole sentences."""
+    first = doc.strip().split("\n\n")[0]
+    return " ".join(line.strip() for line in first.splitlines())
+
+
 def describe_schemes() -> str:
     lines = []
     opts = all_options()
     for name in SCHEMES.names():
         factory = SCHEMES.get(name)
         built = make_scheme(name, dim=2, dx=0.01, gravity=(0.0, -9.81), nu=1e-6, sigma=0.07)
-        lines.append(f"{name}: {(factory.__doc__ or '').strip().splitlines()[0]}")
+        lines.append(f"{name}: {summary(factory.__doc__ or '')}")
         lines.append("  parts (with gravity, viscosity and surface tension): "
                      + ", ".join(built.parts))
         lines.append("  defaults that differ from the option defaults: "
