@@ -73,7 +73,6 @@ class Params:
     dx: float = 0.05715 / 25
     tank_length: float = 6.0  # in units of a
     alpha: float = 0.02
-    T_end: float = 3.3
     t_end: float = 3.3 / math.sqrt(2 * 9.81 / 0.05715)
 
     def check(self):
