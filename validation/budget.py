@@ -31,12 +31,12 @@ def main_job(jobs: list) -> tuple:
                 keep.append(job)
             else:
                 stand_ins.append(committed)
-                left.setdefault(s, []).append(committed["source"])
+                left.setdefault(s, []).append(committed[s.version_key()])
         elif job.gated:
             keep.append(job)
         else:
             left.setdefault(s, [])
-    return keep, stand_ins, [_note(s, sources) for s, sources in left.items()]
+    return keep, stand_ins, [_note(s, versions) for s, versions in left.items()]
 
 
 def _over_budget(s, job):
@@ -51,12 +51,13 @@ def _over_budget(s, job):
                  if r["case"] == job.case and r[s.result_size] == job.size), None)
 
 
-def _note(s, sources: list) -> str:
-    if not sources:
+def _note(s, versions: list) -> str:
+    """What the main job left out of solver ``s``: the tool's ``versions`` of the
+    committed runs that stand in for its runs, none for a peer's finer levels."""
+    if not versions:
         return (f"the {s.label} runs are at the gate resolution only (make validate FULL=1 "
                 "runs every resolution)")
-    versions = ", ".join(sorted({src.rsplit("(", 1)[-1].rstrip(")") for src in sources}))
-    return (f"{len(sources)} {s.label} runs estimated over the main job's budget of "
+    return (f"{len(versions)} {s.label} runs estimated over the main job's budget of "
             f"{RUN_BUDGET_S:g} s each are read from its committed summary in "
-            f"validation/reference/{s.name} ({s.label} {versions}), not run here (make "
-            "validate FULL=1 runs them)")
+            f"validation/reference/{s.name} ({s.label} {', '.join(sorted(set(versions)))}), "
+            "not run here (make validate FULL=1 runs them)")

@@ -158,7 +158,7 @@ class CompanionRun:
 
 def case_metrics(case, params, sim, setup, run_companion) -> dict:
     """``case.metrics`` at the end of a run, its companions first run by
-    ``run_companion(Companion) -> CompanionRun`` (the solver's own way of running)."""
+    ``run_companion(name, Companion) -> CompanionRun`` (the solver's own way)."""
     if not hasattr(case, "companions"):
         return case.metrics(params, sim, setup)
     done = {name: run_companion(name, c) for name, c in case.companions(params).items()}

@@ -101,13 +101,14 @@ def ellipse(p: Params, eps: float, rho_out: float = 0.0) -> Particles:
     outside the drop as a surrounding fluid of that density at rest at p = 0, out to the
     box, the last ``WALL_RINGS`` of them wall particles; the same map makes them
     elliptic."""
-    rings = max(int(round(p.R / p.dx)), 1)  # as disc_rings counts them
-    dr = p.R / (rings - 0.5) if rings > 1 else 2 * p.R
+    drop, _ = disc_rings(p.R, p.dx)
+    rings = np.unique(np.round(np.hypot(drop[:, 0], drop[:, 1]), 9)).size  # the centre too
+    dr = p.R / (rings - 0.5)  # the outer ring lies dr / 2 inside the rim
     last = int(3 * p.R / dr - 0.5) if rho_out > 0 else rings - 1  # the box's edge
     x, area = disc_rings(p.R, p.dx, last + 1 - rings)
+    ring = np.rint(np.hypot(x[:, 0], x[:, 1]) / dr)
     x[:, 0] *= 1 + eps
     x[:, 1] /= 1 + eps
-    ring = np.concatenate([[0]] + [[k] * round(2 * np.pi * k) for k in range(1, last + 1)])
     kind = np.where(ring < rings, FLUID, np.where(ring > last - WALL_RINGS, WALL, OUTER))
     rho = np.where(kind == FLUID, p.rho0, rho_out)
     pressure = np.where(kind == FLUID, p.sigma / p.R, 0.0)

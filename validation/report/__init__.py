@@ -47,8 +47,7 @@ def _env():
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
                              autoescape=jinja2.select_autoescape(["html"]))
     env.filters["num"] = _num
-    env.globals.update(method=A.method, across=A.across, verdict_class=verdict_class,
-                       short=P.SHORT)
+    env.globals.update(method=A.method, across=A.across, verdict_class=verdict_class)
     return env
 
 
@@ -158,6 +157,7 @@ def write_report(results: list, summary: dict, folder: Path, cross: list,
             pages.append(page)
     prov = next((r["provenance"] for r in results if "provenance" in r), {})
     matrix = A.verdict_matrix(sweep, folder)
+    P.verdict_matrix(matrix, folder / "verdict_matrix.png")  # the summary picture
     index = folder / "index.html"
     index.write_text(env.get_template("index.html.j2").render(
         pages=pages, runs=sweep, summary=summary,
@@ -168,7 +168,7 @@ def write_report(results: list, summary: dict, folder: Path, cross: list,
                         if g.get("counts") and g["verdict"] == v]
                     for v in ("new failure", "beyond bound", "fixed")},
         known=A.known_groups(sweep),
-        matrix=matrix, matrix_png=P.verdict_matrix(matrix, folder / "verdict_matrix.png"),
+        matrix=matrix,
         variants=A.variants_table(results, folder),
         time_to_accuracy=A.time_to_accuracy(sweep),
         provenance=prov))

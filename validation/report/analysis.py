@@ -251,9 +251,12 @@ def variants_table(results: list, folder) -> list:
     return out
 
 
-MATRIX_CLASSES = {"pass": "pass", "known failure": "known", "new failure": "fail",
-                  "passes (not counted)": "peer", "fails (not counted)": "peerfail",
-                  "no gate": "", "not run": "none"}
+# each verdict of a matrix cell: (its colour class, its word in a cell)
+MATRIX = {"pass": ("pass", "pass"), "known failure": ("known", "known"),
+          "new failure": ("fail", "NEW"), "passes (not counted)": ("peer", "passes"),
+          "fails (not counted)": ("peerfail", "fails"), "no gate": ("", "no gate"),
+          "not run": ("none", "not run")}
+UNCOUNTED = ("peer", "peerfail", "")  # the classes of a cell whose gates do not count
 
 
 def cell_verdict(r: dict | None) -> str:
@@ -286,8 +289,8 @@ def verdict_matrix(sweep: list, folder) -> dict:
 
     gated = [r for r in sweep if r.get("gated")]
     order = {s.name: k for k, s in enumerate(all_solvers())}
-    methods = sorted({method(r) for r in gated},
-                     key=lambda m: (order.get(_solver_of(gated, m), 99), m))
+    solver_of = {method(r): r["solver"] for r in gated}
+    methods = sorted(solver_of, key=lambda m: (order.get(solver_of[m], 99), m))
     rows = []
     for name in case_names():
         if not any(r["case"] == name for r in gated):
@@ -298,12 +301,9 @@ def verdict_matrix(sweep: list, folder) -> dict:
             verdict = cell_verdict(r)
             link = os.path.relpath(Path(r["out"]) / "result.json", folder) \
                 if r is not None and r.get("out") else ""
-            cells.append({"method": m, "verdict": verdict, "cls": MATRIX_CLASSES[verdict],
+            cls, short = MATRIX[verdict]
+            cells.append({"method": m, "verdict": verdict, "cls": cls, "short": short,
                           "error": error(r) if r else math.nan, "link": link,
                           "status": r["status"] if r else ""})
         rows.append({"case": name, "metric": get_case(name).PRIMARY, "cells": cells})
     return {"methods": methods, "rows": rows}
-
-
-def _solver_of(runs: list, m: str) -> str:
-    return next(r["solver"] for r in runs if method(r) == m)

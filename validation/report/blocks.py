@@ -250,14 +250,17 @@ def verdict_block(data: dict, picture: str) -> str:
     for k, m in enumerate(matrix["methods"]):
         cells = [row["cells"][k] for row in matrix["rows"]]
         lines.append(f"| {m} | " + " | ".join(
-            "not run" if c["verdict"] == "not run" else f"{_num(c['error'])} {SHORT[c['verdict']]}"
+            c["short"] if c["verdict"] == "not run" else f"{_num(c['error'])} {_word(c)}"
             for c in cells) + " |")
     return "\n".join(lines)
 
 
-SHORT = {"pass": "pass", "known failure": "known", "new failure": "**NEW**",
-         "no gate": "(no gate)", "passes (not counted)": "(passes)",
-         "fails (not counted)": "(fails)", "not run": "not run"}
+def _word(cell: dict) -> str:
+    """A cell's verdict word as Markdown: in bold when it fails the suite, in brackets
+    when its gates do not count."""
+    if cell["cls"] == "fail":
+        return f"**{cell['short']}**"
+    return f"({cell['short']})" if cell["cls"] in A.UNCOUNTED else cell["short"]
 
 
 def write_blocks(data: dict, files, picture: Path | None = None,

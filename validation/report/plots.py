@@ -101,9 +101,10 @@ def _multiples(n: int, height: float = 3.6):
 def _window(refs: list, band) -> tuple | None:
     """The value range a comparison shows: the references' and the band's, widened by
     half their span each way, so that a method's spike does not hide the reference."""
-    values = np.concatenate([np.asarray(ry, float) for _, ry, _ in refs] +
-                            [np.asarray(band[:2], float)] if band else
-                            [np.asarray(ry, float) for _, ry, _ in refs] or [np.zeros(0)])
+    parts = [np.asarray(ry, float) for _, ry, _ in refs]
+    if band:
+        parts.append(np.asarray(band[:2], float))
+    values = np.concatenate(parts) if parts else np.zeros(0)
     values = values[np.isfinite(values)]
     if not values.size:
         return None
@@ -202,10 +203,10 @@ def profile_plot(runs: list, names: list, exact, xlabel: str, ylabel: str, path,
             if done:
                 drawn |= _profiles(ax, done[-1], m, rs, names, exact, transpose, vlim, drawn)
         ax.set_title(family, fontsize=9)
-        (ax.set_ylabel if transpose else ax.set_xlabel)(ylabel if transpose else xlabel)
+        ax.set_xlabel(xlabel)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7)
-    axes[0].set_xlabel(xlabel) if transpose else axes[0].set_ylabel(ylabel)
+    axes[0].set_ylabel(ylabel)
     if vlim:
         (axes[0].set_xlim if transpose else axes[0].set_ylim)(*vlim)
     return _save(fig, path)
@@ -238,9 +239,6 @@ def _profiles(ax, r, m, rs, names, exact, transpose, vlim, drawn) -> set:
 
 MATRIX_FILL = {"pass": "#b7e1b7", "known": "#f9d48b", "fail": "#f09a9a", "peer": "#e3efe3",
                "peerfail": "#f1e3e3", "": "#ffffff", "none": "#eeeeee"}
-SHORT = {"pass": "pass", "known failure": "known", "new failure": "NEW", "no gate": "no gate",
-         "passes (not counted)": "passes", "fails (not counted)": "fails",
-         "not run": "not run"}
 
 
 def verdict_matrix(matrix: dict, path) -> str:
@@ -255,7 +253,7 @@ def verdict_matrix(matrix: dict, path) -> str:
             value = "" if c["verdict"] == "not run" else \
                 ("—" if c["error"] != c["error"] else f"{c['error']:.2g}")
             ax.text(j + 0.5, i + 0.38, value, ha="center", va="center", fontsize=7)
-            ax.text(j + 0.5, i + 0.7, SHORT[c["verdict"]], ha="center", va="center",
+            ax.text(j + 0.5, i + 0.7, c["short"], ha="center", va="center",
                     fontsize=6, color="#444")
     ax.set_xlim(0, len(methods))
     ax.set_ylim(len(rows), 0)

@@ -178,6 +178,25 @@ class PeerSolver(Solver):
         ``scheme``, as the peer script reads it."""
         raise NotImplementedError
 
+    def tension(self, case) -> bool:
+        """Whether ``case`` has surface tension (a sigma in its scheme options)."""
+        own = self.counterpart(self.default_scheme())
+        return bool(case.setup(case.Params(), own).scheme_options.get("sigma", 0.0))
+
+    @staticmethod
+    def prepared(setup, own: str, dx: float) -> tuple:
+        """(the configuration of this suite's scheme ``own`` for ``setup``, the rows x, v,
+        rho, p, m of its particles), the particles started at their pressure where the
+        case says so, as this suite's runner starts them."""
+        from sph.eos import start_at_pressure
+        from sph.schemes import make_scheme
+
+        built = make_scheme(own, dim=setup.domain.dim, dx=dx, **setup.scheme_options)
+        if setup.start_at_pressure:
+            start_at_pressure(setup.particles, built.consts)
+        parts = setup.particles
+        return built.cfg, np.column_stack([parts.x, parts.v, parts.rho, parts.p, parts.mass])
+
     def run_case(self, case, params, job, key: str, estimate) -> dict:
         """Run ``job`` in the peer and score it by the case; the result, also on disk."""
         out, start = Path(job.out), time.perf_counter()

@@ -20,8 +20,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from sph.particles import FLUID, OUTER, WALL
 from validation.geometry import chosen_options
 from validation.solvers.peer import PeerSolver
@@ -45,10 +43,10 @@ class PySPH(PeerSolver):
     def expresses(self, case) -> bool:
         setup = case.setup(case.Params(), "wcsph")
         return setup.domain.dim == 2 and replayable(setup.probes) and \
-            (not _tension(case) or hasattr(case, "surrounded"))
+            (not self.tension(case) or hasattr(case, "surrounded"))
 
     def schemes(self, case) -> dict:
-        tension = _tension(case)
+        tension = self.tension(case)
         return {s: {} for s in self.schemes_of if (s in self.TENSION) == tension}
 
     def estimate(self, case, params, job) -> dict:
@@ -71,44 +69,31 @@ class PySPH(PeerSolver):
                 "surface-tension equations are two-phase)")
 
     def scene(self, case, params, scheme: str) -> tuple:
-        from sph.eos import start_at_pressure
-        from sph.schemes import make_scheme
-
         own = self.counterpart(scheme)
         with chosen_options({"walls": "adami"}):
             setup = case.setup(params, own)
             if scheme in self.TENSION:  # the same density outside
                 setup = case.surrounded(params, own, setup.scheme_options["rho0"])
-        built = make_scheme(own, dim=setup.domain.dim, dx=params.dx, **setup.scheme_options)
-        if setup.start_at_pressure:
-            start_at_pressure(setup.particles, built.consts)
-        cfg = built.cfg
-        parts = setup.particles
-        columns = np.column_stack([parts.x, parts.v, parts.rho, parts.p, parts.mass])
-        fluid, outer = parts.kind == FLUID, parts.kind == OUTER
-        g = math.hypot(*cfg.gravity)
+        cfg, columns = self.prepared(setup, own, params.dx)
+        kind = setup.particles.kind
         kernel, hdx, support = self.TENSION_KERNEL if scheme in self.TENSION else \
             ("wendland", cfg.hdx, 2.0)
         settings = {"dx": params.dx, "kernel": kernel, "hdx": hdx, "rho0": cfg.rho0,
                     "nu": cfg.nu,
                     "c0": cfg.c0_factor * cfg.U, "gamma": cfg.gamma, "alpha": cfg.alpha,
                     "delta": cfg.delta, "sigma": cfg.sigma,
-                    "gravity": list(cfg.gravity), "g": g,
+                    "gravity": list(cfg.gravity), "g": math.hypot(*cfg.gravity),
                     "t_end": params.t_end, "lo": list(setup.domain.lo),
                     "hi": list(setup.domain.hi), "periodic": list(setup.domain.periodic),
                     "cutoff": support * hdx * params.dx}
-        return settings, {"fluid": columns[fluid], "wall": columns[parts.kind == WALL],
-                          "outer": columns[outer]}, setup
+        return settings, {"fluid": columns[kind == FLUID], "wall": columns[kind == WALL],
+                          "outer": columns[kind == OUTER]}, setup
 
 
 # a surface-tension step per particle against a plain peer step per particle: measured,
 # the drop at R / 20 (10,751 particles, 3,010 steps) took 316 s, 4.0 times what the
 # plain peer rate gives for as many particles over this suite's steps
 TENSION_RATE = 4.0
-
-
-def _tension(case) -> bool:
-    return bool(case.setup(case.Params(), "wcsph").scheme_options.get("sigma", 0.0))
 
 
 SOLVER = PySPH()

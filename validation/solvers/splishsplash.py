@@ -26,14 +26,14 @@ from __future__ import annotations
 import math
 import os
 
-import numpy as np
-
+from sph.particles import FLUID
 from validation.solvers.peer import PeerSolver
 from validation.solvers.replay import replayable
 
 GL_LIBRARIES = ("libGLdispatch.so.0", "libGLX.so.0", "libOpenGL.so.0", "libGL.so.1")
 LIB_DIRS = ("/usr/lib/x86_64-linux-gnu", "/usr/lib64", "/usr/lib")
-TENSION = "jeske2023"  # its surface-tension model for a case with sigma > 0
+# its surface-tension model for a case with sigma > 0: (the scene's name, the paper)
+TENSION = ("jeske2023", "Jeske et al. 2023")
 NO_PRESSURE = ("dfsph",)  # its solver keeps p / rho^2 only while it iterates
 
 
@@ -73,34 +73,25 @@ class SPlisHSPlasH(PeerSolver):
             replayable(setup.probes)
 
     def scene(self, case, params, scheme: str) -> tuple:
-        from sph.eos import start_at_pressure
-        from sph.schemes import make_scheme
-
         own = self.counterpart(scheme)
         setup = case.setup(params, own)
-        built = make_scheme(own, dim=setup.domain.dim, dx=params.dx, **setup.scheme_options)
-        if setup.start_at_pressure:
-            start_at_pressure(setup.particles, built.consts)
-        cfg, parts = built.cfg, setup.particles
-        fluid = parts.kind == 0
-        columns = np.column_stack([parts.x, parts.v, parts.rho, parts.p, parts.mass])
+        cfg, columns = self.prepared(setup, own, params.dx)
         settings = {"dx": params.dx, "rho0": cfg.rho0, "nu": cfg.nu, "c0": cfg.c0_factor * cfg.U,
                     "gravity": list(cfg.gravity), "g": math.hypot(*cfg.gravity),
                     "t_end": params.t_end, "lo": list(setup.domain.lo),
                     "hi": list(setup.domain.hi), "walls": cfg.walls != "none",
-                    "sigma": cfg.sigma, "tension": TENSION,
+                    "sigma": cfg.sigma, "tension": TENSION[0],
                     "cutoff": 2.0 * params.dx}  # SPlisHSPlasH's support radius: 4 r
-        return settings, {"fluid": columns[fluid]}, setup
+        return settings, {"fluid": columns[setup.particles.kind == FLUID]}, setup
 
     def described(self, case, scheme: str) -> dict:
-        sigma = case.setup(case.Params(), "dfsph").scheme_options.get("sigma", 0.0)
-        return {"surface_tension": "Jeske et al. 2023"} if sigma else {}
+        return {"surface_tension": TENSION[1]} if self.tension(case) else {}
 
     def differs(self, case, scheme: str) -> str:
-        if not self.described(case, scheme):
+        if not self.tension(case):
             return ""
-        return ("its surface tension (Jeske et al. 2023) takes a model coefficient, not "
-                "the physical sigma")
+        return f"its surface tension ({TENSION[1]}) takes a model coefficient, not the " \
+            "physical sigma"
 
     def notes(self, scheme: str, metrics: dict) -> dict:
         if scheme not in NO_PRESSURE:
