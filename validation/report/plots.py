@@ -98,6 +98,17 @@ def _multiples(n: int, height: float = 3.6):
     return fig, axes[0]
 
 
+def _labelled(axes, groups: list, xlabel: str, ylabel: str) -> None:
+    """Each panel of the small multiples titled by its family, labelled, gridded and
+    with its legend; the shared value axis labelled once."""
+    for ax, (family, _) in zip(axes, groups, strict=True):
+        ax.set_title(family, fontsize=9)
+        ax.set_xlabel(xlabel)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0].set_ylabel(ylabel)
+
+
 def _window(refs: list, band) -> tuple | None:
     """The value range a comparison shows: the references' and the band's, widened by
     half their span each way, so that a method's spike does not hide the reference."""
@@ -124,7 +135,7 @@ def series_plot(runs: list, name: str, ref, xlabel: str, ylabel: str, path,
     window = _window(refs, band)
     groups = panels(runs)
     fig, axes = _multiples(len(groups))
-    for ax, (family, methods) in zip(axes, groups, strict=True):
+    for ax, (_, methods) in zip(axes, groups, strict=True):
         if band:
             ax.axhspan(band[0], band[1], color="0.85", label=band[2])
         for (rx, ry, label), marker in zip(refs, ("k.", "kx", "k+"), strict=False):
@@ -137,11 +148,7 @@ def series_plot(runs: list, name: str, ref, xlabel: str, ylabel: str, path,
                 y = _floats(r["series"][name]["y"]) * yscale
                 ax.plot(t, y, style(rs)[1:], color=colour(rs), lw=1,
                         label=_off_scale(f"{m} ({across(r):.0f} across)", y, window))
-        ax.set_title(family, fontsize=9)
-        ax.set_xlabel(xlabel)
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7)
-    axes[0].set_ylabel(ylabel)
+    _labelled(axes, groups, xlabel, ylabel)
     if window:
         axes[0].set_ylim(*window)
     return _save(fig, path)
@@ -196,17 +203,13 @@ def profile_plot(runs: list, names: list, exact, xlabel: str, ylabel: str, path,
     axis, and a method whose values leave it says how far in the legend."""
     groups = panels(runs)
     fig, axes = _multiples(len(groups), 4.0)
-    for ax, (family, methods) in zip(axes, groups, strict=True):
+    for ax, (_, methods) in zip(axes, groups, strict=True):
         drawn = set()
         for m, rs in methods.items():
             done = [r for r in rs if r.get("profiles") and r["status"] == "ok"]
             if done:
                 drawn |= _profiles(ax, done[-1], m, rs, names, exact, transpose, vlim, drawn)
-        ax.set_title(family, fontsize=9)
-        ax.set_xlabel(xlabel)
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7)
-    axes[0].set_ylabel(ylabel)
+    _labelled(axes, groups, xlabel, ylabel)
     if vlim:
         (axes[0].set_xlim if transpose else axes[0].set_ylim)(*vlim)
     return _save(fig, path)
