@@ -22,8 +22,8 @@ TARGETS = {"walls": ("wall", "fluid")}
 
 def option(default, doc: str, choices=None, lower: str = ""):
     """A scheme option: its default, a one-line meaning, the allowed values (``choices``:
-    a tuple, or "kernel" for the registered kernels) and a bound (``lower``: ">0", ">=0"
-    or "(0,1]")."""
+    a tuple, or the name of a registry of parts, :data:`REGISTRIES`, whose names are then
+    the values) and a bound (``lower``: ">0", ">=0" or "(0,1]")."""
     return field(default=default, metadata={"doc": doc, "choices": choices, "lower": lower})
 
 
@@ -48,8 +48,7 @@ class SchemeConfig:
     hdx: float = option(1.3, "h / dx (for Mueller's kernels h is the support radius)",
                         lower=">0")
     c0_factor: float = option(10.0, "speed of sound over U", lower=">0")
-    eos: str = option("tait", "equation of state (clamped: the linear law, p >= 0)",
-                      ("tait", "linear", "clamped"))
+    eos: str = option("tait", "equation of state (clamped: the linear law, p >= 0)", "eos")
     gamma: float = option(7.0, "Tait exponent", lower=">0")
     stiffness: float = option(0.0, "Mueller's k in p = k (rho - rho0); 0 means c0^2",
                               lower=">=0")
@@ -62,7 +61,7 @@ class SchemeConfig:
     alpha: float = option(0.02, "artificial viscosity coefficient", lower=">=0")
     pressure_form: str = option("rho_j", "Mueller's pressure force divides by rho_j (the "
                                 "paper) or by rho_i", ("rho_j", "rho_i"))
-    walls: str = option("adami", "wall treatment", ("adami", "reflect", "akinci", "none"))
+    walls: str = option("adami", "wall treatment", "walls")
     wall_velocity: str = option("no_slip", "wall condition on the tangential velocity",
                                 ("no_slip", "free_slip"))
     wall_volume: str = option("akinci", "volume of a boundary particle: Akinci et al. "
@@ -76,7 +75,7 @@ class SchemeConfig:
                                   ("csf", "colour", "none"))
     normal_threshold: float = option(0.1, "|n| h that marks an interface particle",
                                      lower=">=0")
-    integrator: str = option("kdk", "time integrator", ("kdk", "symplectic_euler", "dfsph"))
+    integrator: str = option("kdk", "time integrator", "integrator")
     dt: float = option(0.0, "fixed step; 0 means adaptive", lower=">=0")
     cfl: float = option(0.25, "acoustic CFL coefficient", lower=">0")
     visc_coef: float = option(0.125, "viscous step coefficient", lower=">0")
@@ -133,10 +132,17 @@ FIXED = ("scheme", "dim", "dx", "extra")
 
 def part_options() -> dict:
     """{name: dataclasses.Field} of the options that parts declare in their own module
-    (``OPTIONS = {"name": option(...)}`` in a file of ``sph/terms``)."""
+    (``OPTIONS = {"name": option(...)}`` in a file of ``sph/terms``, or of a registry of
+    :func:`registries`)."""
     from sph.terms import OPTIONS
 
-    return dict(OPTIONS)
+    out = dict(OPTIONS)
+    for registry in registries().values():
+        for key, value in registry.options().items():
+            if key in out:
+                raise ValueError(f"option '{key}' is declared by two parts")
+            out[key] = value
+    return out
 
 
 def all_options() -> dict:
@@ -147,12 +153,26 @@ def all_options() -> dict:
     return out
 
 
-def _check_value(key: str, value, meta) -> None:
+def registries() -> dict:
+    """{name: registry} of the parts an option may name: its values are the registry's."""
+    from sph.eos import EOS
+    from sph.integrators import INTEGRATORS
     from sph.kernels import KERNELS
+    from sph.walls import WALLS
 
+    return {"kernel": KERNELS, "eos": EOS, "walls": WALLS, "integrator": INTEGRATORS}
+
+
+def allowed_values(meta) -> tuple:
+    """The values an option of metadata ``meta`` allows; () for any value."""
     allowed = meta.get("choices")
-    if allowed == "kernel":
-        allowed = tuple(KERNELS.names())
+    if isinstance(allowed, str):
+        return tuple(registries()[allowed].names())
+    return tuple(allowed or ())
+
+
+def _check_value(key: str, value, meta) -> None:
+    allowed = allowed_values(meta)
     if allowed and value not in allowed:
         raise ValueError(f"{key} must be one of {', '.join(allowed)}; got {value!r}"
                          f"{closest(value, allowed)}")

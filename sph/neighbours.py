@@ -4,7 +4,7 @@ Building is O(N + cells): cell coordinates in parallel, then a counting sort (hi
 prefix sum, scatter). A query visits the (2 SPLIT + 1)^dim cells around a particle; on a
 periodic axis the neighbour cell index wraps and the image shift is applied to the pair
 vector. The query
-loops themselves are generated, per pass, in :mod:`sph.loops`, the one module that owns
+loops themselves are generated, per pass, in :mod:`sph.loops`, the one package that owns
 the neighbour loops.
 """
 

@@ -1,13 +1,18 @@
 """Name registries for the physics parts (kernels, EOS, terms, walls, integrators, schemes).
 
-Each part registers itself under a name with ``@registry.add("name")``; a scheme is then a
-list of names resolved here. Unknown names raise :class:`UnknownName`, whose one-line
-message lists the allowed values and suggests the closest one.
+Each part is one file of its kind's package and registers itself under a name with
+``@registry.add("name")``; a scheme is then a list of names resolved here. A registry
+made with its ``package`` discovers the parts on first use, by importing every module
+of that package whose name does not start with "_": nothing lists them, and a new part
+is one new file. Unknown names raise :class:`UnknownName`, whose one-line message lists
+the allowed values and suggests the closest one.
 """
 
 from __future__ import annotations
 
 import difflib
+import importlib
+import pkgutil
 
 
 class UnknownName(ValueError):
@@ -23,9 +28,30 @@ def closest(name: str, allowed) -> str:
 class Registry:
     """A mapping from names to registered parts of one kind."""
 
-    def __init__(self, kind: str):
+    def __init__(self, kind: str, package: str | None = None):
         self.kind = kind
+        self.package = package
         self._items: dict[str, object] = {}
+        self._options: dict = {}
+        self._discovered = package is None
+
+    def discover(self) -> None:
+        """Import every part module of ``package`` once, so that each registers itself,
+        and collect the scheme options the modules declare (``OPTIONS``)."""
+        if self._discovered:
+            return
+        self._discovered = True
+        for name in part_modules(self.package):
+            module = importlib.import_module(name)
+            for key, value in getattr(module, "OPTIONS", {}).items():
+                if key in self._options:
+                    raise ValueError(f"option '{key}' of {name} is declared twice")
+                self._options[key] = value
+
+    def options(self) -> dict:
+        """{name: dataclasses.Field} of the options its parts declare."""
+        self.discover()
+        return dict(self._options)
 
     def add(self, name: str):
         """Decorator that registers an object under ``name``."""
@@ -39,6 +65,7 @@ class Registry:
         return deco
 
     def get(self, name: str):
+        self.discover()
         try:
             return self._items[name]
         except KeyError:
@@ -48,7 +75,18 @@ class Registry:
             ) from None
 
     def names(self) -> list[str]:
+        self.discover()
         return sorted(self._items)
 
     def __contains__(self, name) -> bool:
+        self.discover()
         return name in self._items
+
+
+def part_modules(package: str) -> list[str]:
+    """The modules of ``package`` that are parts: every one whose name does not start
+    with "_", in name order."""
+    path = importlib.import_module(package).__path__
+    return [f"{package}.{m.name}" for m in sorted(pkgutil.iter_modules(path),
+                                                   key=lambda m: m.name)
+            if not m.name.startswith("_")]

@@ -57,12 +57,12 @@ def test_still_and_noisy_series_fail_the_drop_gates(series):
 def test_too_short_a_series_gives_nan_with_a_reason_not_a_crash():
     out = CASE.score(P, T[:4], np.full(4, P.R), 0.0)
     assert math.isnan(out["period_error"])
-    assert "fewer than" in out["_why"]["period_error"]
+    assert "fewer than" in out.reasons["period_error"]
 
 
 def _lamb(amp, t=T):
     """The Lamb oscillation of the case with initial displacement ``amp``."""
-    from validation.analytic import drop_decay_rate_2d, drop_period_2d
+    from cases.droplet_oscillation.analytic import drop_decay_rate_2d, drop_period_2d
 
     w = 2 * math.pi / drop_period_2d(P.sigma, P.R, P.rho0, P.nu)
     return P.R + amp * np.exp(-drop_decay_rate_2d(P.nu, P.R) * t) * np.cos(w * t)

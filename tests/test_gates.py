@@ -54,7 +54,7 @@ def _within_known_bounds(name: str, method: str, result: dict) -> None:
         raise RuntimeError(f"{name} {method}: beyond the bound of a known failure: {worse}")
 
 
-GATED = [n for n in case_names() if any("wcsph" in g.schemes for g in get_case(n).GATES)]
+GATED = [n for n in case_names() if any("wcsph" in g.scored() for g in get_case(n).GATES)]
 CASES = [param(name, "sph-wcsph") for name in GATED]
 
 
@@ -86,7 +86,7 @@ def test_wcsph_hydrostatic_column_from_uniform_density_settles(tmp_path):
 
 MULLER_GATED = [param(n, f"sph-muller+{v}", v) if v != "plain" else param(n, "sph-muller", v)
                 for n, v in sorted({(n, g.variant or "plain") for n in case_names()
-                                    for g in get_case(n).GATES if "muller" in g.schemes})]
+                                    for g in get_case(n).GATES if "muller" in g.scored()})]
 
 
 @pytest.mark.parametrize("name, variant", MULLER_GATED)

@@ -17,7 +17,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.smoke
-BLOCK = re.compile(r"^```python ([^\n]*)\n(.*?)^```", re.M | re.S)
+BLOCK = re.compile(r"^```(?:python|toml) ([^\n]*)\n(.*?)^```", re.M | re.S)
 
 
 def _apply(guide: Path, root: Path) -> list:
@@ -70,6 +70,42 @@ def test_the_guide_case_runs_through_list_run_validate_and_the_report(copy):
     page = (copy / "reports" / "shear_wave.html").read_text()
     assert "no grid-solver set-up" in page and "decay_rate_error" in page
     assert 'href="shear_wave.html"' in (copy / "reports" / "index.html").read_text()
+
+
+def test_the_guide_case_uses_every_optional_hook_but_surrounded(copy):
+    """``surrounded`` only means something for a fluid with surface tension."""
+    code = _run(copy, "-c", "import json; import cases.shear_wave as c; "
+                "from validation.case import OPTIONAL; "
+                "print(json.dumps(sorted(k for k in OPTIONAL if not hasattr(c, k))))")
+    assert json.loads(code.stdout) == ["surrounded"], code.stderr
+    page = (copy / "reports" / "shear_wave.html").read_text()
+    assert "the decay rate at dx =" in page and "shear_wave_rms_speed.png" in page
+
+
+def _digests(root) -> dict:
+    code = ("import json; from validation.case import case_names; "
+            "from validation.reuse import code_digest; "
+            "print(json.dumps({n: code_digest(n) for n in case_names()}))")
+    done = _run(root, "-c", code)
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout)
+
+
+def test_adding_the_guide_case_redoes_no_other_case_s_runs(tmp_path):
+    """The guide's case folder, on its own in a fresh copy, leaves the reuse key of every
+    other case's runs as it is; so does an edit of a case's plots."""
+    for folder in ("sph", "validation", "cases"):
+        shutil.copytree(ROOT / folder, tmp_path / folder,
+                        ignore=shutil.ignore_patterns("__pycache__"))
+    before = _digests(tmp_path)
+    assert all(p.is_relative_to(tmp_path / "cases" / "shear_wave")
+               for p in _apply(ROOT / "docs" / "adding_a_case.md", tmp_path))
+    after = _digests(tmp_path)
+    assert set(after) == set(before) | {"shear_wave"}
+    assert {n: after[n] for n in before} == before
+    plots = tmp_path / "cases" / "shear_wave" / "plots.py"
+    plots.write_text(plots.read_text() + "\n# an edit of the page only\n")
+    assert _digests(tmp_path) == after
 
 
 def test_the_guide_term_is_registered_tested_and_runs(copy):

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 from conftest import fake_peers
 
-from validation.analytic import drop_period_2d
+from cases.droplet_oscillation.analytic import drop_period_2d
 from validation.case import get_case
 from validation.solvers.registry import solver
 

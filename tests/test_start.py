@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
+from cases.hydrostatic_column.analytic import hydrostatic_pressure
 from sph.eos import density_for, start_at_pressure
 from sph.particles import Particles
 from sph.schemes import make_scheme
-from validation.analytic import hydrostatic_pressure
 from validation.case import get_case
 from validation.params import build_params
 from validation.runner import build_simulation

@@ -23,33 +23,26 @@ REQUIRED = ("NAME", "Params", "setup", "metrics", "METRICS", "PRIMARY", "SCALE",
 
 @runtime_checkable
 class CaseModule(Protocol):
-    """The contract of ``cases/<name>/__init__.py``.
+    """The contract of ``cases/<name>/__init__.py``: the required names below, and the
+    optional ones of :data:`OPTIONAL`; the files a case folder may hold beside it, and the
+    hooks the harness reads in each, are :data:`PARTS`. A case's own tables, analytic
+    solution and known failures live in its folder, and nothing outside the folder
+    names it.
 
     Required:
 
     * ``NAME``: the folder's name;
     * ``Params``: a frozen dataclass of the physical and numerical parameters, ``dx`` and
       ``t_end`` among them, with an optional ``check()`` raising ``InputError``;
-    * ``setup(params, scheme) -> Setup``: particles, domain, scheme options and probes;
-    * ``metrics(params, sim, setup) -> dict``: the case's metrics at the end of a run;
+    * ``setup(params, scheme, options) -> Setup``: particles, domain, scheme options and
+      probes; ``options`` are the run's own scheme options over the case's (None: none),
+      for the helpers of :mod:`validation.geometry` that lay the walls a scheme needs;
+    * ``metrics(params, sim, setup) -> dict``: the case's metrics at the end of a run (a
+      :class:`Metrics` carries the reason of a metric that has no value);
     * ``METRICS``: ``{metric: one-line definition}``;
     * ``PRIMARY``: the metric the convergence and cost charts use;
     * ``SCALE``: the length the resolution is counted across (a ``Params`` field name);
     * ``GATES``: a list of :class:`Gate`.
-
-    Optional: ``profiles(params, sim, setup) -> dict`` (profiles at the end, for the
-    report), ``companions(params) -> {name: Companion}`` (further runs of the same
-    solver and scheme whose end states the metrics read, e.g. a drop at rest beside the
-    oscillating one: each solver runs them, and ``metrics`` then takes them as
-    ``companions={name: CompanionRun}``), ``REFERENCES`` (names of tables in
-    ``validation/reference`` the page cites),
-    ``FREE_SURFACE`` (True: the page shows particle snapshots), ``ORDER`` (an integer
-    placing the case in lists; default 100, then by name).
-
-    Beside the module (both optional, read by :mod:`validation.ledger`):
-    ``known_failures.toml``, the case's known-failure ledger, and ``verdict.toml``, the
-    solution behind each gated metric on which two solvers are compared, the metrics
-    measured against a solver's own output, and the noise floor of its convergence.
     """
 
     NAME: str
@@ -59,9 +52,55 @@ class CaseModule(Protocol):
     SCALE: str
     GATES: list
 
-    def setup(self, params, scheme: str): ...
+    def setup(self, params, scheme: str, options: dict | None = None): ...
 
     def metrics(self, params, sim, setup): ...
+
+
+OPTIONAL = {
+    "profiles": "profiles(params, sim, setup) -> dict: profiles at the end, for the page",
+    "companions": "companions(params) -> {name: Companion}: further runs of the same "
+                  "solver and scheme whose end states the metrics read (metrics then "
+                  "takes companions={name: CompanionRun})",
+    "surrounded": "surrounded(params, scheme, rho_out, options) -> Setup: the set-up with "
+                  "the fluid in a surrounding fluid of density rho_out, for a peer whose "
+                  "surface tension is written for two phases",
+    "score_series": "score_series(params, series, grid=None) -> dict: the metrics from the "
+                    "probe series of any solver; grid, the grid reference's series",
+    "REFERENCES": "the paths of the tables in the folder that the page cites",
+    "FREE_SURFACE": "True: the page shows particle snapshots",
+    "ORDER": "an integer placing the case in lists (default 100, then by name)",
+    "SWEEP": "the dx factors of the particle sweep (default 2, 1, 0.5)",
+    "SWEEP_QUICK": "the dx factors of the quick sweep (default 2.5, 2, 1.5)",
+    "EXPECTED_ORDER": "{method or solver: (order, reason)}: the convergence order "
+                      "expected on this case where it is not the solver's own",
+}
+
+PARTS = {
+    "plots.py": {"plots": "plots(runs, folder) -> [png]: the page's comparison plots",
+                 "findings": "findings(runs) -> [sentence]: what the runs show, for the page"},
+    "foam.py": {"CELLS": "cells across the scale of each interFoam mesh",
+                "foam_spec": "foam_spec(params, cells) -> FoamSpec",
+                "foam_series": "foam_series(params, spec, case_dir) -> series",
+                "foam_metrics": "foam_metrics(params, spec, case_dir, series) -> metrics",
+                "foam_profiles": "foam_profiles(params, spec, case_dir) -> profiles",
+                "foam_companions": "foam_companions(params, cells) -> {name: FoamSpec}",
+                "foam_companion_metrics": "(params, name, spec, case_dir) -> metrics",
+                "COMPANION_METRICS": "{companion: metrics it gives}",
+                "GATES": "interFoam's gates"},
+    "gerris.py": {"LEVELS": "the refinement levels of the sweep",
+                  "BOXES": "boxes of the Gerris domain along each axis",
+                  "gerris_files": "gerris_files(params, level) -> [(template, name, context)]",
+                  "gerris_series": "gerris_series(params, case_dir) -> series",
+                  "gerris_metrics": "gerris_metrics(params, series, case_dir) -> metrics",
+                  "cells_across": "cells_across(params, level) -> float",
+                  "GATES": "Gerris's gates"},
+    "stability.py": {"MAPS": "a tuple of validation.stability.StabilityMap"},
+    "analytic.py": {},  # the case's analytic solution, written once for all its set-ups
+    "known_failures.toml": {},  # the known-failure ledger (validation.ledger)
+    "verdict.toml": {},  # the solutions compared between solvers, the noise floor
+    "regression.json": {},  # the regression tier's stored values
+}
 
 
 # metrics every run has, whatever its case
@@ -81,7 +120,7 @@ class Gate:
     metric: str
     limit: float
     why: str
-    schemes: tuple = ("wcsph", "dfsph")  # engineering gates: both engineering schemes
+    schemes: tuple | None = None  # None: the engineering schemes (an engineering gate)
     variant: str | None = None
     every_level: bool = False
 
@@ -89,11 +128,23 @@ class Gate:
         """The same limit for a grid solver, its reason saying so."""
         return Gate(self.metric, self.limit, f"the limit of SPH{note}: {self.why}")
 
+    @property
+    def engineering(self) -> bool:
+        """Whether this is an engineering gate: one on every scheme that declares itself
+        an engineering method (:func:`sph.schemes.engineering`)."""
+        return self.schemes is None
+
+    def scored(self) -> tuple:
+        """The schemes the gate scores."""
+        from sph.schemes import engineering
+
+        return engineering() if self.schemes is None else tuple(self.schemes)
+
     def applies(self, scheme: str | None, variant: str | None) -> bool:
         """Whether the gate scores a run of ``scheme`` (None: any) in ``variant``."""
         if scheme is None:
             return True
-        return scheme in self.schemes and self.variant in (None, variant or "plain")
+        return scheme in self.scored() and self.variant in (None, variant or "plain")
 
     def check(self, value: float, status: str = "ok") -> dict:
         """The gate checked against ``value`` of a run that ended with ``status``: a run
@@ -154,6 +205,26 @@ class CompanionRun:
     status: str
     reason: str
     probes: list
+
+
+class Metrics(dict):
+    """A case's metrics, {metric: value}, with their reasons in a field of their own:
+    ``reasons`` = {metric: why it has no value (NaN), or what it stands on}."""
+
+    def __init__(self, values=(), reasons: dict | None = None):
+        super().__init__(values)
+        self.reasons = dict(reasons or {})
+
+
+def split_metrics(metrics) -> tuple[dict, dict]:
+    """(values, reasons) of a case's metrics; a plain dict has no reasons."""
+    return dict(metrics), dict(getattr(metrics, "reasons", {}))
+
+
+def scheme_options(scheme: str, common: dict, own: dict) -> dict:
+    """A case's scheme options for ``scheme``: ``common`` with the case's own choices for
+    that scheme (``own``: {scheme: options}) over them."""
+    return {**common, **own.get(scheme, {})}
 
 
 def case_metrics(case, params, sim, setup, run_companion) -> dict:

@@ -1,4 +1,5 @@
-"""Experimental tables in ``validation/reference/``, copied with their header lines."""
+"""Experimental and published tables, each in the folder of the case that uses it, copied
+from their source with their header lines (the citation)."""
 
 from __future__ import annotations
 
@@ -6,13 +7,9 @@ from pathlib import Path
 
 import numpy as np
 
-REFERENCE_DIR = Path(__file__).resolve().parent / "reference"
 
-
-def load_table(name) -> tuple[dict[str, np.ndarray], list[str]]:
-    """Columns of ``name``.csv by header name, and its '#' header lines (the citation);
-    ``name`` is a table of ``validation/reference`` or the path of a case's own."""
-    path = name if isinstance(name, Path) else REFERENCE_DIR / f"{name}.csv"
+def load_table(path: Path) -> tuple[dict[str, np.ndarray], list[str]]:
+    """Columns of the table at ``path`` by header name, and its '#' header lines."""
     header, rows, columns = [], [], None
     for line in path.read_text().splitlines():
         if line.startswith("#"):
@@ -25,7 +22,8 @@ def load_table(name) -> tuple[dict[str, np.ndarray], list[str]]:
     return {c: data[:, k] for k, c in enumerate(columns)}, header
 
 
-def source_of(name: str) -> str:
-    """The 'Source:' header line of a table."""
-    _, header = load_table(name)
-    return next((h for h in header if h.startswith("Source:")), header[0] if header else name)
+def source_of(path: Path) -> str:
+    """The 'Source:' header line of the table at ``path``."""
+    _, header = load_table(path)
+    return next((h for h in header if h.startswith("Source:")),
+                header[0] if header else path.stem)

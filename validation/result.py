@@ -55,11 +55,11 @@ def grid_folder(case: str, solver: str, cells: float, nprocs: int = 1,
 def envelope(case, solver: str, scheme: str, params, status: str, reason: str,
              metrics: dict, gates: list, argv=None, **rest) -> dict:
     """The keys every ``result.json`` has, whichever solver wrote it, then ``rest``."""
+    from validation.case import split_metrics
     from validation.params import as_dict
     from validation.provenance import provenance
 
-    metrics = dict(metrics)
-    notes = metrics.pop("_why", {})
+    metrics, notes = split_metrics(metrics)
     return {"case": case.NAME, "solver": solver, "scheme": scheme,
             "params": as_dict(params), "status": status, "reason": reason,
             "metrics": metrics, "metric_notes": notes, "gates": gates, **rest,

@@ -27,7 +27,7 @@ NOT_INPUTS = ("validation/report/", "validation/bench/", "validation/reference/i
               "validation/plan.py", "validation/suite.py", "validation/sweep.py",
               "validation/job.py", "validation/reuse.py", "validation/preflight.py",
               "validation/progress.py", "validation/schemes_doc.py",
-              "validation/foam/tool.py", "validation/foam/generate.py",
+              "validation/foam/tool.py", "validation/foam/generate.py", "validation/foam/tank.py",
               "validation/foam/templates/", "validation/gerris/")
 
 

@@ -21,7 +21,6 @@ from sph.schemes import SCHEMES, make_scheme, variant_of
 from sph.simulation import LOG_COLUMNS, Health, Simulation
 from validation.case import CompanionRun, case_metrics, check_gates
 from validation.diagnosis import diagnose
-from validation.geometry import chosen_options
 from validation.params import InputError
 from validation.preflight import measured_over_estimated
 from validation.probes import probe_series
@@ -51,8 +50,7 @@ def build_simulation(case, scheme_name: str, params, scheme_overrides: dict | No
     case's scheme options (the stability maps vary cfl, c0_factor, stiffness this way)."""
     if scheme_name not in SCHEMES:
         raise InputError(f"unknown scheme '{scheme_name}'; allowed: {', '.join(SCHEMES.names())}")
-    with chosen_options(scheme_overrides or {}):
-        setup = case.setup(params, scheme_name)
+    setup = case.setup(params, scheme_name, dict(scheme_overrides or {}))
     setup.scheme_options.update(scheme_overrides or {})
     try:
         scheme = make_scheme(scheme_name, dim=setup.domain.dim, dx=params.dx,

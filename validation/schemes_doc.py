@@ -4,7 +4,7 @@ its allowed values and its meaning."""
 
 from __future__ import annotations
 
-from sph.builder import all_options
+from sph.builder import all_options, allowed_values
 from sph.schemes import SCHEMES, make_scheme
 
 
@@ -36,9 +36,7 @@ def describe_schemes() -> str:
                 for v, kv in factory.variants.items()))
     lines.append("options (--option KEY=VALUE):")
     for key, (default, meta) in sorted(opts.items()):
-        allowed = meta.get("choices")
-        allowed = "registered kernels" if allowed == "kernel" else \
-            (", ".join(allowed) if allowed else "")
+        allowed = ", ".join(allowed_values(meta))
         bound = meta.get("lower", "")
         extra = f" [{allowed}]" if allowed else (f" [{bound}]" if bound else "")
         lines.append(f"  {key} = {_value(default)}{extra}: {meta.get('doc', '')}")

@@ -4,7 +4,7 @@ Physics: inertia-gravity surge over a dry bed, Martin & Moyce (1952). The column
 against the left wall of a tank 6a long, long enough that the front does not reach the
 far wall before T = t sqrt(2 g / a) = 3.3. Released at t = 0 (no gate).
 References: Martin & Moyce (1952) surge front Z = x / a against T, and residual height
-h / (2a) at the back wall against t sqrt(g / a) (``validation/reference``); Koshizuka &
+h / (2a) at the back wall against t sqrt(g / a) (tables in this folder); Koshizuka &
 Oka (1996) as a second front experiment; interFoam's finest mesh as the grid reference
 of the same instant release. Both experiments opened a gate, which takes a few tens of
 milliseconds: the measured fronts lag an instant release by a time offset (the page's
@@ -28,15 +28,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
-from sph import Domain
-from sph.particles import block
 from validation import metrics as M
-from validation.case import Gate, Setup
+from validation.case import Gate, Metrics, Setup, scheme_options
 from validation.foam.read import grid_series
-from validation.geometry import with_walls
+from validation.geometry import water_column
 from validation.params import require_non_negative, require_positive, require_resolution
 from validation.probes import Series, probe_series
 from validation.references import load_table
@@ -44,9 +43,10 @@ from validation.references import load_table
 NAME = "dam_break"
 ORDER = 40  # place in lists and the report's navigation
 FREE_SURFACE = True  # the page shows particle snapshots
-FRONT_TABLE = "martin_moyce_1952_front_n2-2_table"
-HEIGHT_TABLE = "martin_moyce_1952_height_n2-2_table"
-KO_TABLE = "koshizuka_oka_1996_front_experiment"
+HERE = Path(__file__).resolve().parent
+FRONT_TABLE = HERE / "martin_moyce_1952_front_n2-2_table.csv"
+HEIGHT_TABLE = HERE / "martin_moyce_1952_height_n2-2_table.csv"
+KO_TABLE = HERE / "koshizuka_oka_1996_front_experiment.csv"
 REFERENCES = (FRONT_TABLE, HEIGHT_TABLE, KO_TABLE)  # the tables the case page cites
 SCALE = "a"  # the length resolutions are counted across
 PRIMARY = "front_vs_reference"  # the error the convergence and cost charts use
@@ -88,11 +88,12 @@ GATES = [
          "two columns (a = 2.25 in and 1.125 in) give speeds 3.3% apart"),
     Gate("front_vs_reference", 0.03,
          "the same instant release solved on a grid, interFoam's finest mesh "
-         "(Navier-Stokes with VOF): its 10- and 20-cell meshes are within 1.5% and "
-         "0.5% of its 40-cell one over 0.5 <= T <= 3"),
+         "(Navier-Stokes with VOF) over 0.5 <= T <= 3: a front that a converged grid "
+         "solution and an SPH run place within 3% of the distance travelled agree to "
+         "the spacing of the finest SPH run"),
     Gate("height_mean_error", 0.05,
          "5% mean error of the residual height against Martin & Moyce (1952), about the "
-         "spread of their table; interFoam meets it with 1.7% at 20 cells"),
+         "spread of their table"),
     # Müller's method, graphics-grade, in the variant it needs to run at every resolution
     Gate("unfinished", 0.0,
          "a graphics method is judged first on finishing the scene: Müller's method at its "
@@ -110,7 +111,9 @@ GATES = [
 
 # wcsph for an inviscid surge: artificial viscosity, delta-SPH without its hydrostatic
 # part (Fourtakas et al. 2019), free-slip walls (see the docstring)
-DAM_BREAK_WCSPH = dict(viscosity="artificial", diffusion="fourtakas", wall_velocity="free_slip")
+# wcsph's own choices for a surge over a dry floor: Monaghan's artificial viscosity
+# (alpha), Fourtakas et al.'s hydrostatic-corrected diffusion, free-slip walls
+WCSPH = dict(viscosity="artificial", diffusion="fourtakas", wall_velocity="free_slip")
 
 
 def front(sim, dx):
@@ -127,24 +130,15 @@ def back_height(sim, dx):
     return float(x[back, 1].max() + 0.5 * dx) if np.any(back) else 0.0
 
 
-def column(scheme: str, dx: float, rho0: float, width: float, height: float, length: float,
-           tank_h: float):
-    """A water column against the left wall of an open tank."""
-    lo, hi = (0.0, 0.0), (length, tank_h)
-    water = block((0.0, 0.0), (width, height), dx, rho0)
-    parts = with_walls(water, scheme, lo, hi, dx, rho0, [(0, -1), (0, 1), (1, -1)])
-    return parts, Domain(lo=lo, hi=hi)
-
-
-def setup(p: Params, scheme: str) -> Setup:
-    parts, domain = column(scheme, p.dx, p.rho0, p.a, 2 * p.a, p.tank_length * p.a, 4 * p.a)
+def setup(p: Params, scheme: str, options: dict | None = None) -> Setup:
+    parts, domain = water_column(scheme, options, p.dx, p.rho0, p.a, 2 * p.a,
+                                 p.tank_length * p.a, 4 * p.a)
     U = math.sqrt(2 * p.g * 2 * p.a)
     dt_probe = 0.02 * math.sqrt(p.a / p.g)
     probes = [Series("front", lambda s: front(s, p.dx), dt_probe),
               Series("height", lambda s: back_height(s, p.dx), dt_probe)]
-    opts = dict(rho0=p.rho0, gravity=(0.0, -p.g), U=U, nu=0.0)
-    if scheme == "wcsph":
-        opts.update(DAM_BREAK_WCSPH, alpha=p.alpha)
+    opts = scheme_options(scheme, dict(rho0=p.rho0, gravity=(0.0, -p.g), U=U, nu=0.0),
+                          {"wcsph": dict(WCSPH, alpha=p.alpha)})
     return Setup(particles=parts, domain=domain, scheme_options=opts, probes=probes,
                  notes={"U": U, "front_probe": "max x of fluid within 2 dx of the floor"})
 
@@ -200,7 +194,7 @@ def score_series(p: Params, series: dict, grid: dict | None = None) -> dict:
     for key, value in out.items():
         if value != value and key not in why:
             why[key] = f"the series ends at T = {T[-1]:.3g}, before the window of this metric"
-    return {**out, "_why": why} if why else out
+    return Metrics(out, why)
 
 
 def metrics(p: Params, sim, setup: Setup) -> dict:

@@ -9,25 +9,10 @@ from __future__ import annotations
 import math
 
 from validation.foam.read import last_crossing, sampled_lines
-from validation.foam.spec import AIR, FoamSpec, Phase
+from validation.foam.spec import FoamSpec
+from validation.foam.tank import tank_spec
 
 CELLS = (10, 20, 40)  # meshes of make validate, cells across a
-NU_WATER = 1e-6
-
-
-def tank_spec(case: str, p_rho0: float, g: float, length: float, height: float,
-              column: tuple, h: float, t_end: float, probe_dt: float,
-              functions: dict) -> FoamSpec:
-    """An open tank [0, length] x [0, height] with a water column against the left wall."""
-    return FoamSpec(
-        case=case, lo=(0.0, 0.0), hi=(length, height),
-        cells=(round(length / h), round(height / h)),
-        patches=dict(left="wall", right="wall", bottom="wall", top="atmosphere"),
-        water=Phase(rho=p_rho0, nu=NU_WATER), air=AIR, sigma=0.0, g=(0.0, -g),
-        t_end=t_end, write_interval=t_end / 40, max_co=0.5, max_dt=probe_dt,
-        init="setFields", templates=(("setFieldsDict.j2", "system/setFieldsDict"),),
-        context=dict(column=column, probe_dt=probe_dt, **functions),
-    )
 
 
 def foam_spec(p, cells: int) -> FoamSpec:
@@ -55,7 +40,7 @@ def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
 def _same_as_sph(metric: str):
     from cases.dam_break import GATES
 
-    return next(g for g in GATES if g.metric == metric and "wcsph" in g.schemes).for_grid_solver()
+    return next(g for g in GATES if g.metric == metric and g.engineering).for_grid_solver()
 
 
 GATES = [_same_as_sph("front_speed_error"), _same_as_sph("height_mean_error")]

@@ -13,15 +13,12 @@ Probe: the mean pressure over the sensor's circular face, flush with the wall
 sensor diameter and acquisition rate are not in the reference data.
 Modelled: as ``dam_break`` (gravity, pressure, free-slip walls, artificial viscosity
 alpha = 0.02). The impact is resolved at dx = H/60 = 5 mm, close to the sensor's size.
-Found: the arrival of the surge at P1 is within 0.3% of the experiment's, but the mean
-load after the run-up (3.5 <= t* <= 5.5) is 0.93 rho g H against the measured 0.59 with
-free-slip walls, and 0.61 with no-slip walls (at H/30): it depends on how much energy the
-run-up jet loses on the wall before it falls back, which in the experiment goes into
-spray and air that a 2D single-phase model does not have. The peak at P1 is the
-acoustic spike of a weakly-compressible impact, 3 to 7 times the measured one at H/30:
-halving c0 halves it (16 to 9.5 rho g H), delta = 0.2 lowers it to 13.5, a third of
-the time step leaves it unchanged. It is reported, not gated: the experiment's scatter
-band of the peak is not in the reference data.
+Found (the figures are on the case page and in the known-failure ledger): the surge
+arrives at P1 on time, but the mean load after the run-up (3.5 <= t* <= 5.5) is too
+high with free-slip walls, and near the experiment's with no-slip walls: it depends on
+how much energy the run-up jet loses on the wall before it falls back, which in the
+experiment goes into spray and air that a 2D single-phase model does not have. The peak
+at P1 is the acoustic spike of a weakly-compressible impact, which scales with c0.
 Runtime: about 3 minutes with wcsph at the default dx = H/60 on 2 cores.
 """
 
@@ -29,19 +26,24 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
-from cases.dam_break import DAM_BREAK_WCSPH, column
-from validation.case import Gate, Setup
+from validation.case import Gate, Metrics, Setup, scheme_options
+from validation.geometry import water_column
 from validation.params import require_non_negative, require_positive, require_resolution
 from validation.probes import Series, probe_series, sensor_pressure
 from validation.references import load_table
 
 NAME = "dam_break_impact"
+
+# wcsph's own choices for the surge, those of the dam break without an obstacle: Monaghan's
+# artificial viscosity (alpha), Fourtakas et al.'s diffusion, free-slip walls
+WCSPH = dict(viscosity="artificial", diffusion="fourtakas", wall_velocity="free_slip")
 ORDER = 50  # place in lists and the report's navigation
 FREE_SURFACE = True  # the page shows particle snapshots
-TABLE = "lobovsky_2014_h300_p1"
+TABLE = Path(__file__).resolve().with_name("lobovsky_2014_h300_p1.csv")
 REFERENCES = (TABLE,)  # the tables the case page cites
 PLATEAU = (3.5, 5.5)  # t* window after the impact peak
 TANK_HEIGHT = 4.0  # in H: open at the top, tall enough to hold the run-up jet on the wall
@@ -101,13 +103,14 @@ class Params:
         require_resolution("H", self.H, self.dx, 6)
 
 
-def setup(p: Params, scheme: str) -> Setup:
-    parts, domain = column(scheme, p.dx, p.rho0, p.width, p.H, p.tank_length, TANK_HEIGHT * p.H)
+def setup(p: Params, scheme: str, options: dict | None = None) -> Setup:
+    parts, domain = water_column(scheme, options, p.dx, p.rho0, p.width, p.H, p.tank_length,
+                                 TANK_HEIGHT * p.H)
     probe = Series("p1", lambda s: sensor_pressure(s, p.tank_length, p.sensor_z, p.sensor_d,
                                                    2 * p.dx), 1.0 / p.sample_hz)
-    opts = dict(rho0=p.rho0, gravity=(0.0, -p.g), U=math.sqrt(2 * p.g * p.H), nu=0.0)
-    if scheme == "wcsph":
-        opts.update(DAM_BREAK_WCSPH, alpha=p.alpha)
+    opts = scheme_options(scheme, dict(rho0=p.rho0, gravity=(0.0, -p.g),
+                                       U=math.sqrt(2 * p.g * p.H), nu=0.0),
+                          {"wcsph": dict(WCSPH, alpha=p.alpha)})
     return Setup(particles=parts, domain=domain, scheme_options=opts, probes=[probe],
                  notes={"sensor": (p.tank_length, p.sensor_z, p.sensor_d),
                         "time_scale": "t* = t sqrt(g / H)"})
@@ -160,7 +163,7 @@ def score_series(p: Params, series: dict, grid: dict | None = None) -> dict:
                                  f"no sample in the plateau window t* = {PLATEAU}"))
     for key in why:
         out[key] = math.nan
-    return {**out, "_why": why} if why else out
+    return Metrics(out, why)
 
 
 def metrics(p: Params, sim, setup: Setup) -> dict:

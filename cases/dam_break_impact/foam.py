@@ -6,9 +6,9 @@ from __future__ import annotations
 
 import math
 
-from cases.dam_break.foam import tank_spec
 from validation.foam.read import series as read_series
 from validation.foam.spec import FoamSpec
+from validation.foam.tank import tank_spec
 
 CELLS = (10, 20, 40)  # meshes of make validate, cells across H
 
@@ -20,7 +20,6 @@ def foam_spec(p, cells: int) -> FoamSpec:
     sensor = (length - 0.5 * h, max(p.sensor_z, 0.5 * h))
     spec = tank_spec("dam_break_impact", p.rho0, p.g, length, 2 * p.H, (p.width, p.H), h,
                      p.t_end, 0.005 * math.sqrt(p.H / p.g), dict(sensor=sensor))
-    spec.borrow = ("dam_break",)
     return spec
 
 
@@ -38,7 +37,7 @@ def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
 def _gates():
     from cases.dam_break_impact import GATES as SPH_GATES
 
-    return [g.for_grid_solver() for g in SPH_GATES if "wcsph" in g.schemes]
+    return [g.for_grid_solver() for g in SPH_GATES if g.engineering]
 
 
 GATES = _gates()

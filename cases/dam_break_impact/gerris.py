@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import math
 
-from cases.dam_break.gerris import Tank, tank_files
 from validation.gerris.read import location
+from validation.gerris.tank import Tank, tank_files
 
 from .foam import GATES as FOAM_GATES
 

@@ -5,7 +5,7 @@ area-preserving ellipse of small amplitude eps (semi-axes R (1 + eps), R / (1 + 
 at rest, at the Laplace pressure sigma / R of the circle.
 Reference: the 2D Rayleigh/Lamb frequency omega^2 = n (n^2 - 1) sigma / ((rho_in +
 rho_out) R^3) with rho_out = 0, and the viscous decay rate 2 n (n - 1) nu / R^2
-(:mod:`validation.analytic`). The surface-tension coefficient is the physical sigma; no
+(:mod:`.analytic`). The surface-tension coefficient is the physical sigma; no
 model constant is fitted. A second, circular drop at rest measures the Laplace jump and
 the spurious currents, the standard first check of a surface-tension model.
 Units: R = rho = sigma = 1, so omega = sqrt(6) and the period is 2.565.
@@ -32,11 +32,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cases.droplet_oscillation.analytic import drop_decay_rate_2d, drop_period_2d
 from sph import Domain
 from sph.particles import FLUID, OUTER, WALL, Particles, disc_rings
 from validation import metrics as M
-from validation.analytic import drop_decay_rate_2d, drop_period_2d
-from validation.case import Companion, Gate, Setup
+from validation.case import Companion, Gate, Metrics, Setup, scheme_options, split_metrics
 from validation.params import require_non_negative, require_positive, require_resolution
 from validation.probes import Series
 
@@ -122,11 +122,9 @@ def semi_axis(sim):
 
 
 def _opts(p: Params, scheme: str):
-    opts = dict(rho0=p.rho0, nu=p.nu, sigma=p.sigma, U=math.sqrt(p.sigma / (p.rho0 * p.R)),
-                walls="none")
-    if scheme == "wcsph":
-        opts["diffusion"] = "none"  # see the module docstring
-    return opts
+    common = dict(rho0=p.rho0, nu=p.nu, sigma=p.sigma, U=math.sqrt(p.sigma / (p.rho0 * p.R)),
+                  walls="none")
+    return scheme_options(scheme, common, {"wcsph": {"diffusion": "none"}})  # see above
 
 
 def _domain(p: Params) -> Domain:
@@ -134,11 +132,11 @@ def _domain(p: Params) -> Domain:
     return Domain(lo=(-L, -L), hi=(L, L))
 
 
-def surrounded(p: Params, scheme: str, rho_out: float) -> Setup:
+def surrounded(p: Params, scheme: str, rho_out: float, options: dict | None = None) -> Setup:
     """The set-up of :func:`setup` with the drop in a surrounding fluid of density
     ``rho_out`` (:func:`ellipse`), for a solver whose surface tension needs a second
     phase: the metrics then take Lamb's period with that density outside."""
-    out = setup(p, scheme)
+    out = setup(p, scheme, options)
     out.particles = ellipse(p, p.eps, rho_out)
     out.notes["rho_out"] = rho_out
     return out
@@ -149,7 +147,7 @@ def probe_interval(p: Params) -> float:
     return drop_period_2d(p.sigma, p.R, p.rho0, p.nu) / 100
 
 
-def setup(p: Params, scheme: str) -> Setup:
+def setup(p: Params, scheme: str, options: dict | None = None) -> Setup:
     period = drop_period_2d(p.sigma, p.R, p.rho0, p.nu)
     probe = Series("semi_axis", semi_axis, probe_interval(p))
     return Setup(particles=ellipse(p, p.eps), domain=_domain(p),
@@ -195,8 +193,8 @@ def _static_drop(p: Params, still) -> dict:
     """The Laplace jump and the spurious speed of the drop at rest (its companion run)."""
     if still.status != "ok":
         why = f"the drop at rest {still.status}: {still.reason}"
-        return {"laplace_jump_error": math.nan, "spurious_speed": math.nan,
-                "_why": {"laplace_jump_error": why, "spurious_speed": why}}
+        return Metrics({"laplace_jump_error": math.nan, "spurious_speed": math.nan},
+                       {"laplace_jump_error": why, "spurious_speed": why})
     state, nf = still.sim.state, still.sim.nf  # rows past nf: a surrounding phase
     r = np.linalg.norm(state.x - state.x[:nf].mean(axis=0), axis=1)
     jump = pressure_jump(state.p, state.m / state.rho, r, p.R)
@@ -222,11 +220,9 @@ def score(p: Params, t, a, area_drift: float, rho_out: float = 0.0) -> dict:
         "amplitude_error": (abs(fit["initial_amplitude"] - eps_r) / eps_r if eps_r > 0
                             else math.nan),
     }
-    if fit["reason"]:
-        out["_why"] = {k: fit["reason"] for k in ("period", "period_error", "decay_rate",
-                                                   "decay_error", "fit_residual",
-                                                   "amplitude_error")}
-    return out
+    fitted = ("period", "period_error", "decay_rate", "decay_error", "fit_residual",
+              "amplitude_error")
+    return Metrics(out, dict.fromkeys(fitted, fit["reason"]) if fit["reason"] else {})
 
 
 def metrics(p: Params, sim, setup: Setup, companions: dict) -> dict:
@@ -236,6 +232,5 @@ def metrics(p: Params, sim, setup: Setup, companions: dict) -> dict:
     area = float(np.sum(sim.state.m[: sim.nf] / sim.state.rho[: sim.nf]))
     out = score(p, t, a, (area - area0) / area0, setup.notes.get("rho_out", 0.0))
     still = _static_drop(p, companions["at_rest"])
-    why = {**out.pop("_why", {}), **still.pop("_why", {})}
-    out.update(still)
-    return {**out, "_why": why} if why else out
+    (values, why), (more, more_why) = split_metrics(out), split_metrics(still)
+    return Metrics({**values, **more}, {**why, **more_why})

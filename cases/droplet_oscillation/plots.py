@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from validation.analytic import drop_decay_rate_2d, drop_frequency_2d
+from cases.droplet_oscillation.analytic import drop_decay_rate_2d, drop_frequency_2d
 from validation.report import plots as P
 from validation.report.analysis import across
 

@@ -2,7 +2,7 @@
 
 Physics: hydrostatics, p = rho0 g (H - y). Nothing moves in the exact solution, so every
 velocity is spurious and every pressure error is the method's.
-Reference: the analytic hydrostatic pressure (:func:`validation.analytic.hydrostatic_pressure`).
+Reference: the analytic hydrostatic pressure (:func:`.analytic.hydrostatic_pressure`).
 Start: particles on a lattice with the hydrostatic density of the scheme's EOS, each with
 the mass of its lattice cell at that density (rho dx^2), and a velocity damping
 a_damp = -v / tau applied for t < t_damp (documented in ``notes``), then free evolution
@@ -25,10 +25,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cases.hydrostatic_column.analytic import hydrostatic_pressure
 from sph import Domain
 from sph.particles import block
 from validation import metrics as M
-from validation.analytic import hydrostatic_pressure
 from validation.case import Gate, Setup
 from validation.geometry import lattice_smoothing, with_walls
 from validation.params import (
@@ -86,7 +86,7 @@ GATES = [
 ]
 
 
-def setup(p: Params, scheme: str) -> Setup:
+def setup(p: Params, scheme: str, options: dict | None = None) -> Setup:
     lo, hi = (0.0, 0.0), (p.width, p.H * 1.5)
     fluid = block((0.0, 0.0), (p.width, p.H), p.dx, p.rho0)
     U = math.sqrt(p.g * p.H)
@@ -96,7 +96,8 @@ def setup(p: Params, scheme: str) -> Setup:
     # EOS, keeping its volume dx^2: its mass becomes rho dx^2, that of its lattice cell
     if p.start == "hydrostatic":
         fluid.p[:] = hydrostatic_pressure(fluid.x[:, 1], p.rho0, p.g, p.H)
-    parts = with_walls(fluid, scheme, lo, hi, p.dx, p.rho0, [(0, -1), (0, 1), (1, -1)])
+    parts = with_walls(fluid, scheme, options, lo, hi, p.dx, p.rho0,
+                       [(0, -1), (0, 1), (1, -1)])
     return Setup(
         particles=parts,
         domain=Domain(lo=lo, hi=hi),

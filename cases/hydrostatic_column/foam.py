@@ -12,8 +12,8 @@ import math
 
 import numpy as np
 
+from cases.hydrostatic_column.analytic import hydrostatic_pressure
 from validation import metrics as M
-from validation.analytic import hydrostatic_pressure
 from validation.case import Gate
 from validation.foam.read import cell_fields
 from validation.foam.spec import AIR, FoamSpec, Phase

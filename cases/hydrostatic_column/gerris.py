@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from cases.dam_break.gerris import Tank, tank_files
 from validation.gerris.read import location
+from validation.gerris.tank import Tank, tank_files
 
 from .foam import grid_metrics
 
@@ -55,7 +55,7 @@ def gerris_metrics(p, series: dict, case_dir) -> dict:
 def _gates():
     from cases.hydrostatic_column import GATES as SPH_GATES
 
-    return [g.for_grid_solver() for g in SPH_GATES if "wcsph" in g.schemes]
+    return [g.for_grid_solver() for g in SPH_GATES if g.engineering]
 
 
 GATES = _gates()

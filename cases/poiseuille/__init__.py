@@ -3,7 +3,7 @@
 Physics: viscous start-up of plane Poiseuille flow with the parameters of Morris, Fox &
 Zhu (1997): plate gap L = 1e-3 m, nu = 1e-6 m^2/s, rho = 1000 kg/m^3, F = 1e-4 m/s^2, so
 u_max = F L^2 / (8 nu) = 1.25e-5 m/s and Re = u_max L / nu = 0.0125.
-Reference: the transient series solution (:func:`validation.analytic.poiseuille_velocity`).
+Reference: the transient series solution (:func:`.analytic.poiseuille_velocity`).
 Sound speed: c0 = 10 sqrt(F L), the body-force bound c^2 >= F L / delta with delta = 0.01
 of Morris et al. (1997), sec. 2.3 (c0 = 10 u_max would let the density vary by far more
 than 1%). Modelled: pressure, laminar viscosity, no-slip walls, periodic x, the body force;
@@ -18,10 +18,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cases.poiseuille.analytic import poiseuille_umax, poiseuille_velocity
 from sph import Domain
 from sph.particles import block
 from validation import metrics as M
-from validation.analytic import poiseuille_umax, poiseuille_velocity
 from validation.case import Gate, Setup
 from validation.geometry import lattice_smoothing, with_walls
 from validation.params import InputError, require_positive, require_resolution
@@ -62,11 +62,11 @@ GATES = [
 ]
 
 
-def setup(p: Params, scheme: str) -> Setup:
+def setup(p: Params, scheme: str, options: dict | None = None) -> Setup:
     length = p.length_cells * p.dx
     lo, hi = (0.0, 0.0), (length, p.L)
     fluid_block = block(lo, hi, p.dx, p.rho0)
-    parts = with_walls(fluid_block, scheme, lo, hi, p.dx, p.rho0, [(1, -1), (1, 1)])
+    parts = with_walls(fluid_block, scheme, options, lo, hi, p.dx, p.rho0, [(1, -1), (1, 1)])
     umax = poiseuille_umax(p.F, p.nu, p.L)
     times = [t for t in TIMES if t <= p.t_end] + [p.t_end]
     return Setup(

@@ -14,8 +14,8 @@ import math
 
 import numpy as np
 
+from cases.poiseuille.analytic import poiseuille_umax, poiseuille_velocity
 from validation import metrics as M
-from validation.analytic import poiseuille_umax, poiseuille_velocity
 from validation.case import Gate
 from validation.foam.read import cell_fields, written_times
 from validation.foam.spec import AIR, FoamSpec, Phase
@@ -74,5 +74,5 @@ def foam_profiles(p, spec: FoamSpec, case_dir) -> dict:
 GATES = [
     Gate("u_l2_steady", 0.02,
          "the same 2% of u_max as SPH: second-order finite volumes converge to the "
-         "parabola, and 2% is reached by 10 cells across L"),
+         "parabola as O(h^2)"),
 ]

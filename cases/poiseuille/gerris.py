@@ -10,8 +10,8 @@ import math
 
 import numpy as np
 
+from cases.poiseuille.analytic import poiseuille_umax, poiseuille_velocity
 from validation import metrics as M
-from validation.analytic import poiseuille_umax, poiseuille_velocity
 from validation.case import Gate
 from validation.gerris.read import location, points
 

@@ -3,7 +3,7 @@ against the transient series solution (Morris et al. 1997)."""
 
 from __future__ import annotations
 
-from validation.analytic import poiseuille_umax, poiseuille_velocity
+from cases.poiseuille.analytic import poiseuille_umax, poiseuille_velocity
 from validation.report import plots as P
 
 

@@ -2,13 +2,15 @@
 
 * ``tait``    — gamma = 7, B = rho0 c0^2 / gamma (Monaghan 1994; Batchelor 1967);
 * ``linear``  — gamma = 1, B = k rho0, i.e. p = k (rho - rho0) (Müller et al. 2003, eq. 12);
-* ``clamped`` — max(0, k (rho - rho0)), the linear law without tension (``clamped.py``).
+* ``clamped`` — max(0, k (rho - rho0)), the linear law without tension.
+
+One file each, discovered.
 """
 
 from sph.registry import Registry
 from sph.updates import tait_pressure
 
-EOS = Registry("equation of state")
+EOS = Registry("equation of state", __name__)
 
 
 def density_for(p, consts: dict):
@@ -31,7 +33,9 @@ def start_at_pressure(particles, consts: dict) -> None:
     particles.mass[fluid] = volume * particles.rho[fluid]
 
 
-def _contribute(b, name):
+def contribute_power_law(b, name: str) -> None:
+    """The EOS update p = B ((rho/rho0)^gamma - 1) with the scheme's constants b_tait and
+    gamma, as part ``eos:<name>``."""
     c = b.consts
     rho0, bb, gamma = c["rho0"], c["b_tait"], c["gamma"]
 
@@ -40,20 +44,3 @@ def _contribute(b, name):
 
     b.add_update("eos", eos)
     b.parts.append(f"eos:{name}")
-
-
-@EOS.add("tait")
-def tait(b):
-    _contribute(b, "tait")
-
-
-@EOS.add("linear")
-def linear(b):
-    _contribute(b, "linear")
-
-
-def _register_all():
-    from sph.eos import clamped  # noqa: F401
-
-
-_register_all()

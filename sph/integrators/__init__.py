@@ -1,13 +1,8 @@
-"""Time integrators, registered by name. An integrator advances ``sim`` by ``dt`` through
-``sim.evaluate()`` (neighbours, passes, updates) and the compiled kicks and drifts."""
+"""Time integrators, registered by name, one file each, discovered. An integrator
+advances ``sim`` by ``dt`` through ``sim.evaluate()`` (neighbours, passes, updates) and
+the compiled kicks and drifts."""
 
 from sph.registry import Registry
 
-INTEGRATORS = Registry("integrator")
+INTEGRATORS = Registry("integrator", __name__)
 
-
-def _register_all():
-    from sph.integrators import dfsph, kdk, symplectic_euler  # noqa: F401
-
-
-_register_all()

@@ -99,6 +99,8 @@ def pressure_of(p, rho, total, nf):
 
 @INTEGRATORS.add("dfsph")
 class DivergenceFree:
+    solves_pressure = True  # it iterates the solver passes its scheme builds
+
     def __init__(self, cfg):
         self.cfg = cfg
         self.cap = int(cfg.max_iterations)

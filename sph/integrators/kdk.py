@@ -18,6 +18,9 @@ from sph.updates import drift, kick
 
 @INTEGRATORS.add("kdk")
 class KickDriftKick:
+    def __init__(self, cfg=None):
+        self.cfg = cfg
+
     def step(self, sim, dt):
         s, nf = sim.state, sim.nf
         kick(s.v, s.acc, nf, 0.5 * dt)

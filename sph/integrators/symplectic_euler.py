@@ -10,6 +10,9 @@ from sph.updates import drift, kick
 
 @INTEGRATORS.add("symplectic_euler")
 class SymplecticEuler:
+    def __init__(self, cfg=None):
+        self.cfg = cfg
+
     def step(self, sim, dt):
         s, nf = sim.state, sim.nf
         sim.evaluate(dt)

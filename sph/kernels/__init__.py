@@ -1,6 +1,7 @@
 """Smoothing kernels, each registered by name.
 
-A kernel is a :class:`Kernel` record of three ``@njit`` scalar functions of ``(r, h, norm)``:
+A kernel is one file of this package, discovered: a :class:`Kernel` record of three
+``@njit`` scalar functions of ``(r, h, norm)``:
 
 * ``w``   — the value W(r),
 * ``f``   — the gradient factor F(r) = W'(r) / r, so that grad_i W_ij = F(r_ij) x_ij,
@@ -17,7 +18,7 @@ from dataclasses import dataclass
 
 from sph.registry import Registry
 
-KERNELS = Registry("kernel")
+KERNELS = Registry("kernel", __name__)
 
 
 @dataclass(frozen=True)
@@ -63,16 +64,3 @@ def lattice_sum(name: str, h: float, dx: float, dim: int) -> float:
     return float(dx**dim * sum(k.impl.w(float(q), h, norm, dim)
                                for q in np.sqrt((grid**2).sum(1))))
 
-
-def _register_all():
-    from sph.kernels import (  # noqa: F401
-        cubic_spline,
-        poly6,
-        spiky,
-        viscosity,
-        wendland_c2,
-        wendland_c4,
-    )
-
-
-_register_all()

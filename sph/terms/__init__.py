@@ -3,7 +3,7 @@ registers itself on import:
 
 * ``@TERMS.add("name")`` on a builder ``build(cfg) -> Term``, which reads the scheme
   configuration ``cfg`` (a :class:`sph.builder.SchemeConfig`) and returns the
-  :class:`sph.loops.Term` that feeds its ``@njit`` pair function into a pass. The pair
+  :class:`sph.loops.model.Term` that feeds its ``@njit`` pair function into a pass. The pair
   function's signature is documented in :mod:`sph.loops`; its parameters after the
   standard ones are the names of the scheme constants or options it receives.
 * ``OPTIONS = {"name": sph.builder.option(...)}``: options of its own, which a scheme then
@@ -15,9 +15,8 @@ A scheme that uses a term names it in one line: ``b.add_term(phase, TERMS.get("n
 """
 
 import importlib
-import pkgutil
 
-from sph.registry import Registry
+from sph.registry import Registry, part_modules
 
 TERMS = Registry("term")
 OPTIONS: dict = {}
@@ -25,10 +24,8 @@ FIELDS: dict = {}
 
 
 def _register_all() -> None:
-    for info in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
-        if info.name.startswith("_"):
-            continue
-        module = importlib.import_module(f"{__name__}.{info.name}")
+    for name in part_modules(__name__):
+        module = importlib.import_module(name)
         for table, own in ((OPTIONS, "OPTIONS"), (FIELDS, "FIELDS")):
             for key, value in getattr(module, own, {}).items():
                 if key in table and table[key] != value:

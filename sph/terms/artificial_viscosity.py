@@ -12,7 +12,7 @@ that holds a film of water up the back wall of a dam break.
 
 from numba import njit
 
-from sph.loops import TIMES_XIJ, Term
+from sph.loops.model import TIMES_XIJ, Term
 from sph.terms import TERMS
 
 

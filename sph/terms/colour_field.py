@@ -8,7 +8,7 @@ applied per particle by :func:`sph.updates.colour_tension` where |n| exceeds the
 
 from numba import njit
 
-from sph.loops import SCALAR, TIMES_XIJ, Term
+from sph.loops.model import SCALAR, TIMES_XIJ, Term
 from sph.terms import TERMS
 
 FIELDS = {"nrm": "vector", "curv": "scalar"}  # colour gradient and Laplacian

@@ -5,7 +5,7 @@ With grad_i W_ij = F(r) x_ij this is m_j F (x_ij . v_ij).
 
 from numba import njit
 
-from sph.loops import SCALAR, Term
+from sph.loops.model import SCALAR, Term
 from sph.terms import TERMS
 
 # the density rate, integrated by the scheme's update, and the last one (fused pass)

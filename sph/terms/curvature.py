@@ -20,7 +20,7 @@ with s_i = 0, or whose neighbours do not span the tangent plane
 import numpy as np
 from numba import njit
 
-from sph.loops import TIMES_XIJ, TIMES_XIJ_XIJ, Finisher, Term
+from sph.loops.model import TIMES_XIJ, TIMES_XIJ_XIJ, Finisher, Term
 from sph.terms import TERMS
 
 FIELDS = {"nrm": "vector", "curv": "scalar"}  # interface normal and curvature

@@ -24,7 +24,7 @@ until the run diverged within two periods; with the band value it did not.
 
 from numba import njit
 
-from sph.loops import SCALAR, Finisher, Term
+from sph.loops.model import SCALAR, Finisher, Term
 from sph.terms import TERMS
 from sph.terms.curvature import weight_of
 

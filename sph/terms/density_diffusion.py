@@ -17,7 +17,7 @@ the density pass). Larger |u| takes the power itself.
 
 from numba import njit
 
-from sph.loops import SCALAR, Term
+from sph.loops.model import SCALAR, Term
 from sph.terms import TERMS
 
 FIELDS = {"drho": "scalar"}

@@ -13,7 +13,7 @@ isolated particle) alpha_i = 0: no pressure.
 
 from numba import njit
 
-from sph.loops import SCALAR, TIMES_XIJ, Finisher, Term
+from sph.loops.model import SCALAR, TIMES_XIJ, Finisher, Term
 from sph.terms import TERMS
 
 FIELDS = {"alpha": "scalar"}

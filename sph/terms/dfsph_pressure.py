@@ -10,7 +10,7 @@ The solvers call this pass once per iteration with the iteration's increment of 
 
 from numba import njit
 
-from sph.loops import TIMES_XIJ, Term
+from sph.loops.model import TIMES_XIJ, Term
 from sph.terms import TERMS
 
 # the increment of an iteration and its acceleration; the totals of the constant-density

@@ -7,7 +7,7 @@ with eta^2 = 0.01 h^2 and x_ij . grad W = F r^2. Here mu_i = mu_j = mu.
 
 from numba import njit
 
-from sph.loops import TIMES_VIJ, Term
+from sph.loops.model import TIMES_VIJ, Term
 from sph.terms import TERMS
 
 

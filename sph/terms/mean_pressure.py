@@ -15,7 +15,7 @@ their eq. (10): - Psi_j p_i / rho_i^2 grad W (its mass m_j is Psi_j).
 
 from numba import njit
 
-from sph.loops import TIMES_XIJ, Term
+from sph.loops.model import TIMES_XIJ, Term
 from sph.terms import TERMS
 
 

@@ -9,7 +9,7 @@ As a ``TIMES_VIJ`` slot the coefficient multiplies v_i - v_j, hence the minus si
 
 from numba import njit
 
-from sph.loops import TIMES_VIJ, Term
+from sph.loops.model import TIMES_VIJ, Term
 from sph.terms import TERMS
 
 

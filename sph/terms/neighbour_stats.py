@@ -4,7 +4,7 @@ loops against a tree search; it is not part of any scheme."""
 
 from numba import njit
 
-from sph.loops import SCALAR, Pass, Term
+from sph.loops.model import SCALAR, Pass, Term
 
 FIELDS = {"drho": "scalar"}
 

@@ -5,7 +5,7 @@ a_i = - sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad_i W_ij.
 
 from numba import njit
 
-from sph.loops import TIMES_XIJ, Term
+from sph.loops.model import TIMES_XIJ, Term
 from sph.terms import TERMS
 
 

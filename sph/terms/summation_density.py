@@ -5,7 +5,7 @@ Müller et al. (2003), eq. (3); Monaghan (1992), eq. (2.7).
 
 from numba import njit
 
-from sph.loops import SCALAR, Term
+from sph.loops.model import SCALAR, Term
 from sph.terms import TERMS
 
 

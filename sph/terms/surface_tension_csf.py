@@ -17,7 +17,7 @@ nothing is fitted.
 
 from numba import njit
 
-from sph.loops import TIMES_XIJ, Term
+from sph.loops.model import TIMES_XIJ, Term
 from sph.terms import TERMS
 
 

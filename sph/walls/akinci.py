@@ -16,7 +16,7 @@ import numpy as np
 from numba import njit, prange
 
 from sph.kernels import get_kernel, lattice_sum
-from sph.loops import SCALAR, TIMES_VJ, Finisher, Term
+from sph.loops.model import SCALAR, TIMES_VJ, Finisher, Term
 from sph.walls import WALLS
 
 
@@ -68,6 +68,7 @@ def contribute(b):
 
     reflecting.contribute(b)
     b.parts[-1] = "walls:akinci (boundary particles, reflecting faces)"
+    b.consts["mirror_walls"] = 1.0  # the pressure force mirrors p_i and rho_i onto them
     kernel, h, rho0 = cfg.density_kernel, b.consts["h"], cfg.rho0
     rule = cfg.wall_volume
     b.inits.insert(0, lambda sim: set_wall_masses(sim, kernel, h, rho0, rule))
@@ -98,3 +99,6 @@ def velocity_pass(b) -> None:
                 slots=((SCALAR, "sumw"), (TIMES_VJ, "sumv")), compact=True)
     b.add_term("walls", term)
     b.finisher("walls", Finisher(__name__, "velocity_finish", ("vt",)))
+
+
+contribute.wall_particles = True  # the case lays wall particles on its faces

@@ -13,7 +13,7 @@ The walls are fixed (a_w = 0); v_w is the prescribed wall velocity stored in ``s
 
 from numba import njit
 
-from sph.loops import SCALAR, TIMES_VJ, TIMES_XIJ, Finisher, Term
+from sph.loops.model import SCALAR, TIMES_VJ, TIMES_XIJ, Finisher, Term
 from sph.walls import WALLS
 
 
@@ -65,3 +65,6 @@ def contribute(b):
     b.add_term("walls", term)
     b.finisher("walls", Finisher(__name__, "finish", ("p", "rho", "vt")))
     b.parts.append(f"walls:adami ({b.cfg.wall_velocity})")
+
+
+contribute.wall_particles = True  # the case lays wall particles on its faces

@@ -72,7 +72,7 @@ def particles(dx: float, dim: int = 2, depth: float = 0.5) -> tuple[Particles, D
     grid = np.meshgrid(*axes, indexing="ij")
     x = np.stack([g.ravel() for g in grid], axis=1)
     water = Particles(x=x, v=0.0, mass=RHO0 * dx**dim, rho=RHO0)
-    return with_walls(water, "wcsph", lo, hi, dx, RHO0, faces), Domain(lo=lo, hi=hi)
+    return with_walls(water, "wcsph", None, lo, hi, dx, RHO0, faces), Domain(lo=lo, hi=hi)
 
 
 def scheme_options(p: SceneParams, **extra) -> dict:

@@ -70,7 +70,7 @@ def simulation(dx: float) -> Simulation:
     """The bench scene for ``dfsph``: the column on the lattice, Akinci boundary particles."""
     water = block((0.0, 0.0), (scene.WIDTH, scene.HEIGHT), dx, scene.RHO0)
     lo, hi = (0.0, 0.0), (scene.TANK, scene.TANK)
-    parts = with_walls(water, "dfsph", lo, hi, dx, scene.RHO0, [(0, -1), (0, 1), (1, -1)])
+    parts = with_walls(water, "dfsph", None, lo, hi, dx, scene.RHO0, [(0, -1), (0, 1), (1, -1)])
     opts = dict(rho0=scene.RHO0, gravity=(0.0, -scene.G), nu=0.0,
                 U=math.sqrt(2 * scene.G * scene.HEIGHT), density_tolerance=TOLERANCE)
     return Simulation(parts, make_scheme("dfsph", dim=2, dx=dx, **opts), Domain(lo=lo, hi=hi))

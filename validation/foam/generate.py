@@ -44,7 +44,7 @@ CONSTANT = ("transportProperties", "g", "hRef", "turbulenceProperties")
 
 
 def _env(spec: FoamSpec) -> jinja2.Environment:
-    folders = [CASES / c / "openfoam" for c in (spec.case, *spec.borrow)] + [COMMON]
+    folders = [CASES / spec.case / "openfoam", COMMON]
     loaders = [jinja2.FileSystemLoader(str(f)) for f in folders]
     return jinja2.Environment(loader=jinja2.ChoiceLoader(loaders), trim_blocks=True,
                               lstrip_blocks=True, undefined=jinja2.StrictUndefined,

@@ -19,6 +19,7 @@ class Phase:
 
 
 AIR = Phase(rho=1.0, nu=1.48e-5)
+WATER_NU = 1e-6  # kinematic viscosity of water at 20 C, m^2/s
 
 
 @dataclass
@@ -49,7 +50,6 @@ class FoamSpec:
     alpha0: float = 0.0
     momentum_predictor: bool = False
     templates: tuple = ()
-    borrow: tuple = ()  # other cases whose openfoam/ templates this one may use
     context: dict = field(default_factory=dict)
     foam_api: str = ""
 

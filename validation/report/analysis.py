@@ -121,9 +121,9 @@ def cheapest_to(runs: list, target: float):
 
 
 def primary_gate(name: str):
-    """The engineering gate on case ``name``'s primary error (its wcsph gate), or None."""
+    """The engineering gate on case ``name``'s primary error, or None."""
     case = get_case(name)
-    return next((g for g in case.GATES if g.metric == case.PRIMARY and "wcsph" in g.schemes),
+    return next((g for g in case.GATES if g.metric == case.PRIMARY and g.engineering),
                 None)
 
 

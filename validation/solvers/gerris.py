@@ -22,6 +22,7 @@ from pathlib import Path
 
 import jinja2
 
+from validation.case import split_metrics
 from validation.params import InputError
 from validation.result import envelope, tail, write_json
 from validation.solvers.grid import GridSolver
@@ -42,7 +43,7 @@ def render(case, part, params, level: int) -> list[tuple[str, str]]:
     """[(file name, text)] of the files of ``case`` at ``level`` (the ``.gfs`` files and
     the point lists of their probes), from the case part's ``gerris_files(params,
     level)``: [(template, file name, context)], a template named in the part's ``gerris/``
-    folder or by its full path (a set-up borrowed from another case)."""
+    folder or by its full path (a shared set-up such as :mod:`validation.gerris.tank`)."""
     out = []
     for template, name, context in part.gerris_files(params, level):
         path = Path(template) if Path(template).is_absolute() else \
@@ -162,8 +163,7 @@ class Gerris(GridSolver):
     def reread(self, case, params, result: dict, case_dir) -> dict:
         part = self.module(case)
         series = part.gerris_series(params, case_dir)
-        metrics = dict(part.gerris_metrics(params, series, case_dir))
-        notes = metrics.pop("_why", {})
+        metrics, notes = split_metrics(part.gerris_metrics(params, series, case_dir))
         return dict(result, metrics=metrics, metric_notes=notes, series=series)
 
     def estimate(self, case, params, job) -> dict:

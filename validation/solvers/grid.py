@@ -19,6 +19,7 @@ from validation.case import (
     get_case,
     optional_part,
     solver_part,
+    split_metrics,
 )
 from validation.job import Job
 from validation.params import InputError, build_params
@@ -201,7 +202,6 @@ def rescored(case, run: dict, grid: dict | None = None) -> dict:
         return run
     names = set(case.Params.__dataclass_fields__)
     params = build_params(case.Params, {k: v for k, v in run["params"].items() if k in names})
-    metrics = dict(score(params, run["series"], grid))
-    notes = metrics.pop("_why", {})
+    metrics, notes = split_metrics(score(params, run["series"], grid))
     metrics.update({k: run["metrics"][k] for k in RUN_METRICS if k in run.get("metrics", {})})
     return dict(run, metrics=metrics, metric_notes=notes)

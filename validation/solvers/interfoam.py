@@ -12,6 +12,7 @@ import math
 import traceback
 from pathlib import Path
 
+from validation.case import split_metrics
 from validation.foam.generate import case_key, render_case
 from validation.foam.tool import foam_version, missing_tools, run_case, steps
 from validation.params import InputError
@@ -206,7 +207,7 @@ class InterFoam(GridSolver):
         foam = self.module(case)
         spec = foam.foam_spec(params, result["cells_across"])
         metrics, series, profiles = post_process(foam, params, spec, case_dir)
-        notes = metrics.pop("_why", {})
+        metrics, notes = split_metrics(metrics)
         return dict(result, metrics=metrics, metric_notes=notes, series=series,
                     profiles=profiles)
 

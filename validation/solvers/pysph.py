@@ -21,7 +21,6 @@ from __future__ import annotations
 import math
 
 from sph.particles import FLUID, OUTER, WALL
-from validation.geometry import chosen_options
 from validation.solvers.peer import PeerSolver
 from validation.solvers.replay import replayable
 
@@ -70,10 +69,10 @@ class PySPH(PeerSolver):
 
     def scene(self, case, params, scheme: str) -> tuple:
         own = self.counterpart(scheme)
-        with chosen_options({"walls": "adami"}):
-            setup = case.setup(params, own)
-            if scheme in self.TENSION:  # the same density outside
-                setup = case.surrounded(params, own, setup.scheme_options["rho0"])
+        walls = {"walls": "adami"}  # PySPH's walls are dummy particles
+        setup = case.setup(params, own, walls)
+        if scheme in self.TENSION:  # the same density outside
+            setup = case.surrounded(params, own, setup.scheme_options["rho0"], walls)
         cfg, columns = self.prepared(setup, own, params.dx)
         kind = setup.particles.kind
         kernel, hdx, support = self.TENSION_KERNEL if scheme in self.TENSION else \

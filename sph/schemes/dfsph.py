@@ -31,16 +31,16 @@ from dataclasses import replace
 import numpy as np
 
 from sph.builder import SchemeBuilder
-from sph.integrators import INTEGRATORS
 from sph.kernels import get_kernel, lattice_sum
-from sph.schemes import (
-    add_scheme,
+from sph.scheme_parts import (
     common_consts,
     dt_limits,
     gravity,
+    integrator,
     surface_tension,
     viscosity,
 )
+from sph.schemes import add_scheme
 from sph.terms import TERMS, dfsph_factor
 from sph.walls import WALLS
 
@@ -71,14 +71,12 @@ def warm_from_pressure(sim) -> None:
     s.kappa_d[:nf] = np.maximum(s.p[:nf], 0.0) / s.rho[:nf]
 
 
-@add_scheme("dfsph", DFSPH_DEFAULTS)
+@add_scheme("dfsph", DFSPH_DEFAULTS, engineering=True)
 def dfsph(cfg):
     """Divergence-free SPH: summation density and alpha, Akinci boundary particles, a
     divergence-free and a constant-density Jacobi solver, CSF, step on the flow speed."""
     if not 0 < cfg.cfl <= 1:
         raise ValueError(f"cfl must lie in (0, 1] for dfsph, got {cfg.cfl!r}")
-    if cfg.integrator != "dfsph":
-        raise ValueError(f"integrator must be dfsph for dfsph, got {cfg.integrator!r}")
     if cfg.density != "summation":
         raise ValueError(f"density must be summation for dfsph, got {cfg.density!r}")
     cfg = replace(cfg, density_kernel=cfg.kernel, pressure_kernel=cfg.kernel,
@@ -98,8 +96,7 @@ def dfsph(cfg):
     b.add_solver_term("drho", TERMS.get("continuity")(cfg))
     b.add_solver_term("pressure", TERMS.get("dfsph_pressure")(cfg))
     b.fields |= {"kappa", "kappa_d", "kappa_v"}
-    b.integrator = INTEGRATORS.get(cfg.integrator)(cfg)
-    b.parts.append(f"integrator:{cfg.integrator}")
+    integrator(b, solver=True)
     b.log_columns = LOG_COLUMNS
     U = cfg.U
     dt_limits(b, h, viscous, lambda vmax: max(vmax, U))

@@ -18,19 +18,17 @@ axis with an odd number of slabs runs its last slab on its own, third.
 
 from __future__ import annotations
 
-from sph.loops import (
-    SCALAR,
-    TIMES_VIJ,
-    TIMES_VJ,
-    TIMES_XIJ,
-    _accumulate,
-    _axis_block,
-    _index,
-    _of_j,
-    _zero_lines,
+from sph.loops.model import SCALAR, TIMES_VIJ, TIMES_VJ, TIMES_XIJ
+from sph.loops.source import (
+    accumulate,
+    as_index,
+    axis_block,
     components,
     kernel_lines,
+    of_j,
+    store,
     term_call,
+    zero_lines,
 )
 from sph.neighbours import SPLIT
 
@@ -69,16 +67,16 @@ def _sum_into(kind: str, name: str, val: str, dim: int, target: str, cols: dict)
 def _pair_lines(p, dim: int, kernels: list, cols: dict) -> list:
     """The body for one candidate j of target i: distance, kernels, both pair calls."""
     D = range(dim)
-    lines = [f"j = {_index('order[kb]')}", "if i >= nf and j >= nf:", "    continue"]
+    lines = [f"j = {as_index('order[kb]')}", "if i >= nf and j >= nf:", "    continue"]
     if p.sources == "fluid":
         lines += ["if j >= nf:", "    continue"]
-    lines += [f"dx{d} = xi{d} - {_of_j('x', d, dim)} - sh{d}" for d in D]
+    lines += [f"dx{d} = xi{d} - {of_j('x', d, dim)} - sh{d}" for d in D]
     lines += ["r2 = " + " + ".join(f"dx{d} * dx{d}" for d in D), "if r2 >= rc2:",
               "    continue", "if j >= nf:", "    near[j] = 1", "elif i >= nf:",
               "    near[i] = 1", "r = np.sqrt(r2)"]
-    lines += [f"vj{d} = {_of_j('v', d, dim)}" for d in D]
+    lines += [f"vj{d} = {of_j('v', d, dim)}" for d in D]
     lines.append("xv = " + " + ".join(f"dx{d} * (vi{d} - vj{d})" for d in D))
-    lines += [f"vtj{d} = vj{d} if j < nf else {_of_j('vt', d, dim)}" for d in D]
+    lines += [f"vtj{d} = vj{d} if j < nf else {of_j('vt', d, dim)}" for d in D]
     if any(term.wall_velocity for term in p.terms):
         lines += ["xvt_i = " + " + ".join(f"dx{d} * (vi{d} - vtj{d})" for d in D),
                   "xvt_j = " + " + ".join(f"dx{d} * (vti{d} - vj{d})" for d in D)]
@@ -103,7 +101,7 @@ def _stencil(dim: int, indent: str, body: list) -> list:
     for d in reversed(range(1, dim)):
         higher = [f"o{e} == 0" for e in range(d + 1, dim)]
         first = f"0 if {' and '.join(higher)} else {-SPLIT}" if higher else "0"
-        lines += _axis_block(d, ind, str(SPLIT + 1), first, f"ca{d}")
+        lines += axis_block(d, ind, str(SPLIT + 1), first, f"ca{d}")
         ind += "    "
     strides = [" * ".join(f"nc[{e}]" for e in range(d)) for d in range(1, dim)]
     row = " + ".join(f"c{d} * {st}" for d, st in zip(range(1, dim), strides, strict=True))
@@ -140,12 +138,12 @@ def _layer_cell(dim: int, indent: str) -> list:
     return lines + [f"{indent}ca{dim - 1} = cl"]
 
 
-def generate(p, dim: int, prelude: list, written: list, store) -> str:
+def generate(p, dim: int, prelude: list, written: list) -> str:
     """The source of the symmetric ``run``, after the shared ``prelude`` (imports, the
-    parameters unpacked; ``written``: the fields it writes, from :func:`sph.loops._prelude`).
+    parameters unpacked; ``written``: the fields it writes, as
+    :func:`sph.loops.onesided.generate_source` makes them).
     Each thread takes every T-th slab of a colour: the fluid often fills only some slabs,
-    and contiguous chunks of slabs would leave threads idle. ``store`` gives the lines
-    that store target i's sums (:func:`sph.loops._store`)."""
+    and contiguous chunks of slabs would leave threads idle."""
     D = range(dim)
     kernels = p.kernel_names()
     cols = columns(p, dim)
@@ -170,7 +168,7 @@ def generate(p, dim: int, prelude: list, written: list, store) -> str:
         "                    for cr in range(layer):",
         "                        key = cl * layer + cr",
         "                        for ka in range(start[key], start[key + 1]):",
-        f"                            i = {_index('order[ka]')}",
+        f"                            i = {as_index('order[ka]')}",
     ]
     ind = " " * 28
     if p.sources == "fluid":
@@ -179,7 +177,7 @@ def generate(p, dim: int, prelude: list, written: list, store) -> str:
     lines += [f"{ind}xi{d} = x[i, {d}]" for d in D]
     lines += [f"{ind}vi{d} = v[i, {d}]" for d in D]
     lines += [f"{ind}vti{d} = vi{d} if i < nf else vt[i, {d}]" for d in D]
-    lines += [f"{ind}{z}" for z in _zero_lines(p.accumulators(), dim)]
+    lines += [f"{ind}{z}" for z in zero_lines(p.accumulators(), dim)]
     lines += _stencil(dim, ind, _pair_lines(p, dim, kernels, cols))
     lines.append(f"{ind}if i < nf:")
     lines += [f"{ind}    acc[i, {c}] += {v}" for c, v in _local_columns(p, dim, cols)]
@@ -206,5 +204,5 @@ def _self_lines(p, dim: int, kernels: list) -> list:
     for t, term in enumerate(p.terms):
         lines.append(f"{ind}{term_call(t, term, kernels, 'i', 'i', '0.0', '0.0')}")
         for slot, (kind, name) in enumerate(term.slots):
-            lines += [f"{ind}{x}" for x in _accumulate(kind, name, f"out{t}[{slot}]", dim)]
+            lines += [f"{ind}{x}" for x in accumulate(kind, name, f"out{t}[{slot}]", dim)]
     return lines

@@ -1,0 +1,64 @@
+"""``wcsph`` — weakly-compressible SPH: Wendland C2, continuity density with delta-SPH
+diffusion, Tait EOS, momentum-conserving pressure gradient, Morris laminar viscosity,
+Adami dummy walls, free-surface CSF surface tension, kick-drift-kick with adaptive dt;
+its neighbour record has a Verlet skin of 0.1 cut-offs, which ``make bench`` finds
+faster at every thread count on the dam break, with the same sums to round-off.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+from sph.builder import SchemeBuilder
+from sph.eos import EOS
+from sph.kernels import get_kernel
+from sph.scheme_parts import (
+    common_consts,
+    continuity,
+    dt_limits,
+    gravity,
+    integrator,
+    summation,
+    surface_tension,
+    viscosity,
+)
+from sph.schemes import add_scheme
+from sph.terms import TERMS
+from sph.walls import WALLS
+
+WCSPH_DEFAULTS = dict(kernel="wendland_c2", hdx=1.3, eos="tait", gamma=7.0,
+                      density="continuity", diffusion="molteni", viscosity="laminar",
+                      walls="adami", surface_tension="csf", normal_threshold=0.3,
+                      integrator="kdk", neighbour_skin=0.1)
+
+
+@add_scheme("wcsph", WCSPH_DEFAULTS, engineering=True)
+def wcsph(cfg):
+    """Weakly-compressible SPH: Wendland C2, continuity density with delta-SPH diffusion,
+    Tait EOS, Adami dummy walls, CSF surface tension, kick-drift-kick, adaptive step."""
+    cfg = replace(cfg, density_kernel=cfg.kernel, pressure_kernel=cfg.kernel,
+                  viscosity_kernel=cfg.kernel)
+    b = SchemeBuilder(cfg)
+    h, c0 = cfg.h, cfg.c0
+    common_consts(b, cfg.rho0 * c0 * c0 / cfg.gamma, cfg.gamma, h)
+    b.add_kernel_consts(cfg.kernel, h)
+    if cfg.density == "continuity":
+        phase = "forces" if cfg.fused_pass else "density"
+        continuity(b, cfg, phase)
+        if cfg.diffusion != "none" and cfg.delta > 0:
+            b.consts["delta_coef"] = cfg.delta * h * c0
+            b.consts["hydrostatic"] = 1.0 if cfg.diffusion == "fourtakas" else 0.0
+            b.add_term(phase, TERMS.get("density_diffusion")(cfg))
+    else:
+        summation(b)
+    EOS.get(cfg.eos)(b)
+    WALLS.get(cfg.walls)(b)
+    surface_tension(b, h)
+    b.add_term("forces", TERMS.get("pressure_gradient")(cfg))
+    viscous = viscosity(b)
+    gravity(b)
+    integrator(b)
+    dt_limits(b, h, viscous, lambda vmax: c0 + vmax)
+    support = get_kernel(cfg.kernel).support * h
+    return b.build(cutoff=support, h_eff=h)
+
