@@ -41,14 +41,12 @@ def test_each_sph_input_changes_the_key():
 
 
 def test_code_digest_follows_the_sources(tmp_path, monkeypatch):
-    for folder in ("sph", "cases", "validation", "cases/tank", "cases/flow", "cases/other"):
+    for folder in ("sph", "cases", "validation", "cases/flow", "cases/other"):
         (tmp_path / folder).mkdir()
         (tmp_path / folder / "a.py").write_text("x = 1\n")
-    (tmp_path / "cases" / "flow" / "a.py").write_text("from cases.tank import a\n")
     (tmp_path / "validation" / "report").mkdir()
     monkeypatch.setattr(suite, "ROOT", tmp_path)
     first, flow = suite.code_digest(), suite.code_digest("flow")
-    assert suite.case_folders("flow") == ["flow", "tank"]
     (tmp_path / "validation" / "report" / "page.py").write_text("y = 2\n")
     (tmp_path / "cases" / "flow" / "plots.py").write_text("y = 2\n")
     assert suite.code_digest() == first  # the report and the plots change no result
@@ -57,8 +55,11 @@ def test_code_digest_follows_the_sources(tmp_path, monkeypatch):
     (tmp_path / "cases" / "new").mkdir()  # a case added
     (tmp_path / "cases" / "new" / "__init__.py").write_text("x = 3\n")
     assert suite.code_digest("flow") == flow and suite.code_digest() != first
-    (tmp_path / "cases" / "tank" / "a.py").write_text("x = 2\n")  # a case it imports
-    assert suite.code_digest("flow") != flow
+    (tmp_path / "cases" / "flow" / "a.py").write_text("x = 2\n")  # its own folder
+    own = suite.code_digest("flow")
+    assert own != flow
+    (tmp_path / "validation" / "b.py").write_text("z = 1\n")  # the harness
+    assert suite.code_digest("flow") != own
 
 
 def test_cached_reuses_only_finished_runs_with_the_same_key(tmp_path):

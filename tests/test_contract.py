@@ -73,3 +73,20 @@ def test_a_case_cites_only_tables_in_its_own_folder():
     for name in case_names():
         for table in getattr(get_case(name), "REFERENCES", ()):
             assert Path(table).parent == ROOT / "cases" / name and Path(table).is_file()
+
+
+NAMES = r"(wcsph|muller|dfsph|adami|akinci|reflect|friction)"
+COMPARED = re.compile(rf"(==|!=) *\"{NAMES}\"|\"{NAMES}\" *(==|!=)|\bin \(\"{NAMES}\"")
+
+
+def test_no_scheme_or_wall_name_is_tested_outside_its_own_module():
+    """A scheme or wall is asked (its defaults, ``engineering``, ``wall_particles``),
+    never compared by name, outside ``sph/schemes`` and ``sph/walls``; a peer solver's
+    module maps the peer's own scheme names to this suite's."""
+    assert COMPARED.search('if scheme == "wcsph":') and COMPARED.search('w != "akinci"')
+    own = ("sph/schemes/", "sph/walls/", "validation/solvers/")
+    found = [f"{p.relative_to(ROOT)}:{k + 1}" for folder in ("sph", "validation", "cases")
+             for p in (ROOT / folder).rglob("*.py")
+             if not str(p.relative_to(ROOT)).startswith(own)
+             for k, line in enumerate(p.read_text().splitlines()) if COMPARED.search(line)]
+    assert found == []

@@ -127,6 +127,26 @@ def test_the_guide_term_is_registered_tested_and_runs(copy):
     assert result["scheme_overrides"] == {"beta": 1.0}
 
 
+def test_the_guide_kernel_and_wall_are_one_file_each_tested_and_run(copy):
+    listed = _run(copy, "-m", "validation", "list", "--schemes").stdout
+    assert "lucy_quartic" in listed and "friction = 0.5 [(0,1]]" in listed
+    assert re.search(r"walls = 'adami' \[[^]]*friction", listed)
+    tests = _run(copy, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-k", "lucy_quartic",
+                 "tests/test_kernels.py", "tests/test_wall_friction.py")
+    assert tests.returncode == 0 and " passed" in tests.stdout, tests.stdout[-3000:]
+    for name, opts in (("hydrostatic_column", ["kernel=lucy_quartic", "hdx=2.6"]),
+                       ("dam_break", ["walls=friction"])):
+        out = copy / f"guide_{name}"
+        scheme = "muller" if name == "dam_break" else "wcsph"
+        run = _run(copy, "-m", "validation", "run", name, "--scheme", scheme,
+                   *[a for o in opts for a in ("--option", o)], "--t-end", "0.05",
+                   "--quiet", "--out", str(out))
+        assert run.returncode == 0, run.stdout + run.stderr
+        result = json.loads((out / "result.json").read_text())
+        assert result["status"] == "ok", result["reason"]
+    assert "walls:friction (reflecting faces with friction)" in result["scheme_parts"]["parts"]
+
+
 @pytest.mark.parametrize("name, dx, t_end", [("hydrostatic_column", "0.1", "0.6"),
                                              ("dam_break", "0.0047625", "0.1")])
 def test_the_guide_solver_reproduces_this_suites_sph_through_the_peer_path(copy, name, dx,

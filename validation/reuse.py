@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import re
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -43,30 +42,16 @@ def _hash_files(h, paths) -> None:
             h.update(path.read_bytes())
 
 
-def case_folders(case: str) -> list:
-    """The case folder of ``case`` and those of the cases its files import, recursively
-    (a case may take its tank or its column from another)."""
-    found, todo = [], [case]
-    while todo:
-        name = todo.pop()
-        if name in found or not (ROOT / "cases" / name).is_dir():
-            continue
-        found.append(name)
-        for path in (ROOT / "cases" / name).rglob("*.py"):
-            todo += re.findall(r"\bcases\.(\w+)", path.read_text())
-    return sorted(found)
-
-
 def code_digest(case: str | None = None) -> str:
     """Hash of the sources a result depends on: the SPH core and the harness, with the
-    folder of ``case`` and of the cases it imports (less their plots), or with every
-    case folder when ``case`` is None (the suite's digest, for the report). So adding a
-    case, or editing another case or a case's plots, redoes no run of ``case``."""
+    folder of ``case`` (less its plots; no case imports another), or with every case
+    folder when ``case`` is None (the suite's digest, for the report). So adding a case,
+    or editing another case or a case's plots, redoes no run of ``case``."""
     h = hashlib.sha1()
     for folder in ("sph", "validation"):
         _hash_files(h, (ROOT / folder).rglob("*"))
     names = [p.name for p in (ROOT / "cases").iterdir() if p.is_dir()] if case is None \
-        else case_folders(case)
+        else [case]
     top = list((ROOT / "cases").glob("*.py"))
     _hash_files(h, top + [p for n in sorted(names) for p in (ROOT / "cases" / n).rglob("*")])
     return h.hexdigest()[:16]

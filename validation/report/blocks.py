@@ -202,16 +202,20 @@ def _time_to_accuracy(sweep: list) -> list[str]:
 
 
 def dfsph_block(data: dict) -> str:
-    """The measured part of the section on dfsph (docs/schemes.md): each case at its gate
-    resolution, and the time to accuracy of every method."""
+    """The measured part of the section on the implicit scheme (docs/schemes.md): each
+    case at its gate resolution for the runs whose integrator iterates a pressure solve
+    (those with ``solver_iterations``), and the time to accuracy of every method."""
     sweep = [r for r in data["runs"] if r.get("group") == "sweep"]
     s = data["summary"]
+    implicit = [r for r in sweep if r.get("solver_iterations") and r.get("gated")
+                and of(r).own]
+    names = ", ".join(f"`{n}`" for n in sorted({r["scheme"] for r in implicit}))
     lines = [f"Measured by `make validate` (code {s.get('code', '?')}, "
-             f"{'quick' if s.get('quick') else 'full'} suite), `dfsph` at each case's gate "
+             f"{'quick' if s.get('quick') else 'full'} suite), {names} at each case's gate "
              "resolution:", "",
              "| case | across | status | main error | gates met | mean iterations (density, "
              "divergence) | steps | wall s |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for r in (r for r in sweep if r["scheme"] == "dfsph" and r.get("gated") and of(r).own):
+    for r in implicit:
         gates = [g for g in r["gates"] if g.get("counts")]
         it = r.get("solver_iterations", {})
         mean = ", ".join(_num(it.get(k, {}).get("mean")) for k in

@@ -26,7 +26,7 @@ from __future__ import annotations
 import math
 import os
 
-from sph.particles import FLUID
+from sph.particles import FLUID, WALL
 from validation.solvers.peer import PeerSolver
 from validation.solvers.replay import replayable
 
@@ -79,7 +79,8 @@ class SPlisHSPlasH(PeerSolver):
         settings = {"dx": params.dx, "rho0": cfg.rho0, "nu": cfg.nu, "c0": cfg.c0_factor * cfg.U,
                     "gravity": list(cfg.gravity), "g": math.hypot(*cfg.gravity),
                     "t_end": params.t_end, "lo": list(setup.domain.lo),
-                    "hi": list(setup.domain.hi), "walls": cfg.walls != "none",
+                    "hi": list(setup.domain.hi),
+                    "walls": bool((setup.particles.kind == WALL).any()),
                     "sigma": cfg.sigma, "tension": TENSION[0],
                     "cutoff": 2.0 * params.dx}  # SPlisHSPlasH's support radius: 4 r
         return settings, {"fluid": columns[setup.particles.kind == FLUID]}, setup
