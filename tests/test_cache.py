@@ -41,25 +41,37 @@ def test_each_sph_input_changes_the_key():
 
 
 def test_code_digest_follows_the_sources(tmp_path, monkeypatch):
-    for folder in ("sph", "cases", "validation", "cases/flow", "cases/other"):
-        (tmp_path / folder).mkdir()
-        (tmp_path / folder / "a.py").write_text("x = 1\n")
-    (tmp_path / "validation" / "report").mkdir()
+    files = {"sph/a.py": "x = 1\n", "cases/__init__.py": "", "validation/__init__.py": "",
+             "validation/runner.py": "def run():\n    from validation import geo\n",
+             "validation/geo.py": "g = 1\n", "validation/score.py": "s = 1\n",
+             "validation/unused.py": "u = 1\n", "validation/report/page.py": "y = 1\n",
+             "cases/flow/__init__.py": "from validation import score\n",
+             "cases/flow/plots.py": "y = 1\n", "cases/other/__init__.py": "x = 1\n"}
+    for rel, text in files.items():
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / rel).write_text(text)
     monkeypatch.setattr(suite, "ROOT", tmp_path)
-    first, flow = suite.code_digest(), suite.code_digest("flow")
-    (tmp_path / "validation" / "report" / "page.py").write_text("y = 2\n")
-    (tmp_path / "cases" / "flow" / "plots.py").write_text("y = 2\n")
-    assert suite.code_digest() == first  # the report and the plots change no result
-    assert suite.code_digest("flow") == flow
-    (tmp_path / "cases" / "other" / "a.py").write_text("x = 2\n")  # another case
-    (tmp_path / "cases" / "new").mkdir()  # a case added
-    (tmp_path / "cases" / "new" / "__init__.py").write_text("x = 3\n")
-    assert suite.code_digest("flow") == flow and suite.code_digest() != first
-    (tmp_path / "cases" / "flow" / "a.py").write_text("x = 2\n")  # its own folder
-    own = suite.code_digest("flow")
-    assert own != flow
-    (tmp_path / "validation" / "b.py").write_text("z = 1\n")  # the harness
-    assert suite.code_digest("flow") != own
+
+    def edit(rel, text="z = 2\n"):
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / rel).write_text(text)
+        return suite.code_digest("flow"), suite.code_digest("other"), suite.code_digest()
+
+    first = edit("validation/unused.py", "u = 1\n")
+    for rel in ("validation/report/page.py", "cases/flow/plots.py", "validation/unused.py"):
+        assert edit(rel) == first, rel  # the report, the plots, a module no run imports
+    flow, other, whole = edit("cases/other/__init__.py")  # another case
+    assert flow == first[0] and other != first[1] and whole != first[2]
+    new = edit("cases/new/__init__.py", "x = 3\n")  # a case added
+    assert new[:2] == (flow, other) and new[2] != whole
+    after = edit("validation/score.py")  # imported by flow's module only
+    assert after[0] != flow and after[1] == other
+    after = edit("validation/geo.py")  # on every run's path
+    assert after[0] != flow and after[1] != other
+    for rel in ("cases/flow/__init__.py", "sph/a.py"):  # its own folder, the core
+        before, after = after, edit(rel, "k = 5\n" if rel == "sph/a.py" else "k = 5\n"
+                                    "from validation import score\n")
+        assert after[0] != before[0], rel
 
 
 def test_cached_reuses_only_finished_runs_with_the_same_key(tmp_path):

@@ -1,6 +1,13 @@
 """Whether a run must be done again: the digest of the sources a case's results depend
 on, and the finished ``result.json`` of an unchanged run. A solver's reuse key joins the
 digest with its own inputs (parameters, options, generated files, tool version).
+
+The digest of a case holds the SPH core (all of ``sph/``: its parts are discovered, not
+imported by name), the case's own folder less its plots, and the harness modules a run
+goes through: those that the runner and the case's module reach through their imports
+(:mod:`validation.imports`), less the few that change no number of a result. So adding
+a case, editing another case, a case's plots, the report or a harness module no run
+imports redoes no run.
 """
 
 from __future__ import annotations
@@ -9,51 +16,50 @@ import hashlib
 import json
 from pathlib import Path
 
+from validation.imports import closure, graph, modules
+
 ROOT = Path(__file__).resolve().parents[1]
 FINISHED = ("ok", "diverged", "failed", "over_budget")
-
-
-# what no run's numbers depend on: the report, the benchmark, the grid solvers' summaries,
-# where and in what order runs execute, the command line, the estimates and the progress
-# bar, the solvers' own modules (each solver's key adds its own), and what is redone on
-# every validate from the results (the scoring against a grid reference, the verdicts
-# and their ledgers, the regression tier's comparison), and how the grid solvers' own
-# files are written and run
-NOT_INPUTS = ("validation/report/", "validation/bench/", "validation/reference/interfoam",
-              "validation/reference/gerris", "validation/executor.py", "validation/solvers/",
-              "validation/rescore.py", "validation/verdict.py", "validation/ledger.py",
-              "validation/ledger_update.py", "validation/regression.py", "validation/cli.py",
-              "validation/plan.py", "validation/suite.py", "validation/sweep.py",
-              "validation/job.py", "validation/reuse.py", "validation/preflight.py",
-              "validation/progress.py", "validation/schemes_doc.py",
-              "validation/foam/tool.py", "validation/foam/generate.py", "validation/foam/tank.py",
-              "validation/foam/templates/", "validation/gerris/")
-
-
+RUN_PATH = ("validation.runner",)  # where every run of this suite's SPH core starts
+# harness modules on a run's path whose code changes no number of its result: the
+# estimate, the progress bar and the record of where and when it ran
+NOT_NUMBERS = ("validation.preflight", "validation.progress", "validation.provenance")
 CASE_NOT_INPUTS = ("plots.py",)  # files of a case folder that no run reads
+SOURCES = (".py", ".csv", ".j2")
 
 
 def _hash_files(h, paths) -> None:
     for path in sorted(paths):
-        rel = path.relative_to(ROOT).as_posix()
-        if path.suffix in (".py", ".csv", ".j2") and not rel.startswith(NOT_INPUTS) \
-                and not (rel.startswith("cases/") and path.name in CASE_NOT_INPUTS):
-            h.update(rel.encode())
+        if path.suffix in SOURCES:
+            h.update(path.relative_to(ROOT).as_posix().encode())
             h.update(path.read_bytes())
 
 
+def harness_files(cases: list) -> list:
+    """The files of the harness modules that a run of ``cases`` goes through."""
+    packages = ("sph", "validation", "cases")
+    paths = modules(ROOT, packages)
+    reached = closure(graph(ROOT, packages), [*RUN_PATH, *(f"cases.{c}" for c in cases)])
+    return [paths[m] for m in sorted(reached)
+            if m.startswith("validation.") and m not in NOT_NUMBERS]
+
+
+def case_files(name: str) -> list:
+    """The files of case folder ``name`` that its runs read: all but its plots."""
+    return [p for p in (ROOT / "cases" / name).rglob("*")
+            if p.is_file() and p.name not in CASE_NOT_INPUTS]
+
+
 def code_digest(case: str | None = None) -> str:
-    """Hash of the sources a result depends on: the SPH core and the harness, with the
-    folder of ``case`` (less its plots; no case imports another), or with every case
-    folder when ``case`` is None (the suite's digest, for the report). So adding a case,
-    or editing another case or a case's plots, redoes no run of ``case``."""
+    """Hash of the sources a result of ``case`` depends on (module docstring), or of
+    every case's when ``case`` is None (the suite's digest, for the report)."""
+    names = sorted(p.name for p in (ROOT / "cases").iterdir() if (p / "__init__.py").exists()) \
+        if case is None else [case]
     h = hashlib.sha1()
-    for folder in ("sph", "validation"):
-        _hash_files(h, (ROOT / folder).rglob("*"))
-    names = [p.name for p in (ROOT / "cases").iterdir() if p.is_dir()] if case is None \
-        else [case]
-    top = list((ROOT / "cases").glob("*.py"))
-    _hash_files(h, top + [p for n in sorted(names) for p in (ROOT / "cases" / n).rglob("*")])
+    _hash_files(h, (ROOT / "sph").rglob("*.py"))
+    _hash_files(h, harness_files(names))
+    _hash_files(h, list((ROOT / "cases").glob("*.py")) + [p for n in names
+                                                          for p in case_files(n)])
     return h.hexdigest()[:16]
 
 

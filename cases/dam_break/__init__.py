@@ -16,11 +16,12 @@ molecular viscosity and surface tension are negligible at this scale (Re ~ 10^5,
 We ~ 10^3) and are not computed. The walls are free-slip: the wall boundary layer,
 sqrt(nu t) ~ 0.3 mm at t = 0.1 s, is far thinner than any particle spacing here. With
 no-slip walls the artificial viscosity brakes the water sliding down the back wall and
-the residual height errs by 18% at a/25 (1.2% free-slip).
+the residual height errs far beyond its gate.
 Found: at a/50 a few particles cross the face of the free-slip back wall near the free
 surface, where the pressure that holds them out is close to zero, and stay inside the
 wall layer, falling slowly; the highest-particle probe then reads them, and the residual
-height errs by 21% there (1.0% at a/12.5, 1.1% at a/25).
+height fails its gate there alone (the figures: the case page and the known-failure
+ledger).
 Runtime: about 25 s with wcsph at the default dx = a/25 on 2 cores.
 """
 

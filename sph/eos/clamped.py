@@ -1,8 +1,9 @@
 """The clamped linear law of graphics practice: p = max(0, k (rho - rho0)).
 
 Müller et al.'s p = k (rho - rho0) turns negative wherever summation density falls short
-of rho0: along a free surface and a wall without boundary particles the deficit is about
-20% of rho0, and the tension it gives pairs particles (the tensile instability). Clamping
+of rho0: along a free surface and a wall without boundary particles a particle misses
+the part of its kernel support that lies outside the fluid (half of it on a flat
+surface), and the tension it gives pairs particles (the tensile instability). Clamping
 the pressure at zero removes the tension, at the cost of the cohesion that a liquid's
 surface does have (e.g. Becker & Teschner 2007; Ihmsen et al. 2014, sec. 3, "clamping").
 """

@@ -39,7 +39,7 @@ such as summation density.
 
 The fluid passes of one evaluation share their neighbours: the first after a cell-list
 build scans the cells and records each target's neighbours, the others visit the record
-(:class:`CompiledPass`); on the 2D dam break that made the step about 25% faster. The
+(:class:`CompiledPass`), which ``make bench`` times against a scan per pass. The
 loops are compiled with LLVM's fast-math flags except "nnan" and "ninf" (``FAST_FLAGS``),
 so sums may be reassociated but a NaN still reaches the step's health check.
 

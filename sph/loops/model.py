@@ -90,7 +90,7 @@ class Pass:
         """Whether a pass over a record with a skin skips the recorded pairs beyond the
         cut-off. A pass whose terms are all ``compact`` does not: those pairs add exact
         zeros, and the loop is rid of a branch taken at random for about a sixth of its
-        pairs (measured: density and force passes 1.4 to 1.6 times faster)."""
+        pairs (``make bench`` times both)."""
         return bool(self.skin) and not all(t.compact and t.needs for t in self.terms)
 
     @property

@@ -113,8 +113,8 @@ def generate_source(p: Pass, dim: int, mode: str = "scan", periodic=None) -> str
     neighbours only. A wall-target pass scans the walls ``wl[:n_near]`` and gives the
     rest of ``wl`` zero sums (after a record, ``wl`` lists the marked walls first).
     ``periodic`` (read mode): which axes are periodic, fixed in the source, so that a
-    pair on a closed axis skips the nearest-image test (measured: 12% of the force
-    pass); None tests the cells' flags at run time."""
+    pair on a closed axis skips the nearest-image test, a compare and a branch per
+    axis of every pair; None tests the cells' flags at run time."""
     if mode not in MODES:
         raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
     kernels = p.kernel_names()

@@ -51,14 +51,14 @@ def zero_lines(accs, dim: int) -> list[str]:
 def of_j(arr: str, d: int, dim: int) -> str:
     """Component d of neighbour j in the (n, dim) array ``arr``, read through its flat view
     ``<arr>_f``: the row stride is then the constant dim, not a run-time value that
-    Numba multiplies by (measured: 7 to 17% of a pair pass)."""
+    Numba multiplies by in every read of a pair."""
     return f"{arr}_f[{dim} * j + {d}]"
 
 
 def as_index(expr: str) -> str:
     """A neighbour's index as an unsigned integer: Numba then indexes the arrays without
     its test for a negative (wrapped-around) index, one compare and select per array a
-    pair reads (measured: about 15% of the force pass)."""
+    pair reads."""
     return f"np.uint32({expr})"
 
 

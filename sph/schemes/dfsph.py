@@ -7,9 +7,9 @@ particle hydrodynamics", SCA; 2017, IEEE TVCG 23(3)), built from registered part
   variants), their force eq. 10, with the volume of their lattice cell by default
   (``wall_volume=lattice``): the walls here are two layers on the fluid's own lattice,
   where eq. 4's volume 1 / sum_k W_bk (``wall_volume=akinci``) over-weights the layer
-  next to the fluid. With it the fluid beside a flat wall starts 3% above rho0, which
-  an incompressible solver removes in one step as a push off the wall; on the dam break
-  at a/25 the residual-height error was 13% against 1.9%;
+  next to the fluid. With it the fluid beside a flat wall starts above rho0, which an
+  incompressible solver removes in one step as a push off the wall, and the dam break's
+  residual height comes out too low (``--option wall_volume=akinci`` shows it);
 * a divergence-free and a constant-density solver, each a Jacobi iteration to its
   tolerance (``density_tolerance``, default 0.01% of rho0 as in SPlisHSPlasH;
   ``divergence_tolerance``, 0.1%) over two solver passes, D rho / Dt (``continuity``) and
@@ -56,8 +56,8 @@ def calibrate_lattice(sim) -> None:
     inside the start lattice has its initial density under summation: an incompressible
     solver holds every particle at rho0, so the masses must give rho0 at the lattice the
     case set up. (The largest ratio of summed to given density, which the compressible
-    schemes use, is set by the denser particles beside a wall and let the column settle
-    5% low.)"""
+    schemes use, is set by the denser particles beside a wall and would let the column
+    settle low.)"""
     cfg, nf = sim.scheme.cfg, sim.nf
     factor = lattice_sum(cfg.kernel, cfg.h, cfg.dx, cfg.dim)
     sim.state.m[:nf] /= factor
