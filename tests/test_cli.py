@@ -34,7 +34,10 @@ def _run(*args):
          "cfl must lie in (0, 1] for dfsph, got 1.5"),
         (["sweep", "poisuille", "--dx", "1e-4"], "unknown case 'poisuille'"),
         (["sweep", "poiseuille", "--dx", "-1"], "--dx must be a positive finite number"),
-        (["sweep", "poiseuille", "--dx", "0.5"], "too coarse"),
+        (["sweep", "poiseuille", "--dx", "0.5", "0.25"], "too coarse"),
+        (["sweep", "poiseuille", "--dx", "1e-4", "1e-4"], "1e-4 given more than once"),
+        (["sweep", "poiseuille", "--dx", "1e-4"], "two or more different sizes"),
+        (["report", "--markdown", "/nonexistent/results.md"], "--markdown: the folder"),
         (["sweep", "poiseuille"], "give --dx DX"),
         (["sweep", "poiseuille", "--solver", "interfoam", "--cells", "2"],
          "--cells must be an integer >= 4"),
@@ -58,6 +61,31 @@ def test_list_names_every_case_and_metric():
                  "dam_break_impact", "pressure_l2", "u_l2_steady", "period_error",
                  "front_mean_error"):
         assert name in proc.stdout
+
+
+REFUSED = [
+    (["run", "hydrostatic_column", "--solver", "interfoam", "--np", "0"],
+     "--np must be an integer >= 1, got '0'"),
+    (["run", "hydrostatic_column", "--solver", "interfoam", "--cells", "-5"],
+     "--cells must be an integer >= 4"),
+    (["run", "hydrostatic_column", "--solver", "gerris", "--level", "99"],
+     "--level must be an integer from 3 to 12"),
+    (["run", "hydrostatic_column", "--max-wall", "0.5"], "before it started: would take"),
+    (["run", "dam_break", "--option", "hdx=1e9"], "its particles do not fit"),
+]
+
+
+@pytest.mark.parametrize("args,needle", REFUSED)
+def test_a_dry_run_refuses_what_a_real_run_refuses(args, needle, tmp_path):
+    """The same input, with and without ``--dry-run``: both one line with exit 2, the
+    same reason."""
+    dry, real = (_run(*args, *extra, "--out", str(tmp_path / "run"))
+                 for extra in (["--dry-run"], []))
+    for proc in (dry, real):
+        lines = proc.stderr.strip().splitlines()
+        assert proc.returncode == 2 and len(lines) == 1 and needle in lines[0], proc.stderr
+    assert dry.stderr.replace("it would be refused", "refused") == real.stderr
+    assert not (tmp_path / "run" / "result.json").exists()
 
 
 @pytest.mark.smoke
@@ -90,7 +118,7 @@ def test_sweep_prints_the_order_of_synthetic_results(order, monkeypatch, capsys)
     import validation.suite
     from validation.sweep import run_sweep
 
-    def fake_run_all(jobs, workers, estimates=None, scheduler=None):
+    def fake_run_all(jobs, workers, estimates=None, scheduler=None, cores=1):
         return [{"case": j.case, "solver": "sph", "scheme": j.scheme, "status": "ok",
                  "params": {"L": 1e-3, "dx": j.overrides["dx"]}, "wall_s": 1.0, "steps": 10,
                  "metrics": {"u_l2_steady": 2.0 * (j.overrides["dx"] / 1e-3) ** order}}
@@ -128,3 +156,68 @@ def test_validate_help_lists_the_cases_it_takes():
     from validation.case import case_names
 
     assert all(name in proc.stdout for name in case_names())
+
+
+@pytest.mark.smoke
+def test_a_run_with_set_takes_its_own_folder_beside_the_default(tmp_path):
+    """The default run, then one with --set: both results are there, each its own."""
+    for extra in ([], ["--set", "t_damp=0.3"]):
+        proc = subprocess.run([sys.executable, "-m", "validation", "run", "hydrostatic_column",
+                               "--dx", "0.1", "--quiet", *extra], capture_output=True,
+                              text=True, timeout=300, cwd=tmp_path)
+        assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    found = {p.parent.name: json.loads(p.read_text())["params"]["t_damp"]
+             for p in (tmp_path / "runs" / "hydrostatic_column").glob("*/result.json")}
+    assert sorted(found.values()) == [0.3, 0.5] and len(found) == 2, found
+
+
+@pytest.mark.smoke
+def test_a_gate_that_a_short_run_cannot_judge_says_so(tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "validation", "run", "poiseuille",
+                           "--t-end", "0.05", "--quiet"], capture_output=True, text=True,
+                          timeout=300, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    assert "gate u_l2_steady <= 0.02: not judged: not steady at t_end = 0.05 s" in proc.stdout
+    assert "FAIL" not in proc.stdout
+
+
+def test_a_sweep_whose_every_run_is_refused_says_so(monkeypatch, capsys):
+    from validation.sweep import run_sweep
+
+    assert run_sweep("poiseuille", "sph", "wcsph", ["1e-4", "5e-5"], max_wall=1e-3) == 1
+    out = capsys.readouterr().out
+    assert "2 of 2 runs refused before they started" in out
+    assert "order not shown: no run was made" in out and "does not converge" not in out
+
+
+def test_the_estimate_counts_the_wall_layers_that_grow_with_h():
+    """With h / dx = 60 the walls hold most of the particles: the estimate, made at
+    coarser spacings, is within a factor 2 of the run's own set-up."""
+    from validation.case import get_case
+    from validation.params import build_params
+    from validation.preflight import sph_estimate
+
+    case = get_case("dam_break")
+    params = build_params(case.Params, {"dx": 0.0095})
+    real = case.setup(params, "wcsph", {"hdx": 60.0}).particles.n
+    est = sph_estimate(case, "wcsph", params, {"hdx": 60.0})["particles"]
+    assert 0.5 <= est / real <= 2.0, (est, real)
+    assert real > 5 * case.setup(params, "wcsph").particles.n  # the walls did grow
+
+
+@pytest.mark.smoke
+def test_an_interrupt_while_the_command_starts_is_one_line_or_nothing():
+    """SIGINT a few milliseconds into ``list``, while it still imports: exit 130 with one
+    line, or, when it had already finished, its own exit; never a traceback."""
+    import signal
+    import time
+
+    for delay in (0.05, 0.3):
+        proc = subprocess.Popen([sys.executable, "-m", "validation", "list"],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        time.sleep(delay)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=120)
+        assert "Traceback" not in err, err
+        assert proc.returncode == 0 or (proc.returncode == 130 and
+                                        err.strip().splitlines() == ["interrupted by SIGINT"])

@@ -62,14 +62,19 @@ def test_the_guide_case_runs_through_list_run_validate_and_the_report(copy):
     run = _run(copy, "-m", "validation", "run", "shear_wave", "--quiet")
     assert run.returncode == 0, run.stdout + run.stderr
     assert "gate decay_rate_error <= 0.1: pass" in run.stdout
+    suite = copy / "reports" / "results.json"  # the whole suite's, which must stay
+    suite.parent.mkdir(exist_ok=True)
+    suite.write_text('{"runs": [], "summary": {}}')
     val = _run(copy, "-m", "validation", "validate", "--quick", "--case", "shear_wave")
     assert val.returncode == 0, val.stdout[-3000:] + val.stderr[-3000:]
-    data = json.loads((copy / "reports" / "results.json").read_text())
+    data = json.loads((copy / "reports" / "shear_wave" / "results.json").read_text())
     assert {(r["case"], r["scheme"]) for r in data["runs"]} == {
         ("shear_wave", "wcsph"), ("shear_wave", "muller"), ("shear_wave", "dfsph")}
-    page = (copy / "reports" / "shear_wave.html").read_text()
+    own = copy / "reports" / "shear_wave"  # its own report: the suite's stays as it is
+    page = (own / "shear_wave.html").read_text()
     assert "no grid-solver set-up" in page and "decay_rate_error" in page
-    assert 'href="shear_wave.html"' in (copy / "reports" / "index.html").read_text()
+    assert 'href="shear_wave.html"' in (own / "index.html").read_text()
+    assert suite.read_text() == '{"runs": [], "summary": {}}'
 
 
 def test_the_guide_case_uses_every_optional_hook_but_surrounded(copy):
@@ -78,7 +83,7 @@ def test_the_guide_case_uses_every_optional_hook_but_surrounded(copy):
                 "from validation.case import OPTIONAL; "
                 "print(json.dumps(sorted(k for k in OPTIONAL if not hasattr(c, k))))")
     assert json.loads(code.stdout) == ["surrounded"], code.stderr
-    page = (copy / "reports" / "shear_wave.html").read_text()
+    page = (copy / "reports" / "shear_wave" / "shear_wave.html").read_text()
     assert "the decay rate at dx =" in page and "shear_wave_rms_speed.png" in page
 
 

@@ -4,10 +4,12 @@ parameter sets never crash the parameter checks or the particle set-up."""
 
 import json
 import math
+import os
 import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -21,6 +23,7 @@ from validation.params import InputError, build_params
 from validation.runner import run_sph
 from validation.suite import execute
 
+ROOT = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.smoke
 
 
@@ -150,3 +153,32 @@ def test_bad_health_bounds_get_a_one_line_error(arg, words, tmp_path):
     assert res.returncode == 2
     assert words in res.stderr and len(res.stderr.strip().splitlines()) == 1
     assert "Traceback" not in res.stderr
+
+
+@pytest.mark.parametrize("sig, group, code", [(signal.SIGINT, True, 130),
+                                              (signal.SIGTERM, False, 143)])
+def test_a_signal_ends_a_sweep_in_one_line_with_its_runs_recorded_interrupted(
+        sig, group, code, tmp_path):
+    """Ctrl-C reaches the whole process group; SIGTERM may reach the command alone.
+    Either way: one line, exit 128 + the signal, and each run left unfinished recorded
+    as interrupted in its folder, which a rerun does again."""
+    from validation.reuse import cached
+
+    cmd = [sys.executable, "-m", "validation", "sweep", "dam_break", "--dx", "0.0016",
+           "0.0015", "0.0014"]
+    proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            start_new_session=True,
+                            env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    deadline = time.time() + 240
+    while time.time() < deadline and not list(tmp_path.glob("runs/*/*/snapshots.pvd")):
+        time.sleep(0.1)
+    os.killpg(proc.pid, sig) if group else proc.send_signal(sig)
+    _, err = proc.communicate(timeout=120)
+    lines = err.decode().strip().splitlines()
+    assert proc.returncode == code and len(lines) == 1, err.decode()
+    assert lines[0].startswith(f"interrupted by {signal.Signals(sig).name}")
+    results = [json.loads(p.read_text()) for p in tmp_path.glob("runs/*/*/result.json")]
+    assert len(results) == 3 and "interrupted" in {r["status"] for r in results}
+    for path in tmp_path.glob("runs/*/*/result.json"):
+        if json.loads(path.read_text())["status"] == "interrupted":
+            assert cached(path.parent, "any key") is None  # a rerun does it again

@@ -168,3 +168,22 @@ def test_time_to_accuracy_takes_each_methods_cheapest_run_within_the_gate():
     # a diverged run does not count, however small its error
     assert rows["sph-dfsph"]["wall_s"] is None and rows["sph-dfsph"]["best_error"] == 0.2
     assert t["fastest"] == "sph-wcsph"
+
+
+@pytest.mark.unit
+def test_a_damaged_snapshot_series_counts_as_none(tmp_path):
+    from validation.report.snapshots import _has_snapshots
+
+    frame = tmp_path / "s_0000.vtu"
+    frame.write_text("<VTKFile/>")
+    whole = ('<?xml version="1.0"?><VTKFile type="Collection"><Collection>'
+             '<DataSet timestep="0.0" file="s_0000.vtu"/></Collection></VTKFile>')
+    run = {"out": str(tmp_path), "snapshots": "snapshots.pvd"}
+    (tmp_path / "snapshots.pvd").write_text(whole)
+    assert _has_snapshots(run)
+    (tmp_path / "snapshots.pvd").write_text(whole[: len(whole) // 2])  # half-written
+    assert not _has_snapshots(run)
+    (tmp_path / "snapshots.pvd").write_text(whole.replace("s_0000", "s_0001"))  # no frame
+    assert not _has_snapshots(run)
+    (tmp_path / "snapshots.pvd").write_bytes(b"\xff\xfe\x00binary")
+    assert not _has_snapshots(run)

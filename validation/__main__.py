@@ -1,5 +1,13 @@
 import sys
 
-from validation.cli import main
+from validation import interrupt
 
-sys.exit(main())
+interrupt.install()
+try:
+    from validation.cli import main
+
+    code = main()
+except (KeyboardInterrupt, interrupt.Interrupted) as exc:
+    why = interrupt.as_interrupted(exc)
+    code = interrupt.report(why, getattr(why, "left", None))
+sys.exit(code)

@@ -5,169 +5,16 @@ Bad input prints one line naming the field and the allowed values and exits with
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import math
-import re
 import sys
 from pathlib import Path
 
 from validation.case import case_names, get_case
-from validation.params import InputError, build_params, scheme_options, suggest
+from validation.cli_parser import bound, count, parser
+from validation.params import InputError, build_params, scheme_options
+from validation.result import params_suffix
 from validation.solvers import registry
-
-HEALTH = ("max_compression, max_kinetic_energy, escape_margin, wall_tolerance, every, "
-          "max_steps")
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):
-        m = re.match(r"argument (\S+): invalid choice: '(.*?)' \(choose from (.*)\)", message)
-        if m:
-            what = m.group(1).lstrip("-").lower()
-            allowed = [a.strip(" '") for a in m.group(3).split(",")]
-            raise InputError(f"unknown {what} '{m.group(2)}'{suggest(m.group(2), allowed)}; "
-                             f"allowed: {', '.join(allowed)}")
-        raise InputError(message)
-
-
-def _bounds_args(p):
-    p.add_argument("--max-wall", metavar="SECONDS",
-                   help="refuse a run whose estimated wall time is longer")
-    p.add_argument("--max-memory", metavar="GB",
-                   help="refuse a run whose estimated peak memory is larger (GiB)")
-    p.add_argument("--dry-run", action="store_true",
-                   help="print the estimates (particles or cells, steps, memory, time) "
-                        "and run nothing")
-
-
-def _scheduler_arg(p):
-    p.add_argument("--scheduler", metavar="ADDRESS",
-                   help="a running Dask scheduler to submit the runs to, e.g. "
-                        "tcp://host:8786 (default: $SPH_SUITE_SCHEDULER, else a local "
-                        "cluster of one worker per core)")
-
-
-def _bound(flag: str, text):
-    """A positive finite number from ``text`` (None stays None)."""
-    if text is None:
-        return None
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and value > 0):
-        raise InputError(f"{flag}: expected a positive finite number, got {text!r}")
-    return value
-
-
-def _cases_arg(p):
-    p.add_argument("--case", nargs="+", default=[], choices=case_names(), metavar="CASE",
-                   help=f"only these cases (default: all): {', '.join(case_names())}")
-
-
-def _case_arg(p):
-    names = case_names()
-    p.add_argument("case", choices=names, metavar="CASE",
-                   help=f"the case folder under cases/: {', '.join(names)}")
-
-
-def _scheme_args(p, many: bool):
-    solvers = registry.names()
-    own = registry.own()
-    p.add_argument("--solver", default=own.name, choices=solvers,
-                   help=f"{own.name} (default: this suite's SPH) or another solver: "
-                        f"{', '.join(solvers[1:])}")
-    schemes = "; ".join(f"{s.name}: {', '.join(s.scheme_names())}"
-                        for s in registry.all_solvers() if s.family == "particles")
-    p.add_argument("--scheme", default=None,
-                   help=f"the solver's scheme ({schemes}; default: each solver's first, "
-                        "wcsph for this suite's); see list --schemes")
-    p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
-                   help="any scheme option (list --schemes shows them), repeatable")
-    p.add_argument("--variant", default="plain",
-                   help="a named variant of the scheme, a set of options under any "
-                        "--option (list --schemes shows them; default plain)")
-    if many:
-        for size, help_text in _size_flags().items():
-            p.add_argument(f"--{size}", nargs="+", default=[], metavar=size.upper(),
-                           help=help_text)
-
-
-SIZE_HELP = {"dx": "the particle spacing", "cells": "cells across the case's length scale",
-             "level": "the refinement level, 2^level cells across a box"}
-
-
-def _size_flags() -> dict:
-    """{size: help} of the registered solvers' sizes (``--dx``, ``--cells``, ...)."""
-    out = {}
-    for s in registry.all_solvers():
-        out.setdefault(s.size, []).append(s.name)
-    return {size: f"{', '.join(names)}: {SIZE_HELP.get(size, size)}"
-            for size, names in out.items()}
-
-
-def _parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="python -m validation", description="SPH validation suite")
-    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    ls = sub.add_parser("list", help="the cases, their parameters and metrics")
-    ls.add_argument("--schemes", action="store_true",
-                    help="the schemes instead: their parts and every option with its default")
-    val = sub.add_parser("validate", help="every case with both schemes, gates checked")
-    val.add_argument("--quick", action="store_true", help="coarser CI-size resolutions")
-    val.add_argument("--full", action="store_true",
-                     help="every run: the grid runs over the main job's budget and the "
-                          "peers at every resolution too (default: the main job)")
-    _cases_arg(val)
-    _bounds_args(val)
-    _scheduler_arg(val)
-    run = sub.add_parser("run", help="run one case")
-    _case_arg(run)
-    _scheme_args(run, many=False)
-    for size, help_text in _size_flags().items():
-        run.add_argument(f"--{size}", help=f"{help_text} (default: the case's)")
-    run.add_argument("--t-end", help="end time in seconds (default: the case's)")
-    run.add_argument("--out", help="output folder (default: runs/<case>/<solver>-...)")
-    run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                     help="any case parameter (list shows them), repeatable")
-    run.add_argument("--np", default="1", help="interfoam: MPI ranks (default 1)")
-    run.add_argument("--quiet", action="store_true", help="no progress bar")
-    run.add_argument("--health", action="append", default=[], metavar="KEY=VALUE",
-                     help=f"divergence bounds: {HEALTH}")
-    _bounds_args(run)
-    for tool, folder in ((s.refs_command, s.name) for s in registry.all_solvers()
-                         if s.refs_command):
-        refs = sub.add_parser(tool, help=f"rerun and rewrite validation/reference/{folder}")
-        _cases_arg(refs)
-    rep = sub.add_parser("report", help="rewrite the report from reports/results.json")
-    rep.add_argument("--markdown", metavar="FILE",
-                     help="also write the measured tables as Markdown to FILE")
-    rep.add_argument("--blocks", metavar="FILE", nargs="+", default=[],
-                     help="with --markdown: also rewrite the generated blocks (verdicts, "
-                          "variants, DFSPH, speed) in each FILE, between their markers")
-    rep.add_argument("--picture", metavar="PNG",
-                     help="with --markdown: also write the verdict-matrix picture to PNG "
-                          "(the verdict block shows it)")
-    led = sub.add_parser("ledger", help="rewrite each case's known_failures.toml from the "
-                         "failing gates of reports/results.json, spreads measured")
-    led.add_argument("--results", default="reports/results.json", metavar="FILE",
-                     help="the judged results of a validate (default: reports/results.json)")
-    led.add_argument("--peers", action="store_true",
-                     help="rewrite only each entry's peer and finding, from the peer codes' "
-                          "runs, and leave its levels as they are")
-    sw = sub.add_parser("sweep", help="one case at several resolutions, with the order "
-                        "of convergence")
-    _case_arg(sw)
-    _scheme_args(sw, many=True)
-    _bounds_args(sw)
-    _scheduler_arg(sw)
-    bench = sub.add_parser("bench", help="speed: PySPH side by side, ceiling, scaling, "
-                           "start-up, specialisation; writes reports/bench.json and .html")
-    bench.add_argument("--quick", action="store_true", help="the small version (minutes)")
-    reg = sub.add_parser("regression-update", help="rerun the regression runs and rewrite "
-                         "cases/<case>/regression.json")
-    _cases_arg(reg)
-    return p
 
 
 def key_values(flag: str, items) -> dict:
@@ -242,6 +89,7 @@ def cmd_run(args, argv) -> int:
     args.scheme = solver.check_scheme(case, args.scheme)
     params = build_params(case.Params, _overrides(args))
     args.health_bounds = _health(args.health)
+    solver.check_args(args)
     job = _run_job(case, solver, params, args)
     try:
         estimate = _preflight(case, params, solver, job, args)
@@ -256,10 +104,14 @@ def cmd_run(args, argv) -> int:
     print(head.rstrip())
     for name, value in result["metrics"].items():
         print(f"  {name} = {value:.6g}")
+    notes = result.get("metric_notes", {})
     for g in result["gates"]:
         status = "" if result["status"] == "ok" else f" (the run {result['status']})"
-        print(f"  gate {g['metric']} <= {g['limit']:g}: "
-              f"{'pass' if g['pass'] else 'FAIL'}{status}")
+        value = g["value"] if isinstance(g["value"], int | float) else math.nan
+        judged = not (g["metric"] in notes and not math.isfinite(value))
+        verdict = ("pass" if g["pass"] else "FAIL") if judged else \
+            f"not judged: {notes[g['metric']]}"
+        print(f"  gate {g['metric']} <= {g['limit']:g}: {verdict}{status}")
     print(f"  wrote {out}/result.json")
     return 0 if result["status"] == "ok" else 1
 
@@ -273,7 +125,8 @@ def _run_job(case, solver, params, args):
         text = getattr(args, solver.size, None)
         size = solver.parse_size(text) if text else solver.default_size(case)
     job = solver.job(case.NAME, args.scheme, size, _own_options(solver, args))
-    return dataclasses.replace(job, out=str(args.out)) if args.out else job
+    out = args.out or job.out + params_suffix(case, params)
+    return dataclasses.replace(job, out=str(out))
 
 
 def _preflight(case, params, solver, job, args):
@@ -283,15 +136,12 @@ def _preflight(case, params, solver, job, args):
 
     estimate = solver.estimate(case, params, job)
     print(describe(estimate), flush=True)
-    why = refusal(estimate, _bound("--max-wall", args.max_wall),
-                  _bound("--max-memory", args.max_memory))
-    if args.dry_run:
-        if why:
-            print(f"  it would be refused: {why}")
-        return None
+    why = refusal(estimate, bound("--max-wall", args.max_wall),
+                  bound("--max-memory", args.max_memory))
     if why:
-        raise InputError(f"{case.NAME}: refused before it started: {why}")
-    return estimate
+        verb = "it would be refused" if args.dry_run else "refused"
+        raise InputError(f"{case.NAME}: {verb} before it started: {why}")
+    return None if args.dry_run else estimate
 
 
 def cmd_report(folder: Path = Path("reports"), markdown: str | None = None,
@@ -301,6 +151,14 @@ def cmd_report(folder: Path = Path("reports"), markdown: str | None = None,
 
     from validation.report import write_report
 
+    for flag, target in (("--markdown", markdown), ("--picture", picture)):
+        if target and not Path(target).resolve().parent.is_dir():
+            raise InputError(f"{flag}: the folder of {target} does not exist; create it or "
+                             "name a file in an existing folder")
+    missing = [b for b in blocks if not Path(b).is_file()]
+    if missing:
+        raise InputError(f"--blocks: no such file {', '.join(missing)}; name Markdown files "
+                         "that hold the generated blocks' markers")
     path = folder / "results.json"
     try:
         data = json.loads(path.read_text())
@@ -343,10 +201,12 @@ def _dispatch(args, argv) -> int:
     if args.command == "validate":
         from validation.suite import validate
 
+        threads = count("--threads", args.threads, 1)
         return validate(quick=args.quick, cases=args.case or None,
-                        max_wall=_bound("--max-wall", args.max_wall),
-                        max_memory=_bound("--max-memory", args.max_memory),
-                        dry_run=args.dry_run, scheduler=args.scheduler, full=args.full)
+                        max_wall=bound("--max-wall", args.max_wall),
+                        max_memory=bound("--max-memory", args.max_memory),
+                        dry_run=args.dry_run, scheduler=args.scheduler, full=args.full,
+                        workers=count("--workers", args.workers, 0), threads=threads)
     if args.command == "report":
         return cmd_report(markdown=args.markdown, blocks=args.blocks, picture=args.picture)
     if args.command == "sweep":
@@ -354,11 +214,15 @@ def _dispatch(args, argv) -> int:
 
         solver = registry.solver(args.solver)
         args.scheme = solver.check_scheme(get_case(args.case), args.scheme)
-        options = _own_options(solver, args)
-        return run_sweep(args.case, args.solver, args.scheme, getattr(args, solver.size),
-                         options=options, max_wall=_bound("--max-wall", args.max_wall),
-                         max_memory=_bound("--max-memory", args.max_memory),
-                         dry_run=args.dry_run, scheduler=args.scheduler)
+        options, sizes = _own_options(solver, args), getattr(args, solver.size)
+        args.dx = None  # the sweep's sizes are its own, not a parameter over the case's
+        return run_sweep(args.case, args.solver, args.scheme, sizes,
+                         options=options, max_wall=bound("--max-wall", args.max_wall),
+                         max_memory=bound("--max-memory", args.max_memory),
+                         dry_run=args.dry_run, scheduler=args.scheduler,
+                         overrides=_overrides(args), out=args.out,
+                         workers=count("--workers", args.workers, 0),
+                         threads=count("--threads", args.threads, 1))
     if args.command == "bench":
         return cmd_bench(args.quick)
     refs = [s for s in registry.all_solvers() if s.refs_command == args.command]
@@ -378,7 +242,7 @@ def _dispatch(args, argv) -> int:
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
-        return _dispatch(_parser().parse_args(argv), argv)
+        return _dispatch(parser().parse_args(argv), argv)
     except InputError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -35,9 +35,11 @@ def scheduler_address(arg: str | None = None) -> str | None:
 
 
 @contextlib.contextmanager
-def open_client(address: str | None, workers: int, cores_per_worker: int = 1):
+def open_client(address: str | None, workers: int, cores_per_worker: int = 1,
+                on_signal=None):
     """A ``distributed.Client``: on the scheduler at ``address``, or on a local cluster of
-    ``workers`` processes with ``cores_per_worker`` cores each, closed on exit."""
+    ``workers`` processes with ``cores_per_worker`` cores each, closed on exit;
+    ``on_signal()`` is called before the close that follows a signal."""
     import dask
     from distributed import Client, LocalCluster
 
@@ -63,6 +65,10 @@ def open_client(address: str | None, workers: int, cores_per_worker: int = 1):
             if _has_bokeh():
                 print(f"dask dashboard: {client.dashboard_link}", flush=True)
             yield client
+        except BaseException as exc:
+            if on_signal is not None and not isinstance(exc, Exception):
+                on_signal()
+            raise
         finally:
             client.close()
             cluster.close()

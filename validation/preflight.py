@@ -10,7 +10,10 @@ wall time, and the refusal of a run that cannot finish.
   steps at its Courant number on U.
 * Memory and time: the latest ``make bench`` figures (``reports/bench.json``: bytes and
   seconds per particle-step at the nearest size) when they exist, else the built-in
-  defaults below, which are rough figures of a 2-core x86 machine.
+  defaults below, which are rough figures of a 2-core x86 machine; a particle-step
+  costs (h / h_default)^dim times more where h / dx exceeds the scheme's default.
+* The set-ups of the estimate take the run's own scheme options, so that the wall
+  layers that grow with h are counted.
 
 A ``MemoryError`` while the particles are made is a refusal too, with the size asked.
 """
@@ -87,17 +90,18 @@ def memory_guard():
             resource.setrlimit(resource.RLIMIT_AS, previous)
 
 
-def _count(case, params, scheme: str, factor: int):
+def _count(case, params, scheme: str, factor: int, options: dict | None = None):
     """The set-up of ``case`` at ``factor`` times the spacing, or None where the geometry
     is too small for it."""
     try:
         return case.setup(build_params(type(params), {**as_dict(params),
-                                                      "dx": factor * params.dx}), scheme)
+                                                      "dx": factor * params.dx}), scheme,
+                          options)
     except InputError:
         return None
 
 
-def _probe(case, params, scheme: str):
+def _probe(case, params, scheme: str, options: dict | None = None):
     """(estimated particles, dim, the case's scheme options). The case is set up at 2 and
     3 times the spacing, and the count extrapolated as n ~ dx^-p with p fitted between
     them and kept within [1, dim] (a periodic length given in spacings, wall layers and
@@ -106,13 +110,13 @@ def _probe(case, params, scheme: str):
     coarser ones (8, 32, ... dx) give the estimate, with n ~ dx^-dim."""
     try:
         with memory_guard():
-            fine = _count(case, params, scheme, 2)
-            coarse = _count(case, params, scheme, 3) if fine is not None else None
-            setup = fine or case.setup(params, scheme)
+            fine = _count(case, params, scheme, 2, options)
+            coarse = _count(case, params, scheme, 3, options) if fine is not None else None
+            setup = fine or case.setup(params, scheme, options)
     except (MemoryError, ValueError) as exc:  # NumPy: "array is too big" is a ValueError
         if isinstance(exc, InputError):
             raise
-        return _coarse_probe(case, params, scheme)
+        return _coarse_probe(case, params, scheme, options)
     d = setup.domain.dim
     if fine is None:
         return int(setup.particles.n), d, setup.scheme_options
@@ -123,11 +127,11 @@ def _probe(case, params, scheme: str):
     return int(round(fine.particles.n * 2**p)), d, setup.scheme_options
 
 
-def _coarse_probe(case, params, scheme: str):
+def _coarse_probe(case, params, scheme: str, options: dict | None = None):
     for factor in (8, 32, 128, 512, 2048):
         try:
             with memory_guard():
-                setup = _count(case, params, scheme, factor)
+                setup = _count(case, params, scheme, factor, options)
         except (MemoryError, ValueError) as exc:
             if isinstance(exc, InputError):
                 raise
@@ -144,7 +148,7 @@ def sph_estimate(case, scheme: str, params, options: dict | None = None) -> dict
     """The estimate of an SPH run (see the module docstring)."""
     from sph.schemes import make_scheme
 
-    n, dim, opts = _probe(case, params, scheme)
+    n, dim, opts = _probe(case, params, scheme, options)
     try:
         built = make_scheme(scheme, dim=dim, dx=params.dx, **{**opts, **(options or {})})
     except ValueError as exc:
@@ -163,7 +167,17 @@ def sph_estimate(case, scheme: str, params, options: dict | None = None) -> dict
     rate, per, source = _bench_rates(dim, n)
     return {"particles": n, "steps": steps,
             "memory_bytes": BASE_MEMORY + n * per,
-            "wall_s": START_S + n * steps * rate, "source": source}
+            "wall_s": START_S + n * steps * rate * _pairs_factor(built, scheme),
+            "source": source}
+
+
+def _pairs_factor(built, scheme: str) -> float:
+    """The cost of a particle-step grows with its neighbours, (h / h_default)^dim: the
+    rates are measured at the scheme's default h / dx."""
+    from sph.schemes import SCHEMES
+
+    default = SCHEMES.get(scheme).defaults.get("hdx", built.cfg.hdx)
+    return max(built.cfg.hdx / default, 1.0) ** built.cfg.dim
 
 
 def refusal(estimate: dict, max_wall: float | None = None,

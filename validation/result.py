@@ -76,6 +76,27 @@ def option_suffix(options: dict) -> str:
     return "".join(f"-{k}{text(v)}" for k, v in sorted(options.items()))
 
 
+def with_estimate(result: dict, estimate: dict | None) -> dict:
+    """``result`` with the estimate it ran under and the measured-to-estimated ratios."""
+    if estimate:
+        from validation.preflight import measured_over_estimated
+
+        result["estimate"] = estimate
+        result["estimate_ratio"] = measured_over_estimated(result, estimate)
+    return result
+
+
+def params_suffix(case, params) -> str:
+    """A folder-name suffix for the parameters of ``params`` that differ from the case's
+    defaults, the spacing aside (the folder names it already): ``-set-alpha0-t_end0.1``,
+    so that a run with ``--set`` or ``--t-end`` does not take a default run's folder."""
+    from validation.params import as_dict
+
+    default, given = as_dict(case.Params()), as_dict(params)
+    changed = {k: v for k, v in given.items() if k != "dx" and v != default.get(k)}
+    return "-set" + option_suffix(changed) if changed else ""
+
+
 TAIL_LINES = 15
 
 

@@ -22,10 +22,9 @@ from sph.simulation import LOG_COLUMNS, Health, Simulation
 from validation.case import CompanionRun, case_metrics, check_gates
 from validation.diagnosis import diagnose
 from validation.params import InputError
-from validation.preflight import measured_over_estimated
 from validation.probes import probe_series
 from validation.progress import Progress
-from validation.result import envelope, write_json
+from validation.result import envelope, with_estimate, write_json
 
 N_SNAPSHOTS = 40
 
@@ -160,8 +159,5 @@ def run_sph(case, scheme_name: str, params, out_dir: Path, argv=None, show_progr
         solver_iterations=solver_stats(res.log, sim.scheme.log_columns),
         health=dataclasses.asdict(health), phase_s=sim.phase_times(), notes=setup.notes,
         snapshots="snapshots.pvd", **(extra or {}))
-    if estimate:
-        result["estimate"] = estimate
-        result["estimate_ratio"] = measured_over_estimated(result, estimate)
-    write_json(out_dir / "result.json", result)
+    write_json(out_dir / "result.json", with_estimate(result, estimate))
     return result

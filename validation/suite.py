@@ -98,9 +98,8 @@ def run_all(jobs: list, workers: int, estimates: list | None = None,
     """Every job on a Dask cluster (a local one of ``workers`` single-threaded processes
     with ``cores`` cores each, unless ``scheduler`` or ``$SPH_SUITE_SCHEDULER`` names one);
     a progress line per finished run."""
-    from distributed import as_completed
-
     from validation import executor as X
+    from validation import interrupt as I
 
     if not jobs:
         return []
@@ -110,8 +109,24 @@ def run_all(jobs: list, workers: int, estimates: list | None = None,
     if address:  # workers elsewhere: absolute folders, on storage they share
         jobs = [replace(j, out=str(Path(j.out).resolve())) for j in jobs]
     X.clear_attempts(jobs)
+    try:
+        return _run_on(jobs, workers, estimates, address, cores, results)
+    except (KeyboardInterrupt, I.Interrupted) as exc:  # results holds what finished
+        why = I.as_interrupted(exc)
+        why.left = I.record(jobs, results, _crashed, why)
+        raise why from None
+
+
+def _run_on(jobs, workers, estimates, address, cores, results) -> list:
+    """The loop of :func:`run_all` on its client: each result into ``results`` as it
+    finishes."""
+    from distributed import as_completed
+
+    from validation import executor as X
+    from validation import interrupt as I
+
     start = time.perf_counter()
-    with X.open_client(address, workers, cores) as client:
+    with X.open_client(address, workers, cores, on_signal=I.quiet) as client:
         if address:
             X.check_shared(client, [Path("runs"), cache_dir()])
         most = X.advertised_cores(client)
@@ -156,21 +171,29 @@ def _crashed(job: Job, exc: Exception) -> dict:
             "gated": job.gated}
 
 
-def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: int = 0,
+def validate(quick: bool = False, report_dir: Path | None = None, workers: int = 0,
              stability: bool = True, cases=None, max_wall=None, max_memory=None,
-             dry_run: bool = False, scheduler: str | None = None, full: bool = False) -> int:
+             dry_run: bool = False, scheduler: str | None = None, full: bool = False,
+             threads: int = 1) -> int:
     """Every run of the plan (only those of ``cases`` when given), the gates judged against
     the known-failure ledgers and the report written; 1 on a new failure, a known failure
     beyond its bound or a ledger entry that now passes (:mod:`validation.verdict`). A
     solver that cannot run here stands in with its committed summary, or is left out,
     and the report says which; without ``full``, the main job's budget applies
-    (:mod:`validation.budget`)."""
+    (:mod:`validation.budget`). The report goes to ``report_dir``: by default
+    ``reports/``, or ``reports/<case>+<case>/`` for a validate of some ``cases``, which so
+    leaves the whole suite's report as it is. ``workers`` runs at a time (default: one per
+    ``threads`` cores), each on ``threads`` threads."""
+    report_dir = Path(report_dir) if report_dir else Path("reports") / (
+        "+".join(sorted(cases)) if cases else "")
     here = [s for s in all_solvers() if not s.missing()]
     jobs = sweep_jobs(quick, cases, here)
     if stability:
         jobs += stability_jobs(quick)
     jobs += thread_jobs()
     jobs = [j for j in jobs if cases is None or j.case in cases]
+    if threads > 1:
+        jobs = [replace(j, threads=threads) if j.threads == 1 else j for j in jobs]
     stand_ins, notes = [], []
     if not full:
         jobs, stand_ins, notes = main_job(jobs)
@@ -179,7 +202,7 @@ def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: i
     jobs, estimates, skipped = preflight(jobs, max_wall, max_memory, dry_run)
     if dry_run:
         return 0
-    workers = workers or os.cpu_count() or 1
+    workers = workers or max(1, (os.cpu_count() or 1) // threads)
     print(f"validate: {len(jobs)} runs on {workers} worker(s)"
           f"{' (quick)' if quick else ''}", flush=True)
 
@@ -187,9 +210,9 @@ def validate(quick: bool = False, report_dir: Path = Path("reports"), workers: i
         picked = [k for k, j in enumerate(jobs) if keep(j)]
         return [jobs[k] for k in picked], [estimates[k] for k in picked]
 
-    single, single_est = subset(lambda j: j.threads == 1)
-    multi, multi_est = subset(lambda j: j.threads > 1)  # alone: their threads get the cores
-    results = run_all(single, workers, single_est, scheduler)
+    single, single_est = subset(lambda j: j.threads <= threads)
+    multi, multi_est = subset(lambda j: j.threads > threads)  # alone: all the cores
+    results = run_all(single, workers, single_est, scheduler, cores=threads)
     if multi:  # one at a time, on a worker with the cores they use
         results += run_all(multi, 1, multi_est, scheduler, cores=max(j.cores for j in multi))
     results += skipped + stand_ins

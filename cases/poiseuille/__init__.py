@@ -22,7 +22,7 @@ from cases.poiseuille.analytic import poiseuille_umax, poiseuille_velocity
 from sph import Domain
 from sph.particles import block
 from validation import metrics as M
-from validation.case import Gate, Setup
+from validation.case import Gate, Metrics, Setup
 from validation.geometry import lattice_smoothing, with_walls
 from validation.params import InputError, require_positive, require_resolution
 from validation.probes import AtTimes, fluid
@@ -99,12 +99,28 @@ def metrics(p: Params, sim, setup: Setup) -> dict:
             t_hit, data = profiles[t]
             y, u = data["x"][:, 1], data["v"][:, 0]
             out[f"u_l2_t{t:g}"] = M.rel_l2(u, poiseuille_velocity(y, t_hit, p.F, p.nu, p.L), umax)
-    if p.t_end in profiles:
+    why = {}
+    left = start_up_left(p)
+    if left > STEADY_SHARE * GATES[0].limit:
+        out["u_l2_steady"] = math.nan
+        why["u_l2_steady"] = (f"not steady at t_end = {p.t_end:g} s: the start-up's slowest "
+                              f"mode still holds {left:.2g} of u_max")
+    elif p.t_end in profiles:
         _, data = profiles[p.t_end]
         y, u = data["x"][:, 1], data["v"][:, 0]
         out["u_l2_steady"] = M.rel_l2(u, poiseuille_velocity(y, math.inf, p.F, p.nu, p.L), umax)
     else:
         out["u_l2_steady"] = math.nan
+        why["u_l2_steady"] = "no profile at t_end"
     out["v_max_cross"] = float(np.abs(sim.state.v[: sim.nf, 1]).max() / umax)
-    return out
+    return Metrics(out, why)
+
+
+STEADY_SHARE = 0.1  # the steady-state gate is judged where the start-up left is a tenth of it
+
+
+def start_up_left(p: Params) -> float:
+    """The slowest start-up mode's share of u_max at t_end, (32 / pi^3)
+    exp(-pi^2 nu t_end / L^2) (Morris et al. 1997, eq. 21, its n = 0 term)."""
+    return 32 / math.pi**3 * math.exp(-(math.pi**2) * p.nu * p.t_end / p.L**2)
 

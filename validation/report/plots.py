@@ -16,13 +16,23 @@ SCHEME_COLOURS = {"wcsph": "tab:blue", "muller": "tab:orange", "dfsph": "tab:red
 CLASS_COLOURS = ("#4caf50", "#ffc107", "#e53935", "#9e9e9e")
 
 
-def colour(runs: list) -> str:
-    """The colour of a method's line: this suite's schemes by scheme, another solver by
-    its own colour; a peer's dashed line (:func:`style`) tells it from ours."""
+def colour(runs: list):
+    """The colour of a method's line: this suite's schemes by scheme, each named variant
+    a darker shade of its scheme's, another solver by its own colour; a peer's dashed
+    line (:func:`style`) tells it from ours."""
+    from matplotlib.colors import to_rgb
+
+    from sph.schemes import SCHEMES
+
     r = runs[0]
     solver = of(r)
-    return SCHEME_COLOURS.get(r["scheme"], solver.colour) if solver.family == "particles" \
-        else solver.colour
+    if solver.family != "particles":
+        return solver.colour
+    base = to_rgb(SCHEME_COLOURS.get(r["scheme"], solver.colour))
+    variants = list(SCHEMES.get(r["scheme"]).variants) if r["scheme"] in SCHEMES else []
+    k = variants.index(r["variant"]) if r.get("variant") in variants else 0
+    shade = 1.0 - 0.55 * k / max(len(variants) - 1, 1)
+    return tuple(c * shade for c in base)
 
 
 def style(runs: list) -> str:

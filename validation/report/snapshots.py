@@ -50,8 +50,16 @@ def _finest(runs: list, method: str, usable):
     return (ok or rs or [None])[-1]
 
 
-def _has_snapshots(r):
-    return (Path(r.get("out", "")) / r.get("snapshots", "snapshots.pvd")).exists()
+def _has_snapshots(r) -> bool:
+    """Whether the run's snapshot series can be read: a damaged or half-written PVD file,
+    or one that names a missing frame, counts as none."""
+    from sph.output import read_pvd
+
+    try:  # xml's ParseError is a SyntaxError
+        frames = read_pvd(Path(r.get("out", "")) / r.get("snapshots", "snapshots.pvd"))
+    except (OSError, SyntaxError, ValueError, TypeError):
+        return False
+    return bool(frames) and all(path.is_file() for _, path in frames)
 
 
 def _has_case(r):
@@ -70,11 +78,13 @@ def snapshot_figure(name: str, runs: list, folder: Path) -> dict | None:
     sph = [(m, r) for m, r in sph if r is not None]
     if not sph:
         return None
-    grid = next((s for s in grid_solvers() if hasattr(s, "interface")), None)
+    case = get_case(name)  # a grid solver that draws interfaces and has a set-up here
+    grid = next((s for s in grid_solvers() if hasattr(s, "interface") and s.expresses(case)),
+                None)
     foam = grid and _finest(runs, grid.method({}), _has_case)
-    note = "" if foam else (f"no {grid.label if grid else 'grid-solver'} case folder in "
-                            "these results (a committed summary holds no fields), so its "
-                            "interface is not drawn")
+    note = "" if foam or grid is None else (
+        f"no {grid.label} case folder in these results (a committed summary holds no "
+        "fields), so its interface is not drawn")
     t_end = sph[0][1]["t_end"]
     fig, axes = plt.subplots(len(sph), len(FRACTIONS), figsize=(4 * len(FRACTIONS),
                                                                3.4 * len(sph)), squeeze=False)

@@ -147,6 +147,10 @@ class Solver:
         changed, otherwise run into ``job.out``."""
         raise NotImplementedError
 
+    def check_args(self, args) -> None:
+        """Refuse, with ``InputError``, a command-line option of this solver's own that a
+        run would refuse (before the estimate: a dry run refuses it too)."""
+
     def run(self, case, params, job: Job, args, argv, estimate: dict | None) -> tuple:
         """(result, folder) of ``python -m validation run``: ``job`` with the command's
         parameters ``params`` and options ``args``."""

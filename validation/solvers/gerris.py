@@ -24,7 +24,7 @@ import jinja2
 
 from validation.case import split_metrics
 from validation.params import InputError
-from validation.result import envelope, tail, write_json
+from validation.result import envelope, tail, with_estimate, write_json
 from validation.solvers.grid import GridSolver
 
 TOOL = "gerris2D"
@@ -94,7 +94,7 @@ def _execute(part, params, files: list, case_dir: Path, timeout):
 
 
 def run_gerris(case, params, level: int, out_dir: Path, argv=None, timeout=None,
-               extra: dict | None = None) -> dict:
+               extra: dict | None = None, estimate: dict | None = None) -> dict:
     """Run one case in Gerris at refinement ``level``; returns the result (also on disk)."""
     part = SOLVER.module(case)
     if not 3 <= level <= 12:
@@ -110,8 +110,9 @@ def run_gerris(case, params, level: int, out_dir: Path, argv=None, timeout=None,
         SOLVER.check(case, {"metrics": metrics, "status": status}), argv, level=level,
         cells_across=part.cells_across(params, level), t_end=params.t_end, wall_s=wall,
         series=series, gerris=version, input_key=input_key(files, version),
-        post_key=SOLVER.post_key(case), case_dir="case", **(extra or {}))
-    write_json(out_dir / "result.json", result)
+        post_key=SOLVER.post_key(case), case_dir="case", cells=SOLVER.cells(case, level),
+        **(extra or {}))
+    write_json(out_dir / "result.json", with_estimate(result, estimate))
     return result
 
 
@@ -158,13 +159,17 @@ class Gerris(GridSolver):
         return input_key(render(case, self.module(case), params, int(size)), gerris_version())
 
     def run_one(self, case, params, size, out, estimate=None, argv=None) -> dict:
-        return run_gerris(case, params, int(size), out, argv=argv)
+        return run_gerris(case, params, int(size), out, argv=argv, estimate=estimate)
 
     def reread(self, case, params, result: dict, case_dir) -> dict:
         part = self.module(case)
         series = part.gerris_series(params, case_dir)
         metrics, notes = split_metrics(part.gerris_metrics(params, series, case_dir))
         return dict(result, metrics=metrics, metric_notes=notes, series=series)
+
+    def cells(self, case, level: int) -> int:
+        """The cells of a run at ``level``: 4^level in each of the case's boxes."""
+        return math.prod(getattr(self.module(case), "BOXES", (1,))) * 4**level
 
     def estimate(self, case, params, job) -> dict:
         """Its 4^level cells, and seconds scaled from the committed run of the same case
@@ -173,7 +178,7 @@ class Gerris(GridSolver):
         from validation.preflight import BASE_MEMORY, BYTES_PER_CELL, START_S
 
         level = int(job.size)
-        cells = math.prod(getattr(self.module(case), "BOXES", (1,))) * 4**level
+        cells = self.cells(case, level)
         refs = [r for r in self.committed_runs() if r["case"] == case.NAME and r.get("wall_s")]
         if refs:
             ref = min(refs, key=lambda r: abs(r["level"] - level))

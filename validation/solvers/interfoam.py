@@ -16,7 +16,7 @@ from validation.case import split_metrics
 from validation.foam.generate import case_key, render_case
 from validation.foam.tool import foam_version, missing_tools, run_case, steps
 from validation.params import InputError
-from validation.result import envelope, grid_folder, write_json
+from validation.result import envelope, grid_folder, with_estimate, write_json
 from validation.solvers.grid import GridSolver
 
 QUICK = 0.5  # a quick validate runs the two coarsest meshes at half their cells
@@ -73,12 +73,7 @@ def run_interfoam(case, params, cells: int, out_dir: Path, nprocs: int = 1, argv
         cells_across=cells, cells=spec.n_cells, nprocs=nprocs, steps=steps(case_dir),
         t_end=spec.t_end, wall_s=wall, series=series, profiles=profiles, openfoam=version,
         post_key=SOLVER.post_key(case), case_dir="case", input_key=key, **(extra or {}))
-    if estimate:
-        from validation.preflight import measured_over_estimated
-
-        result["estimate"] = estimate
-        result["estimate_ratio"] = measured_over_estimated(result, estimate)
-    write_json(out_dir / "result.json", result)
+    write_json(out_dir / "result.json", with_estimate(result, estimate))
     return with_companions(case, params, result, out_dir, timeout)
 
 
@@ -190,14 +185,22 @@ class InterFoam(GridSolver):
         return run_interfoam(case, params, int(size), out, nprocs=nprocs, argv=argv,
                              estimate=estimate)
 
-    def run(self, case, params, job, args, argv, estimate: dict | None) -> tuple:
+    def check_args(self, args) -> None:
         from validation.params import InputError
 
         try:
             nprocs = int(args.np)
         except ValueError:
-            raise InputError(f"--np: expected an integer, got {args.np!r}") from None
-        out = Path(args.out or default_foam_dir(case.NAME, int(job.size), nprocs))
+            raise InputError(f"--np must be an integer >= 1, got {args.np!r}") from None
+        if nprocs < 1:
+            raise InputError(f"--np must be an integer >= 1, got {args.np!r}")
+
+    def run(self, case, params, job, args, argv, estimate: dict | None) -> tuple:
+        self.check_args(args)
+        nprocs = int(args.np)
+        given = str(self.folder(case.NAME, job.scheme, job.size))  # plus the --set suffix
+        suffix = job.out[len(given):] if job.out.startswith(given) else ""
+        out = Path(args.out or f"{default_foam_dir(case.NAME, int(job.size), nprocs)}{suffix}")
         if not args.quiet:
             print(f"{case.NAME}: interFoam, {int(job.size)} cells across, {nprocs} "
                   f"rank(s), in {out}/case")
