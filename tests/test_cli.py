@@ -36,7 +36,6 @@ def _run(*args):
         (["sweep", "poiseuille", "--dx", "-1"], "--dx must be a positive finite number"),
         (["sweep", "poiseuille", "--dx", "0.5", "0.25"], "too coarse"),
         (["sweep", "poiseuille", "--dx", "1e-4", "1e-4"], "1e-4 given more than once"),
-        (["sweep", "poiseuille", "--dx", "1e-4"], "two or more different sizes"),
         (["report", "--markdown", "/nonexistent/results.md"], "--markdown: the folder"),
         (["sweep", "poiseuille"], "give --dx DX"),
         (["sweep", "poiseuille", "--solver", "interfoam", "--cells", "2"],

@@ -26,10 +26,10 @@ def sweep_sizes(solver, texts: list) -> list:
                          f"{solver.size.upper()} [...]")
     parsed = [solver.parse_size(t) for t in texts]
     sizes = sorted(set(parsed))
-    if len(sizes) < len(parsed) or len(sizes) < 2:
+    if len(sizes) < len(parsed):
         twice = sorted({t for t, v in zip(texts, parsed, strict=True) if parsed.count(v) > 1})
-        raise InputError(f"--{solver.size}: a sweep needs two or more different sizes"
-                         + (f"; {', '.join(twice)} given more than once" if twice else ""))
+        raise InputError(f"--{solver.size}: each size once; {', '.join(twice)} given more "
+                         "than once")
     return sizes[::-1] if solver.family == "particles" else sizes
 
 
@@ -87,6 +87,9 @@ def _table(case, solver, scheme: str, results: list, skipped: list) -> int:
     if not made:
         print("  order not shown: no run was made")
         return 1
+    if len(made) == 1:
+        print("  order not shown: one resolution")
+        return 0 if made[0]["status"] == "ok" else 1
     conv = observed_order(sorted(made, key=across), noise_floor(case)[0])
     verdict = (f"order not shown: {conv['reason']}" if conv["reason"] else
                f"observed order {conv['order']:.2f} ± {conv['stderr']:.2f}"

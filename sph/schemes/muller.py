@@ -17,19 +17,9 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
+from sph import scheme_parts as parts
 from sph.builder import SchemeBuilder
 from sph.eos import EOS
-from sph.scheme_parts import (
-    colour_pass,
-    colour_update,
-    common_consts,
-    continuity,
-    dt_limits,
-    gravity,
-    integrator,
-    summation,
-    viscosity,
-)
 from sph.schemes import add_scheme
 from sph.terms import TERMS
 from sph.walls import WALLS
@@ -57,23 +47,23 @@ def muller(cfg):
     b = SchemeBuilder(cfg)
     h = cfg.h  # support radius, as in Müller et al. (2003)
     k = cfg.stiffness if cfg.stiffness > 0 else cfg.c0**2
-    common_consts(b, k * cfg.rho0, 1.0, h)
+    parts.common_consts(b, k * cfg.rho0, 1.0, h)
     for name in {cfg.density_kernel, cfg.pressure_kernel, cfg.viscosity_kernel}:
         b.add_kernel_consts(name, h)
     if cfg.density == "summation":
-        summation(b)
+        parts.summation(b)
     else:
-        continuity(b, replace(cfg, kernel=cfg.pressure_kernel))
+        parts.continuity(b, replace(cfg, kernel=cfg.pressure_kernel))
     EOS.get(cfg.eos)(b)
     WALLS.get(cfg.walls)(b)
     if cfg.sigma > 0 and cfg.surface_tension != "none":
-        colour_pass(b)
-        colour_update(b, h)
+        parts.colour_pass(b)
+        parts.colour_update(b, h)
     b.add_term("forces", TERMS.get("mean_pressure")(cfg))
-    viscous = viscosity(b)
-    gravity(b)
-    integrator(b)
+    viscous = parts.viscosity(b)
+    parts.gravity(b)
+    parts.integrator(b)
     c = math.sqrt(k)
-    dt_limits(b, 0.5 * h, viscous, lambda vmax: c + vmax)
+    parts.dt_limits(b, 0.5 * h, viscous, lambda vmax: c + vmax)
     return b.build(cutoff=h, h_eff=0.5 * h)
 

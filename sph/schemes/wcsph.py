@@ -9,19 +9,10 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+from sph import scheme_parts as parts
 from sph.builder import SchemeBuilder
 from sph.eos import EOS
 from sph.kernels import get_kernel
-from sph.scheme_parts import (
-    common_consts,
-    continuity,
-    dt_limits,
-    gravity,
-    integrator,
-    summation,
-    surface_tension,
-    viscosity,
-)
 from sph.schemes import add_scheme
 from sph.terms import TERMS
 from sph.walls import WALLS
@@ -40,25 +31,25 @@ def wcsph(cfg):
                   viscosity_kernel=cfg.kernel)
     b = SchemeBuilder(cfg)
     h, c0 = cfg.h, cfg.c0
-    common_consts(b, cfg.rho0 * c0 * c0 / cfg.gamma, cfg.gamma, h)
+    parts.common_consts(b, cfg.rho0 * c0 * c0 / cfg.gamma, cfg.gamma, h)
     b.add_kernel_consts(cfg.kernel, h)
     if cfg.density == "continuity":
         phase = "forces" if cfg.fused_pass else "density"
-        continuity(b, cfg, phase)
+        parts.continuity(b, cfg, phase)
         if cfg.diffusion != "none" and cfg.delta > 0:
             b.consts["delta_coef"] = cfg.delta * h * c0
             b.consts["hydrostatic"] = 1.0 if cfg.diffusion == "fourtakas" else 0.0
             b.add_term(phase, TERMS.get("density_diffusion")(cfg))
     else:
-        summation(b)
+        parts.summation(b)
     EOS.get(cfg.eos)(b)
     WALLS.get(cfg.walls)(b)
-    surface_tension(b, h)
+    parts.surface_tension(b, h)
     b.add_term("forces", TERMS.get("pressure_gradient")(cfg))
-    viscous = viscosity(b)
-    gravity(b)
-    integrator(b)
-    dt_limits(b, h, viscous, lambda vmax: c0 + vmax)
+    viscous = parts.viscosity(b)
+    parts.gravity(b)
+    parts.integrator(b)
+    parts.dt_limits(b, h, viscous, lambda vmax: c0 + vmax)
     support = get_kernel(cfg.kernel).support * h
     return b.build(cutoff=support, h_eff=h)
 
