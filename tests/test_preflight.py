@@ -48,3 +48,29 @@ def test_a_step_limit_of_zero_is_a_clean_error():
     params = build_params(case.Params, {"nu": 1e300})
     with pytest.raises(InputError, match="viscous step limit"):
         preflight.sph_estimate(case, "wcsph", params)
+
+
+@pytest.mark.smoke
+@pytest.mark.parametrize("name", ["hydrostatic_column", "poiseuille"])
+def test_the_estimate_holds_on_a_cold_and_a_warm_first_run(name, tmp_path):
+    """A first run with an empty compiled-pass cache (its compilation in the estimate),
+    then the same run again with the cache filled: measured over estimated wall time
+    within 0.5 to 2 both times."""
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, SPH_CACHE_DIR=str(tmp_path / "cache"))
+    ratios = []
+    for _ in ("cold", "warm"):
+        out = tmp_path / "run"
+        proc = subprocess.run([sys.executable, "-m", "validation", "run", name, "--quiet",
+                               "--out", str(out)], capture_output=True, text=True,
+                              timeout=600, env=env, cwd=tmp_path)
+        assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+        result = json.loads((out / "result.json").read_text())
+        ratios.append((result["estimate"]["compile_s"], result["estimate_ratio"]["wall_s"]))
+        (out / "result.json").unlink()  # the second run is made, not reused
+    (cold_compile, cold), (warm_compile, warm) = ratios
+    assert cold_compile > 0 and warm_compile == 0, ratios
+    assert 0.5 <= cold <= 2 and 0.5 <= warm <= 2, ratios

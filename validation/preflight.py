@@ -14,6 +14,8 @@ wall time, and the refusal of a run that cannot finish.
   costs (h / h_default)^dim times more where h / dx exceeds the scheme's default.
 * The set-ups of the estimate take the run's own scheme options, so that the wall
   layers that grow with h are counted.
+* Compilation: the generated loops the scheme's passes use that Numba's cache does not
+  hold yet (:func:`sph.loops.cache.uncached_lines`), at a cost per line of source.
 
 A ``MemoryError`` while the particles are made is a refusal too, with the size asked.
 """
@@ -33,7 +35,11 @@ from validation.params import InputError, as_dict, build_params
 BYTES_PER_PARTICLE = 400.0
 SECONDS_PER_PARTICLE_STEP = {2: 2.0e-7, 3: 3.0e-7}
 BYTES_PER_CELL = 2000.0
-START_S = 2.0  # process start and loading the compiled passes
+START_S = 0.5  # building the run and loading its compiled loops (a warm 138-step column: 0.43 s)
+# compiling a generated loop, per line of its source: first runs on this 2-core machine
+# with an empty cache took 14 s for wcsph's 438 lines and 2.7 s for dfsph's 195 on the
+# dam break, 6.5 s for dfsph's 355 on the column
+COMPILE_S_PER_LINE = 0.02
 BASE_MEMORY = 300 * 2**20  # a process with NumPy, Numba and the compiled passes loaded
 PROBE_MEMORY = 2 * 2**30  # at most this much for the coarse set-ups of an estimate
 BENCH = Path("reports") / "bench.json"
@@ -102,7 +108,7 @@ def _count(case, params, scheme: str, factor: int, options: dict | None = None):
 
 
 def _probe(case, params, scheme: str, options: dict | None = None):
-    """(estimated particles, dim, the case's scheme options). The case is set up at 2 and
+    """(estimated particles, a set-up of the case at a coarser spacing). The case is set up at 2 and
     3 times the spacing, and the count extrapolated as n ~ dx^-p with p fitted between
     them and kept within [1, dim] (a periodic length given in spacings, wall layers and
     the fluid scale differently); with one coarse set-up, n ~ dx^-dim; with none, the
@@ -119,12 +125,12 @@ def _probe(case, params, scheme: str, options: dict | None = None):
         return _coarse_probe(case, params, scheme, options)
     d = setup.domain.dim
     if fine is None:
-        return int(setup.particles.n), d, setup.scheme_options
+        return int(setup.particles.n), setup
     p = float(d)
     if coarse is not None and coarse.particles.n > 0:
         p = math.log(fine.particles.n / coarse.particles.n) / math.log(1.5)
         p = min(max(p, 1.0), float(d))
-    return int(round(fine.particles.n * 2**p)), d, setup.scheme_options
+    return int(round(fine.particles.n * 2**p)), setup
 
 
 def _coarse_probe(case, params, scheme: str, options: dict | None = None):
@@ -137,8 +143,7 @@ def _coarse_probe(case, params, scheme: str, options: dict | None = None):
                 raise
             continue
         if setup is not None:
-            d = setup.domain.dim
-            return int(setup.particles.n * factor**d), d, setup.scheme_options
+            return int(setup.particles.n * factor**setup.domain.dim), setup
     raise InputError(f"{case.NAME}: its particles do not fit in the "
                      f"{available_memory() / 2**30:.3g} GiB available: a set-up at twice "
                      "the spacing already exceeds it; use a larger dx or a smaller domain")
@@ -148,7 +153,8 @@ def sph_estimate(case, scheme: str, params, options: dict | None = None) -> dict
     """The estimate of an SPH run (see the module docstring)."""
     from sph.schemes import make_scheme
 
-    n, dim, opts = _probe(case, params, scheme, options)
+    n, setup = _probe(case, params, scheme, options)
+    dim, opts = setup.domain.dim, setup.scheme_options
     try:
         built = make_scheme(scheme, dim=dim, dx=params.dx, **{**opts, **(options or {})})
     except ValueError as exc:
@@ -165,10 +171,23 @@ def sph_estimate(case, scheme: str, params, options: dict | None = None) -> dict
                          "parameters that set it (viscosity, velocity scale, spacing)")
     steps = math.ceil(steps)
     rate, per, source = _bench_rates(dim, n)
+    compile_s = COMPILE_S_PER_LINE * uncompiled_lines(built, dim, setup.domain)
     return {"particles": n, "steps": steps,
             "memory_bytes": BASE_MEMORY + n * per,
-            "wall_s": START_S + n * steps * rate * _pairs_factor(built, scheme),
-            "source": source}
+            "wall_s": START_S + compile_s + n * steps * rate * _pairs_factor(built, scheme),
+            "compile_s": compile_s, "source": source}
+
+
+def uncompiled_lines(built, dim: int, domain) -> int:
+    """The generated lines of the compiled loops that a run of the scheme ``built`` uses
+    and Numba's cache does not hold yet: what a first run compiles before it steps."""
+    from sph.loops.cache import uncached_lines
+    from sph.loops.compiled import loop_modes
+
+    periodic = tuple(bool(a) for a in domain.periodic) or (False,) * dim
+    return sum(uncached_lines(p, dim, mode, periodic if mode == "read" else None)
+               for p, mode in loop_modes([p for _, p in built.passes],
+                                         [p for _, p in built.solver_passes]))
 
 
 def _pairs_factor(built, scheme: str) -> float:

@@ -27,14 +27,29 @@ def cache_dir() -> Path:
 _LOADED: dict[str, object] = {}
 
 
+def _names(p: Pass, src: str) -> tuple:
+    """(digest, module name) of the generated source ``src`` of pass ``p``."""
+    digest = hashlib.sha1(src.encode()).hexdigest()[:16]
+    return digest, f"sph_pass_{p.name}_{digest}"
+
+
+def uncached_lines(p: Pass, dim: int, mode: str, periodic=None) -> int:
+    """The generated lines of the loop of ``p`` in ``mode`` when Numba has not compiled
+    it into the cache yet (its index file is absent), else 0: what a first run compiles."""
+    src = generate_source(p, dim, mode, periodic)
+    _, modname = _names(p, src)
+    if any((cache_dir() / "__pycache__").glob(f"{modname}.*.nbi")):
+        return 0
+    return src.count("\n")
+
+
 def compile_pass(p: Pass, dim: int, mode: str = "scan", periodic=None):
     """The compiled ``run`` function of pass ``p`` in ``dim`` dimensions (memoised);
     ``periodic`` as for :func:`generate_source`."""
     src = generate_source(p, dim, mode, periodic)
-    digest = hashlib.sha1(src.encode()).hexdigest()[:16]
+    digest, modname = _names(p, src)
     if digest in _LOADED:
         return _LOADED[digest]
-    modname = f"sph_pass_{p.name}_{digest}"
     path = cache_dir() / f"{modname}.py"
     if not path.exists() or path.read_text() != src:
         tmp = path.with_suffix(f".{os.getpid()}.tmp")

@@ -11,6 +11,34 @@ from sph.loops.model import Pass
 from sph.loops.symmetric import columns
 
 
+def keeps_record(p: Pass) -> bool:
+    """Whether pass ``p`` works from a neighbour record: a fluid pass does (unless
+    ``record`` is off), and a wall pass where a skin lets later evaluations read it and
+    the pairs are not symmetric (symmetric pairs mark the walls within the cut-off at each
+    evaluation, which a wall record may not hold)."""
+    return p.record and (p.targets == "fluid" or (p.skin > 0 and not p.symmetric))
+
+
+def loop_modes(passes: list, solver_passes: list = ()) -> list:
+    """[(pass, mode)] of the compiled loops a run of ``passes`` (in phase order) and
+    ``solver_passes`` uses, as :class:`CompiledPass` picks them: the first listed fluid
+    pass records the neighbours (and reads them between rebuilds, where a skin keeps the
+    record), later ones read them; a listed wall pass records and reads its own; a pass
+    that keeps no record scans."""
+    out, recorded = [], False
+    for p in [*passes, *solver_passes]:
+        if p.targets == "fluid" and p.symmetric:
+            out.append((p, "symmetric"))
+        elif not keeps_record(p):
+            out.append((p, "scan"))
+        elif p.targets == "wall" or not recorded:
+            out += [(p, "record")] + ([(p, "read")] if p.skin > 0 else [])
+            recorded = recorded or p.targets == "fluid"
+        else:
+            out.append((p, "read"))
+    return out
+
+
 class CompiledPass:
     """A pass bound to its parameter values, ready to call on a state and a cell list.
 
@@ -26,10 +54,7 @@ class CompiledPass:
 
         self.spec = p
         self.dim = dim
-        # walls record their neighbours where a skin lets later evaluations read them and
-        # the fluid's record marks the walls within its reach (symmetric pairs mark those
-        # within the cut-off at each evaluation, which a wall record may not hold)
-        self.listed = p.record and (p.targets == "fluid" or (p.skin > 0 and not p.symmetric))
+        self.listed = keeps_record(p)
         self.symmetric = p.targets == "fluid" and p.symmetric
         self.acc = np.zeros((1, 1))
         self._runs = {}
