@@ -1,7 +1,7 @@
-"""Fuzzing of every case's parameters and scheme options through the command line:
-non-finite, huge, tiny, negative and mistyped values. Each gives a finished run or a
-one-line error with exit 2, never a traceback, and never a run that outlives its
-bounds (``--max-wall``)."""
+"""Fuzzing of every case's parameters and scheme options through the command line, and
+of ``sweep`` and ``validate`` with their sizes, workers and threads: non-finite, huge,
+tiny, negative and mistyped values. Each gives a finished run or a one-line error with
+exit 2, never a traceback, and never a run that outlives its bounds (``--max-wall``)."""
 
 import dataclasses
 import time
@@ -45,8 +45,8 @@ def _check(code, err):
 
 @settings(max_examples=120, deadline=None, derandomize=True,
           suppress_health_check=list(HealthCheck))
-@given(name=st.sampled_from(case_names()), scheme=st.sampled_from(["wcsph", "muller"]),
-       data=st.data())
+@given(name=st.sampled_from(case_names()),
+       scheme=st.sampled_from(["wcsph", "muller", "dfsph"]), data=st.data())
 def test_fuzzed_values_in_a_dry_run(name, scheme, data, capsys):
     code = main(["run", name, "--scheme", scheme, "--dry-run", *_args(data, name)])
     _check(code, capsys.readouterr().err)
@@ -64,3 +64,25 @@ def test_fuzzed_runs_finish_within_their_bound(name, data, capsys, tmp_path_fact
     _check(code, capsys.readouterr().err)
     # 4 s of estimated work; the estimate is rough, compiling a new pass takes ~30 s
     assert elapsed < 4 * 5 + 60, elapsed
+
+
+@settings(max_examples=40, deadline=None, derandomize=True,
+          suppress_health_check=list(HealthCheck))
+@given(name=st.sampled_from(case_names()), data=st.data())
+def test_fuzzed_sweeps_in_a_dry_run(name, data, capsys):
+    sizes = data.draw(st.lists(VALUES, min_size=1, max_size=3))
+    extra = []
+    for flag in data.draw(st.lists(st.sampled_from(["--workers", "--threads", "--t-end"]),
+                                   max_size=2, unique=True)):
+        extra += [flag, data.draw(VALUES)]
+    code = main(["sweep", name, "--dry-run", "--dx", *sizes, *extra, *_args(data, name)])
+    _check(code, capsys.readouterr().err)
+
+
+@settings(max_examples=8, deadline=None, derandomize=True,
+          suppress_health_check=list(HealthCheck))
+@given(name=st.sampled_from(case_names()), workers=VALUES, threads=VALUES)
+def test_fuzzed_validates_in_a_dry_run(name, workers, threads, capsys):
+    code = main(["validate", "--quick", "--dry-run", "--case", name, "--workers", workers,
+                 "--threads", threads])
+    _check(code, capsys.readouterr().err)
