@@ -67,6 +67,10 @@ REFUSED = [
      "--np must be an integer >= 1, got '0'"),
     (["run", "hydrostatic_column", "--solver", "interfoam", "--cells", "-5"],
      "--cells must be an integer >= 4"),
+    (["run", "hydrostatic_column", "--solver", "interfoam", "--cells", "0"],
+     "--cells must be an integer >= 4"),
+    (["run", "hydrostatic_column", "--solver", "gerris", "--level", "0"],
+     "--level must be an integer from 3 to 12"),
     (["run", "hydrostatic_column", "--solver", "gerris", "--level", "99"],
      "--level must be an integer from 3 to 12"),
     (["run", "hydrostatic_column", "--max-wall", "0.5"], "before it started: would take"),
@@ -220,3 +224,18 @@ def test_an_interrupt_while_the_command_starts_is_one_line_or_nothing():
         assert "Traceback" not in err, err
         assert proc.returncode == 0 or (proc.returncode == 130 and
                                         err.strip().splitlines() == ["interrupted by SIGINT"])
+
+
+@pytest.mark.smoke
+def test_sweep_takes_set_t_end_out_and_threads_and_records_the_threads(tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "validation", "sweep", "hydrostatic_column",
+                           "--dx", "0.1", "0.08", "--set", "t_damp=0.2", "--t-end", "0.3",
+                           "--threads", "2", "--out", str(tmp_path / "mine")],
+                          capture_output=True, text=True, timeout=600, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    paths = list((tmp_path / "mine").glob("*/result.json"))
+    assert len(paths) == 2 and not (tmp_path / "runs").exists()
+    for path in paths:
+        r = json.loads(path.read_text())
+        assert r["params"]["t_damp"] == 0.2 and r["params"]["t_end"] == 0.3
+        assert r["provenance"]["threads"] == 2 and "-set-" in path.parent.name

@@ -155,17 +155,21 @@ def test_bad_health_bounds_get_a_one_line_error(arg, words, tmp_path):
     assert "Traceback" not in res.stderr
 
 
-@pytest.mark.parametrize("sig, group, code", [(signal.SIGINT, True, 130),
-                                              (signal.SIGTERM, False, 143)])
+SWEEP = ["sweep", "dam_break", "--dx", "0.0016", "0.0015", "0.0014"]
+VALIDATE = ["validate", "--quick", "--case", "dam_break"]
+
+
+@pytest.mark.parametrize("command, sig, group, code", [(SWEEP, signal.SIGINT, True, 130),
+                                                       (SWEEP, signal.SIGTERM, False, 143),
+                                                       (VALIDATE, signal.SIGINT, True, 130)])
 def test_a_signal_ends_a_sweep_in_one_line_with_its_runs_recorded_interrupted(
-        sig, group, code, tmp_path):
+        command, sig, group, code, tmp_path):
     """Ctrl-C reaches the whole process group; SIGTERM may reach the command alone.
     Either way: one line, exit 128 + the signal, and each run left unfinished recorded
     as interrupted in its folder, which a rerun does again."""
     from validation.reuse import cached
 
-    cmd = [sys.executable, "-m", "validation", "sweep", "dam_break", "--dx", "0.0016",
-           "0.0015", "0.0014"]
+    cmd = [sys.executable, "-m", "validation", *command]
     proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             start_new_session=True,
                             env=dict(os.environ, PYTHONPATH=str(ROOT)))
@@ -178,7 +182,7 @@ def test_a_signal_ends_a_sweep_in_one_line_with_its_runs_recorded_interrupted(
     assert proc.returncode == code and len(lines) == 1, err.decode()
     assert lines[0].startswith(f"interrupted by {signal.Signals(sig).name}")
     results = [json.loads(p.read_text()) for p in tmp_path.glob("runs/*/*/result.json")]
-    assert len(results) == 3 and "interrupted" in {r["status"] for r in results}
+    assert len(results) >= 3 and "interrupted" in {r["status"] for r in results}
     for path in tmp_path.glob("runs/*/*/result.json"):
         if json.loads(path.read_text())["status"] == "interrupted":
             assert cached(path.parent, "any key") is None  # a rerun does it again

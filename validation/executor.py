@@ -20,6 +20,8 @@ import json
 import logging
 import os
 import secrets
+import signal
+import threading
 from pathlib import Path
 
 from validation.params import InputError
@@ -56,10 +58,11 @@ def open_client(address: str | None, workers: int, cores_per_worker: int = 1,
         return
     with dask.config.set({"distributed.scheduler.allowed-failures": 1,
                           "distributed.worker.daemon": False}):
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               resources={"cores": cores_per_worker},
-                               dashboard_address=":0" if _has_bokeh() else None,
-                               silence_logs=logging.ERROR)
+        with _workers_ignore_sigint():  # the command handles Ctrl-C, and ends them
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                   resources={"cores": cores_per_worker},
+                                   dashboard_address=":0" if _has_bokeh() else None,
+                                   silence_logs=logging.ERROR)
         client = Client(cluster)
         try:
             if _has_bokeh():
@@ -72,6 +75,21 @@ def open_client(address: str | None, workers: int, cores_per_worker: int = 1,
         finally:
             client.close()
             cluster.close()
+
+
+@contextlib.contextmanager
+def _workers_ignore_sigint():
+    """SIGINT ignored while the local workers start: they inherit it, and neither Python
+    nor asyncio installs a KeyboardInterrupt handler where SIGINT is ignored, so Ctrl-C,
+    which reaches the whole process group, interrupts the command alone."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def _has_bokeh() -> bool:
