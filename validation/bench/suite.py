@@ -43,7 +43,7 @@ class Size:
     ceiling_t_end: float
     specialisation_steps: int = 200
     scene_dx: float = scene.PYSPH_DX  # the ceiling's and the specialisation's spacing
-    startup_schemes: tuple = ("wcsph", "muller")  # the schemes whose start-up is timed
+    startup_schemes: tuple = ("wcsph", "muller", "dfsph")  # the schemes whose start-up is timed
     fused_coarsen: float = 1.0  # the fused pass's cases at this many times their dx
     cell_order: tuple = scaling.ORDER_SIZE["full"]  # (dim, particles) of the cell-order A/B
     tile_size: tuple = scaling.TILE_SIZE["full"]  # (dim, particles) of rows against tiles
