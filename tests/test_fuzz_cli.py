@@ -10,7 +10,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from sph.builder import all_options
+from sph.config import all_options
 from validation.case import case_names, get_case
 from validation.cli import main
 

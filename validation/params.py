@@ -103,7 +103,7 @@ def as_dict(params) -> dict:
 def scheme_options(items: dict) -> dict:
     """``{name: text}`` of ``--option`` arguments as typed scheme options: each value is
     read as the type of the option's default (a comma-separated list for a vector)."""
-    from sph.builder import all_options
+    from sph.config import all_options
 
     known = all_options()
     out = {}

@@ -4,7 +4,7 @@ its allowed values and its meaning."""
 
 from __future__ import annotations
 
-from sph.builder import all_options, allowed_values
+from sph.config import all_options, allowed_values
 from sph.schemes import SCHEMES, make_scheme
 
 

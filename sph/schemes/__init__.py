@@ -7,7 +7,7 @@ tension when sigma = 0, no body force when g = 0.
 
 from __future__ import annotations
 
-from sph.builder import make_config
+from sph.config import make_config
 from sph.registry import Registry, UnknownName, closest
 
 SCHEMES = Registry("scheme", __name__)

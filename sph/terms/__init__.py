@@ -2,11 +2,11 @@
 registers itself on import:
 
 * ``@TERMS.add("name")`` on a builder ``build(cfg) -> Term``, which reads the scheme
-  configuration ``cfg`` (a :class:`sph.builder.SchemeConfig`) and returns the
+  configuration ``cfg`` (a :class:`sph.config.SchemeConfig`) and returns the
   :class:`sph.loops.model.Term` that feeds its ``@njit`` pair function into a pass. The pair
   function's signature is documented in :mod:`sph.loops`; its parameters after the
   standard ones are the names of the scheme constants or options it receives.
-* ``OPTIONS = {"name": sph.builder.option(...)}``: options of its own, which a scheme then
+* ``OPTIONS = {"name": sph.config.option(...)}``: options of its own, which a scheme then
   accepts (``--option name=value``) and binds to the pair parameter of the same name.
 * ``FIELDS = {"name": "scalar" | "vector" | "tensor"}``: per-particle arrays of its own,
   added to :class:`sph.state.State`.

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from sph.builder import all_options
+from sph.config import all_options
 from sph.terms import TERMS
 
 pytestmark = pytest.mark.unit

@@ -95,7 +95,7 @@ def accuracy(forms: dict, coarsen: float = 1.0) -> dict:
 def run(dx: float, threads: tuple, repeats: int, log=print, coarsen: float = 1.0) -> dict:
     """Every trial: its options, speed rows, accuracy, and whether wcsph (the scene's
     scheme) has the option by default."""
-    from sph.builder import all_options
+    from sph.config import all_options
     from sph.schemes import SCHEMES
 
     defaults = {k: v for k, (v, _) in all_options().items()} | SCHEMES.get("wcsph").defaults
