@@ -74,3 +74,26 @@ def test_the_estimate_holds_on_a_cold_and_a_warm_first_run(name, tmp_path):
     (cold_compile, cold), (warm_compile, warm) = ratios
     assert cold_compile > 0 and warm_compile == 0, ratios
     assert 0.5 <= cold <= 2 and 0.5 <= warm <= 2, ratios
+
+
+def test_an_implicit_scheme_s_estimate_takes_the_iterations_of_its_latest_run(tmp_path):
+    import os
+
+    paths = []
+    for k, (status, iters) in enumerate([("ok", 10.0), ("ok", 40.0), ("diverged", 99.0)]):
+        path = tmp_path / f"sph-dfsph-{k}" / "result.json"
+        path.parent.mkdir()
+        path.write_text(json.dumps({"status": status, "solver_iterations": {
+            "density_iterations": {"mean": iters}, "divergence_iterations": {"mean": 2.0}}}))
+        os.utime(path, (1000 + k, 1000 + k))
+        paths.append(path)
+    (tmp_path / "damaged.json").write_bytes(b"\xff\x00")
+    assert preflight.iterations_seen([*paths, tmp_path / "damaged.json"]) == 42.0
+    assert preflight.iterations_seen([tmp_path / "damaged.json"]) is None
+    case = get_case("dam_break")
+    params = build_params(case.Params, {})
+    plain = preflight.sph_estimate(case, "dfsph", params)
+    seen = preflight.sph_estimate(case, "dfsph", params, iterations=42.0)
+    explicit = preflight.sph_estimate(case, "wcsph", params, iterations=42.0)
+    assert seen["wall_s"] > plain["wall_s"]
+    assert explicit["wall_s"] == preflight.sph_estimate(case, "wcsph", params)["wall_s"]

@@ -16,6 +16,8 @@ wall time, and the refusal of a run that cannot finish.
   layers that grow with h are counted.
 * Compilation: the generated loops the scheme's passes use that Numba's cache does not
   hold yet (:func:`sph.loops.cache.uncached_lines`), at a cost per line of source.
+* An implicit scheme's solve: the mean iterations per step of the latest finished run of
+  the same case and scheme, where there is one, each at ``ITERATION_COST`` of a step.
 
 A ``MemoryError`` while the particles are made is a refusal too, with the size asked.
 """
@@ -40,6 +42,10 @@ START_S = 0.5  # building the run and loading its compiled loops (a warm 138-ste
 # with an empty cache took 14 s for wcsph's 438 lines and 2.7 s for dfsph's 195 on the
 # dam break, 6.5 s for dfsph's 355 on the column
 COMPILE_S_PER_LINE = 0.02
+# an iteration of an implicit scheme's solve in units of an explicit step's cost: fitted to
+# the dfsph runs at the gate resolution of a full validate here (the column at 84
+# iterations a step, the dam break and the impact at 25, Poiseuille at none)
+ITERATION_COST = 0.45
 BASE_MEMORY = 300 * 2**20  # a process with NumPy, Numba and the compiled passes loaded
 PROBE_MEMORY = 2 * 2**30  # at most this much for the coarse set-ups of an estimate
 BENCH = Path("reports") / "bench.json"
@@ -149,8 +155,29 @@ def _coarse_probe(case, params, scheme: str, options: dict | None = None):
                      "the spacing already exceeds it; use a larger dx or a smaller domain")
 
 
-def sph_estimate(case, scheme: str, params, options: dict | None = None) -> dict:
-    """The estimate of an SPH run (see the module docstring)."""
+def iterations_seen(paths) -> float | None:
+    """The mean solver iterations per step (the scheme's own per-step columns summed) of
+    the latest finished run among the ``result.json`` files ``paths``; None without one."""
+    latest, when = None, -math.inf
+    for path in paths:
+        try:
+            result, mtime = json.loads(Path(path).read_text()), Path(path).stat().st_mtime
+        except (OSError, ValueError, UnicodeDecodeError):
+            continue
+        if isinstance(result, dict) and result.get("status") == "ok" and mtime > when \
+                and isinstance(result.get("solver_iterations"), dict):
+            latest, when = result, mtime
+    if latest is None or not latest["solver_iterations"]:
+        return None
+    means = [v.get("mean") for v in latest["solver_iterations"].values()]
+    return float(sum(m for m in means if isinstance(m, int | float) and math.isfinite(m)))
+
+
+def sph_estimate(case, scheme: str, params, options: dict | None = None,
+                 iterations: float | None = None) -> dict:
+    """The estimate of an SPH run (see the module docstring); ``iterations``, the mean
+    solver iterations per step of an earlier run of the same case and scheme, where the
+    scheme iterates a solve."""
     from sph.schemes import make_scheme
 
     n, setup = _probe(case, params, scheme, options)
@@ -172,9 +199,11 @@ def sph_estimate(case, scheme: str, params, options: dict | None = None) -> dict
     steps = math.ceil(steps)
     rate, per, source = _bench_rates(dim, n)
     compile_s = COMPILE_S_PER_LINE * uncompiled_lines(built, dim, setup.domain)
+    solve = 1.0 + ITERATION_COST * (iterations or 0.0) if built.solver_passes else 1.0
     return {"particles": n, "steps": steps,
             "memory_bytes": BASE_MEMORY + n * per,
-            "wall_s": START_S + compile_s + n * steps * rate * _pairs_factor(built, scheme),
+            "wall_s": START_S + compile_s
+            + n * steps * rate * _pairs_factor(built, scheme) * solve,
             "compile_s": compile_s, "source": source}
 
 

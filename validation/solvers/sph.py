@@ -82,9 +82,11 @@ class OwnSPH(Solver):
                            run["status"])
 
     def estimate(self, case, params, job: Job) -> dict:
-        from validation.preflight import sph_estimate
+        from validation.preflight import iterations_seen, sph_estimate
 
-        return dict(sph_estimate(case, job.scheme, params, job.scheme_overrides),
+        mine = self.folder(case.NAME, job.scheme, 1.0)  # runs/<case>/sph-<scheme>-1
+        seen = iterations_seen(mine.parent.glob(f"{mine.name[:-1]}*/result.json"))
+        return dict(sph_estimate(case, job.scheme, params, job.scheme_overrides, seen),
                     solver=self.name)
 
     def execute(self, job: Job, case, params, estimate: dict | None) -> tuple:
