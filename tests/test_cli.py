@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -87,7 +88,11 @@ def test_a_dry_run_refuses_what_a_real_run_refuses(args, needle, tmp_path):
     for proc in (dry, real):
         lines = proc.stderr.strip().splitlines()
         assert proc.returncode == 2 and len(lines) == 1 and needle in lines[0], proc.stderr
-    assert dry.stderr.replace("it would be refused", "refused") == real.stderr
+    def same(text):  # the memory available moves between the two commands
+        return re.sub(r"\d+(\.\d+)? GiB", "N GiB", text.replace("it would be refused",
+                                                                "refused"))
+
+    assert same(dry.stderr) == same(real.stderr)
     assert not (tmp_path / "run" / "result.json").exists()
 
 
