@@ -93,7 +93,7 @@ def test_an_implicit_scheme_s_estimate_takes_the_iterations_of_its_latest_run(tm
     case = get_case("dam_break")
     params = build_params(case.Params, {})
     plain = preflight.sph_estimate(case, "dfsph", params)
-    seen = preflight.sph_estimate(case, "dfsph", params, iterations=42.0)
-    explicit = preflight.sph_estimate(case, "wcsph", params, iterations=42.0)
+    seen = preflight.sph_estimate(case, "dfsph", params, history=lambda: 42.0)
+    explicit = preflight.sph_estimate(case, "wcsph", params, history=lambda: 42.0)
     assert seen["wall_s"] > plain["wall_s"]
     assert explicit["wall_s"] == preflight.sph_estimate(case, "wcsph", params)["wall_s"]

@@ -51,9 +51,10 @@ def imported(path: Path, name: str, known) -> set:
     return out
 
 
-def graph(root: Path, packages) -> dict:
-    """{module: set of the project modules it imports} over ``packages``."""
-    mods = modules(root, packages)
+def graph(root: Path, packages, mods: dict | None = None) -> dict:
+    """{module: set of the project modules it imports} over ``packages`` (whose
+    :func:`modules` map ``mods`` a caller may already hold)."""
+    mods = modules(root, packages) if mods is None else mods
     return {name: imported(path, name, mods) for name, path in mods.items()}
 
 

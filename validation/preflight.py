@@ -155,29 +155,47 @@ def _coarse_probe(case, params, scheme: str, options: dict | None = None):
                      "the spacing already exceeds it; use a larger dx or a smaller domain")
 
 
+_SEEN: dict = {}
+
+
+def _iterations_of(path: Path):
+    """The summed mean solver iterations of the finished run in ``path`` (None where it
+    did not finish ok or has none), read once per version of the file."""
+    stat = path.stat()
+    key = (str(path), stat.st_mtime_ns, stat.st_size)
+    if key not in _SEEN:
+        try:
+            result = json.loads(path.read_text())
+        except (OSError, ValueError, UnicodeDecodeError):
+            result = None
+        its = result.get("solver_iterations") if isinstance(result, dict) \
+            and result.get("status") == "ok" else None
+        means = [v.get("mean") for v in its.values() if isinstance(v, dict)] \
+            if isinstance(its, dict) and its else None
+        _SEEN[key] = None if means is None else float(sum(
+            m for m in means if isinstance(m, int | float) and math.isfinite(m)))
+    return _SEEN[key]
+
+
 def iterations_seen(paths) -> float | None:
     """The mean solver iterations per step (the scheme's own per-step columns summed) of
     the latest finished run among the ``result.json`` files ``paths``; None without one."""
     latest, when = None, -math.inf
-    for path in paths:
+    for path in map(Path, paths):
         try:
-            result, mtime = json.loads(Path(path).read_text()), Path(path).stat().st_mtime
-        except (OSError, ValueError, UnicodeDecodeError):
+            mtime, its = path.stat().st_mtime, _iterations_of(path)
+        except OSError:
             continue
-        if isinstance(result, dict) and result.get("status") == "ok" and mtime > when \
-                and isinstance(result.get("solver_iterations"), dict):
-            latest, when = result, mtime
-    if latest is None or not latest["solver_iterations"]:
-        return None
-    means = [v.get("mean") for v in latest["solver_iterations"].values()]
-    return float(sum(m for m in means if isinstance(m, int | float) and math.isfinite(m)))
+        if its is not None and mtime > when:
+            latest, when = its, mtime
+    return latest
 
 
 def sph_estimate(case, scheme: str, params, options: dict | None = None,
-                 iterations: float | None = None) -> dict:
-    """The estimate of an SPH run (see the module docstring); ``iterations``, the mean
-    solver iterations per step of an earlier run of the same case and scheme, where the
-    scheme iterates a solve."""
+                 history=None) -> dict:
+    """The estimate of an SPH run (see the module docstring); ``history()``, where the
+    scheme iterates a solve, gives the mean solver iterations per step of an earlier run
+    of the same case and scheme (None: none); it is not called for the other schemes."""
     from sph.schemes import make_scheme
 
     n, setup = _probe(case, params, scheme, options)
@@ -199,7 +217,8 @@ def sph_estimate(case, scheme: str, params, options: dict | None = None,
     steps = math.ceil(steps)
     rate, per, source = _bench_rates(dim, n)
     compile_s = COMPILE_S_PER_LINE * uncompiled_lines(built, dim, setup.domain)
-    solve = 1.0 + ITERATION_COST * (iterations or 0.0) if built.solver_passes else 1.0
+    iterations = history() if history and built.solver_passes else None
+    solve = 1.0 + ITERATION_COST * (iterations or 0.0)
     return {"particles": n, "steps": steps,
             "memory_bytes": BASE_MEMORY + n * per,
             "wall_s": START_S + compile_s

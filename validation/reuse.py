@@ -39,7 +39,8 @@ def harness_files(cases: list) -> list:
     """The files of the harness modules that a run of ``cases`` goes through."""
     packages = ("sph", "validation", "cases")
     paths = modules(ROOT, packages)
-    reached = closure(graph(ROOT, packages), [*RUN_PATH, *(f"cases.{c}" for c in cases)])
+    reached = closure(graph(ROOT, packages, paths),
+                      [*RUN_PATH, *(f"cases.{c}" for c in cases)])
     return [paths[m] for m in sorted(reached)
             if m.startswith("validation.") and m not in NOT_NUMBERS]
 

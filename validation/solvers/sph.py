@@ -85,8 +85,11 @@ class OwnSPH(Solver):
         from validation.preflight import iterations_seen, sph_estimate
 
         mine = self.folder(case.NAME, job.scheme, 1.0)  # runs/<case>/sph-<scheme>-1
-        seen = iterations_seen(mine.parent.glob(f"{mine.name[:-1]}*/result.json"))
-        return dict(sph_estimate(case, job.scheme, params, job.scheme_overrides, seen),
+
+        def history():
+            return iterations_seen(mine.parent.glob(f"{mine.name[:-1]}*/result.json"))
+
+        return dict(sph_estimate(case, job.scheme, params, job.scheme_overrides, history),
                     solver=self.name)
 
     def execute(self, job: Job, case, params, estimate: dict | None) -> tuple:
