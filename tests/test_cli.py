@@ -214,21 +214,27 @@ def test_the_estimate_counts_the_wall_layers_that_grow_with_h():
 
 
 @pytest.mark.smoke
-def test_an_interrupt_while_the_command_starts_is_one_line_or_nothing():
-    """SIGINT a few milliseconds into ``list``, while it still imports: exit 130 with one
-    line, or, when it had already finished, its own exit; never a traceback."""
+@pytest.mark.parametrize("after", ["_json", "numpy", "validation.cli"])
+def test_an_interrupt_while_the_command_starts_is_one_line(after):
+    """SIGINT to ``list`` the moment a given module has been imported (the interpreter's
+    own import log, ``-X importtime``, says when; ``_json`` is the first import of the
+    entry point's first line): from then on the command ends with exit 130 and one line,
+    never a traceback."""
     import signal
-    import time
 
-    for delay in (0.05, 0.3):
-        proc = subprocess.Popen([sys.executable, "-m", "validation", "list"],
-                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        time.sleep(delay)
-        proc.send_signal(signal.SIGINT)
-        _, err = proc.communicate(timeout=120)
-        assert "Traceback" not in err, err
-        assert proc.returncode == 0 or (proc.returncode == 130 and
-                                        err.strip().splitlines() == ["interrupted by SIGINT"])
+    proc = subprocess.Popen([sys.executable, "-X", "importtime", "-m", "validation", "list"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    seen = []
+    for line in proc.stderr:
+        seen.append(line)
+        if line.rsplit("|", 1)[-1].strip() == after:
+            proc.send_signal(signal.SIGINT)
+            break
+    _, rest = proc.communicate(timeout=120)
+    err = [x for x in "".join(seen).splitlines() + rest.splitlines()
+           if not x.startswith("import time:")]
+    assert not any("Traceback" in x for x in err), err
+    assert (proc.returncode, err) == (130, ["interrupted by SIGINT"])
 
 
 @pytest.mark.smoke

@@ -1,6 +1,10 @@
 import sys
 
-from validation import interrupt
+try:
+    from validation import interrupt
+except KeyboardInterrupt:
+    print("interrupted by SIGINT", file=sys.stderr, flush=True)
+    sys.exit(130)
 
 interrupt.install()
 try:
