@@ -71,17 +71,22 @@ def test_wcsph_gates(name, tmp_path, record_property):
     assert not failed, failed
 
 
-def test_wcsph_hydrostatic_column_from_uniform_density_settles(tmp_path):
-    """Started at rho0 everywhere (zero pressure), the column must reach the hydrostatic
-    pressure by the end of the damping, within the same gate: a scheme that did nothing
-    would keep p = 0, an L2 error of 0.58."""
+def test_a_column_that_does_nothing_passes_the_hydrostatic_start_and_fails_the_uniform():
+    """A scheme that leaves every particle as it started keeps the hydrostatic start's
+    exact pressure (pressure_l2 = 0) but the uniform start's p = 0, an L2 error of 0.58:
+    the companion's gate fails it."""
+    from validation.case import CompanionRun, check_gates
+    from validation.runner import build_simulation
+
     case = get_case("hydrostatic_column")
-    params = build_params(case.Params, {"start": "uniform"})
-    result = run_sph(case, "wcsph", params, tmp_path, show_progress=False)
-    assert result["status"] == "ok", result["reason"]
-    [gate] = [g for g in case.GATES if g.metric == "pressure_l2"]
-    assert result["metrics"]["pressure_l2_damped"] <= gate.limit, result["metrics"]
-    assert result["metrics"]["pressure_l2"] <= gate.limit, result["metrics"]
+    params = build_params(case.Params, {})
+    sim, setup = build_simulation(case, "wcsph", params)
+    still, _ = build_simulation(case, "wcsph", case.companions(params)["uniform"].params)
+    metrics = case.metrics(params, sim, setup, companions={
+        "uniform": CompanionRun(still, "ok", "", [])})
+    verdict = {g["metric"]: g["pass"] for g in check_gates(case.GATES, metrics, "wcsph")}
+    assert metrics["pressure_l2"] < 1e-6 and verdict["pressure_l2"]
+    assert metrics["pressure_l2_uniform"] > 0.5 and not verdict["pressure_l2_uniform"]
 
 
 MULLER_GATED = [param(n, f"sph-muller+{v}", v) if v != "plain" else param(n, "sph-muller", v)

@@ -8,7 +8,10 @@ the mass of its lattice cell at that density (rho dx^2), and a velocity damping
 a_damp = -v / tau applied for t < t_damp (documented in ``notes``), then free evolution
 to t_end. With ``start = "uniform"`` every particle starts at rho0 and zero pressure,
 with mass rho0 dx^2: the column must then compress itself into the hydrostatic state by
-the end of the damping, so that the pressure is the scheme's, not the start's.
+the end of the damping, so that the pressure is the scheme's, not the start's. Every
+particle solver runs that start too, beside the main run (a companion run), and both
+are gated: a scheme that left the start's pressure in place would pass the hydrostatic
+start alone. A grid solver solves for its pressure each step, so its start carries none.
 Smoothing: wcsph at h/dx = 1.5 (:func:`validation.geometry.lattice_smoothing`). At the
 scheme's default 1.3 the lattice's kernel-gradient moment is 0.974, so the pressure
 gradient holding the water up must be 2.7% steeper, and once released the square lattice
@@ -21,7 +24,7 @@ Runtime: about 5 s with wcsph at the default dx on 2 cores (1,278 particles, 5,8
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -29,7 +32,7 @@ from cases.hydrostatic_column.analytic import hydrostatic_pressure
 from sph import Domain
 from sph.particles import block
 from validation import metrics as M
-from validation.case import Gate, Setup
+from validation.case import Companion, Gate, Metrics, Setup
 from validation.geometry import lattice_smoothing, with_walls
 from validation.params import (
     InputError,
@@ -52,6 +55,8 @@ METRICS = {
     "max_speed": "max |v| / sqrt(g H) at t_end",
     "surface_drift": "(free-surface height at t_end - H) / H",
     "pressure_l2_damped": "pressure_l2 at the end of the damping, t = t_damp",
+    "pressure_l2_uniform": "pressure_l2 at t_end of the same column started at rho0 and "
+                           "zero pressure everywhere (start = uniform)",
 }
 
 
@@ -83,6 +88,14 @@ GATES = [
          "1% of rho0 g H once settled: above the 0.3% kernel-moment error of the "
          "square lattice at h/dx = 1.5, and the accuracy an engineer expects of the "
          "pressure at rest before trusting a loads computation"),
+    Gate("pressure_l2_uniform", 0.01,
+         "the same 1% of rho0 g H from a start at rho0 and zero pressure: the scheme "
+         "itself must build the hydrostatic pressure, as a tank filled in a scene must"),
+    Gate("max_speed", 0.03,
+         "a current u in still water of depth H is that of a long gravity wave of height "
+         "u H / sqrt(g H) (linear shallow-water theory): 3% of sqrt(g H) allows no slosh "
+         "or wave above 3% of the depth, under one particle spacing at H/30: water at "
+         "rest must look at rest before a sloshing or impact scene is trusted to it"),
 ]
 
 
@@ -133,18 +146,36 @@ def _pressure_errors(p: Params, x, pres, band: float) -> tuple:
     return M.rel_l2(pres[below], exact, scale), M.rel_linf(pres[below], exact, scale)
 
 
-def metrics(p: Params, sim, setup: Setup) -> dict:
+def companions(p: Params) -> dict:
+    """The column started at rho0 and zero pressure, run as the main run is (with its
+    damping) to t_end."""
+    return {"uniform": Companion(replace(p, start="uniform"), p.t_end)}
+
+
+def _uniform(p: Params, run) -> Metrics:
+    """pressure_l2 at the end of the uniform start's companion run."""
+    if run.status != "ok":
+        why = f"the column from the uniform start {run.status}: {run.reason}"
+        return Metrics({"pressure_l2_uniform": math.nan}, {"pressure_l2_uniform": why})
+    s, nf = run.sim.state, run.sim.nf
+    return Metrics({"pressure_l2_uniform": _pressure_errors(p, s.x[:nf], s.p[:nf],
+                                                            run.sim.scheme.cutoff)[0]})
+
+
+def metrics(p: Params, sim, setup: Setup, companions: dict) -> dict:
     s, nf = sim.state, sim.nf
     x, pres = s.x[:nf], s.p[:nf]
     l2, linf = _pressure_errors(p, x, pres, sim.scheme.cutoff)
     damped = setup.probes[1].samples
     held = next(iter(damped.values()))[1] if damped else None
-    return {
+    uniform = _uniform(p, companions["uniform"])
+    return Metrics({
         "pressure_l2": l2,
         "pressure_linf": linf,
         "pressure_l2_damped": (_pressure_errors(p, held["x"], held["p"], sim.scheme.cutoff)[0]
                                if held else math.nan),
         "max_speed": float(np.linalg.norm(s.v[:nf], axis=1).max() / math.sqrt(p.g * p.H)),
         "surface_drift": (surface_height(x, p.dx) - p.H) / p.H,
-    }
+        **uniform,
+    }, uniform.reasons)
 

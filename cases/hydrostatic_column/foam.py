@@ -44,6 +44,9 @@ def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
                         spec.hi[0] - spec.lo[0], spec.hi[1], spec.spacing)
 
 
+GRID_METRICS = ("pressure_l2", "pressure_linf", "max_speed", "surface_drift")
+
+
 def grid_metrics(p, y, alpha, pressure, velocity, area, width: float, top: float,
                  spacing: float) -> dict:
     """The SPH metrics from the cells of any grid solver: gauge pressure zero at the top of
@@ -74,8 +77,16 @@ def foam_profiles(p, spec: FoamSpec, case_dir) -> dict:
     return {"pressure": {"t": f.t, **prof}}
 
 
+def _sph_gates(*names) -> list:
+    """The SPH gates on ``names``, for a grid solver."""
+    from cases.hydrostatic_column import GATES as SPH_GATES
+
+    return [g.for_grid_solver() for g in SPH_GATES if g.metric in names]
+
+
 GATES = [
     Gate("pressure_l2", 1e-3,
          "interFoam's p_rgh form balances gravity and pressure exactly at rest, so "
          "1e-3 of rho0 g H leaves room only for the linear solvers' tolerances"),
+    *_sph_gates("max_speed"),
 ]

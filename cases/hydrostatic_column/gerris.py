@@ -15,7 +15,7 @@ import numpy as np
 from validation.gerris.read import location
 from validation.gerris.tank import Tank, tank_files
 
-from .foam import grid_metrics
+from .foam import GRID_METRICS, grid_metrics
 
 LEVELS = (3, 4, 5)  # levels of make validate: 16, 32 and 64 cells across H
 BOX = 0.5  # side of a box, in H
@@ -53,9 +53,12 @@ def gerris_metrics(p, series: dict, case_dir) -> dict:
 
 
 def _gates():
+    """The SPH gates on what the cells give (the uniform start is a particle solver's:
+    a grid solver carries no pressure from its start)."""
     from cases.hydrostatic_column import GATES as SPH_GATES
 
-    return [g.for_grid_solver() for g in SPH_GATES if g.engineering]
+    return [g.for_grid_solver() for g in SPH_GATES
+            if g.engineering and g.metric in GRID_METRICS]
 
 
 GATES = _gates()
