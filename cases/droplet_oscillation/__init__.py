@@ -58,6 +58,9 @@ METRICS = {
 }
 
 
+PERIODS = 4  # inviscid periods run: a decay rate fitted to a few per cent (see score)
+
+
 @dataclass(frozen=True)
 class Params:
     R: float = 1.0
@@ -66,8 +69,7 @@ class Params:
     nu: float = 0.01
     eps: float = 0.05
     dx: float = 0.05
-    periods: float = 2.0
-    t_end: float = 2.0 * 2 * math.pi / math.sqrt(6.0)
+    t_end: float = PERIODS * 2 * math.pi / math.sqrt(6.0)
 
     def check(self):
         require_positive(self, "R", "rho0", "sigma", "dx", "t_end")
@@ -155,7 +157,7 @@ def setup(p: Params, scheme: str, options: dict | None = None) -> Setup:
                  notes={"period_ref": period, "start": "concentric rings, Laplace pressure"})
 
 
-STATIC_TIME = 0.5  # the drop at rest runs for this fraction of t_end (one period)
+STATIC_TIME = 1 / PERIODS  # the drop at rest runs for this fraction of t_end: one period
 
 
 def pressure_jump(pressure, weights, r, R: float) -> float:

@@ -5,7 +5,7 @@ balanced-force CSF with height-function curvature (Popinet 2009).
 
 The x semi-axis is that of the equivalent ellipse, 2 sqrt(<x^2> - <x>^2) weighted by the
 volume fraction, from Gerris's own volume integrals (``OutputScalarSum`` of T, T x and
-T x^2) at 80 times over the run, as interFoam's from its cells. The circular drop at
+T x^2) forty times a period, as interFoam's from its cells. The circular drop at
 rest gives the Laplace jump (the mean pressure inside r < R/2 minus outside r > 3R/2,
 read from its VTK field) and the largest speed over its run (``OutputScalarStats``).
 """
@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from cases.droplet_oscillation import STATIC_TIME, pressure_jump, static_metrics
+from cases.droplet_oscillation import PERIODS, STATIC_TIME, pressure_jump, static_metrics
 from validation.gerris.read import read_vtk, scalar_sum, stats_max
 
 from .foam import GATES as FOAM_GATES
@@ -22,7 +22,7 @@ from .foam import GATES as FOAM_GATES
 LEVELS = (5, 6, 7)  # levels of make validate: 6.4, 12.8 and 25.6 cells across R
 DENSITY_RATIO = 1000.0
 BOX = 5.0  # side of the box, in R
-WRITES = 80
+WRITES = 40 * PERIODS  # forty a period
 TEMPLATE = "droplet_oscillation.gfs.j2"
 
 
