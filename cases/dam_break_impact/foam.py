@@ -1,6 +1,6 @@
 """interFoam set-up of the Lobovsky et al. (2014) dam break: the tank and column of the
 SPH case, water under air, and the gauge pressure ``p`` probed at sensor P1 (in the
-wall cell at the sensor's height) at the SPH probe interval."""
+wall cell at the sensor's height) at every time step, each at most 0.005 sqrt(H / g)."""
 
 from __future__ import annotations
 

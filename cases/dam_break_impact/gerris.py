@@ -5,14 +5,13 @@ no-slip walls, as interFoam's (with free-slip walls the mean load after the run-
 0.92 rho g H at 7.5 cells across H, as free-slip SPH's 0.93).
 
 The pressure at P1 is read, as interFoam's, in the wall cell at the sensor's height, by
-an ``OutputLocation`` probe at the interFoam probe interval; a closed box fixes its
+an ``OutputLocation`` probe at every time step (the sensor's 20 kHz is above Gerris's
+step rate on these meshes); a closed box fixes its
 pressure only up to a constant, so the gauge is referred to a second point in the air at
 the top of the tank. The metrics and gates are those of SPH.
 """
 
 from __future__ import annotations
-
-import math
 
 from validation.gerris.read import location
 from validation.gerris.tank import Tank, tank_files
@@ -38,7 +37,7 @@ def gerris_files(p, level: int) -> list:
     air = (0.5 * p.tank_length, BOXES[1] * s - 0.5 * h)
     tank = Tank(s, BOXES, (p.width, p.H), p.rho0, p.g, p.t_end)
     return tank_files("dam_break_impact", "The Lobovsky et al. (2014) dam break", level, tank,
-                      f"step = {0.005 * math.sqrt(p.H / p.g)}", {"sensor": [sensor, air]})
+                      "istep = 1", {"sensor": [sensor, air]})
 
 
 def gerris_series(p, case_dir) -> dict:
