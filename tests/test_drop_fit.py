@@ -20,9 +20,15 @@ def _gates(series):
     return out, check_gates(CASE.GATES, out, "wcsph")
 
 
+def _mode():
+    from cases.droplet_oscillation.analytic import drop_normal_mode_2d
+
+    return drop_normal_mode_2d(P.sigma, P.R, P.rho0, P.nu)
+
+
 @pytest.mark.parametrize("period", (2.2, 0.7))  # 14% and 73% off Lamb's 2.565
 def test_a_damped_cosine_gives_back_its_period_and_amplitude(period):
-    gamma, amp = 0.05, P.eps * P.R
+    gamma, amp = -_mode().real, P.eps * P.R
     y = P.R + amp * np.exp(-gamma * T) * np.cos(2 * math.pi / period * T)
     fit = M.fit_damped_cosine(T, y)
     assert fit["period"] == pytest.approx(period, rel=1e-6)
@@ -31,7 +37,7 @@ def test_a_damped_cosine_gives_back_its_period_and_amplitude(period):
     out, gates = _gates(y)
     assert out["period_error"] == pytest.approx(abs(period - out["period_ref"]) /
                                                 out["period_ref"], rel=1e-5)
-    assert [g["pass"] for g in gates] == [False, True, True]  # only the period fails
+    assert [g["metric"] for g in gates if not g["pass"]] == ["period_error"]
 
 
 def test_the_frequency_guess_does_not_need_the_answer():
@@ -60,12 +66,35 @@ def test_too_short_a_series_gives_nan_with_a_reason_not_a_crash():
     assert "fewer than" in out.reasons["period_error"]
 
 
-def _lamb(amp, t=T):
-    """The Lamb oscillation of the case with initial displacement ``amp``."""
-    from cases.droplet_oscillation.analytic import drop_decay_rate_2d, drop_period_2d
+def _lamb(amp, t=T, viscosity=1.0):
+    """The case's viscous normal mode with initial displacement ``amp``, its decay rate
+    times ``viscosity``."""
+    s = _mode()
+    return P.R + amp * np.exp(viscosity * s.real * t) * np.cos(s.imag * t)
 
-    w = 2 * math.pi / drop_period_2d(P.sigma, P.R, P.rho0, P.nu)
-    return P.R + amp * np.exp(-drop_decay_rate_2d(P.nu, P.R) * t) * np.cos(w * t)
+
+@pytest.mark.parametrize("viscosity", (0.0, 10.0))
+def test_a_drop_without_damping_or_with_ten_times_it_fails_on_the_decay(viscosity):
+    out, gates = _gates(_lamb(P.eps * P.R, viscosity=viscosity))
+    assert [g["metric"] for g in gates if not g["pass"]] == ["decay_error"], out
+    assert _gates(_lamb(P.eps * P.R))[0]["decay_error"] < 1e-3
+
+
+def test_the_normal_mode_tends_to_lamb_and_to_the_plane_wave():
+    """Lamb's irrotational rate as nu -> 0, with a correction of order (nu / omega R^2)^(1/2);
+    a mode of short wavelength (n = R = 60) damps as a plane capillary wave of k = 1."""
+    import cmath
+
+    from cases.droplet_oscillation.analytic import drop_decay_rate_2d, drop_normal_mode_2d
+
+    rates = {nu: -drop_normal_mode_2d(1.0, 1.0, 1.0, nu).real for nu in (1e-6, 1e-4, 1e-2)}
+    assert rates[1e-6] == pytest.approx(drop_decay_rate_2d(1e-6, 1.0), rel=1e-3)
+    shortfall = {nu: 1 - g / drop_decay_rate_2d(nu, 1.0) for nu, g in rates.items()}
+    assert shortfall[1e-2] / shortfall[1e-4] == pytest.approx(10.0, rel=0.1)
+    nu = 0.05  # plane wave: (s + 2 nu k^2)^2 + sigma k^3 / rho = 4 nu^2 k^3 (k^2 + s / nu)^(1/2)
+    s = drop_normal_mode_2d(1.0, 60.0, 1.0, nu, mode=60)
+    plane = (s + 2 * nu) ** 2 + 1.0 - 4 * nu * nu * cmath.sqrt(1 + s / nu)
+    assert abs(plane) < 0.01 and s.real == pytest.approx(-0.0838, rel=0.03)
 
 
 def test_the_right_period_at_a_tiny_amplitude_fails_on_the_amplitude():

@@ -33,3 +33,34 @@ def test_mean_gap_is_the_mean_relative_difference_in_the_window():
     ref = 1 + t
     assert M.mean_gap(t, 1.02 * ref, t, ref, 0.5, 3.0) == pytest.approx(0.02, rel=1e-9)
     assert math.isnan(M.mean_gap(t, ref, t + 10, ref, 0.5, 3.0))
+
+
+def _impact_series(p, t_star, p_star):
+    scale = p.rho0 * p.g * p.H
+    return {"p1": {"t": list(np.asarray(t_star) / math.sqrt(p.g / p.H)),
+                   "y": list(np.asarray(p_star) * scale)}}
+
+
+def test_the_impact_peak_is_judged_against_the_experiment_band_and_the_plateau_against_the_grid():
+    """The measured series scores its own plateau exactly and its peak (2.84) inside the
+    band of first peaks (2.56 to 4.46); an acoustic spike of 16 rho g H lies outside it;
+    a plateau 10.5% above the measured one is exactly the grid reference's."""
+    from cases.dam_break_impact import GATES, PEAKS, TABLE, Params, score_series
+    from validation.case import check_gates
+    from validation.references import load_table
+
+    p = Params()
+    ref, _ = load_table(TABLE)
+    lo, median, hi = (float(load_table(PEAKS)[0][c][0]) / (p.rho0 * p.g * p.H / 100)
+                      for c in ("p2.5_mbar", "median_mbar", "p97.5_mbar"))
+    assert (lo, median, hi) == pytest.approx((2.56, 3.12, 4.46), abs=0.005)
+    same = score_series(p, _impact_series(p, ref["t_star"], ref["p_star"]),
+                        grid=_impact_series(p, ref["t_star"], 1.105 * ref["p_star"]))
+    assert same["p1_plateau_error"] == 0 and same["p1_impact_time_error"] == 0
+    assert same["p1_plateau_vs_grid"] == pytest.approx(0.105 / 1.105, rel=1e-9)
+    assert same["p1_peak_in_band"] == pytest.approx((median - 2.843) / (median - lo))
+    spike = np.where(ref["p_star"] == ref["p_star"].max(), 16.0, ref["p_star"])
+    loud = score_series(p, _impact_series(p, ref["t_star"], spike))
+    failed = {g["metric"] for g in check_gates(GATES, loud, "wcsph") if not g["pass"]}
+    assert loud["p1_peak_in_band"] == pytest.approx((16.0 - median) / (hi - median))
+    assert "p1_peak_in_band" in failed

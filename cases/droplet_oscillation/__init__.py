@@ -4,8 +4,10 @@ Physics: capillary oscillation of a cylinder of liquid of radius R started as an
 area-preserving ellipse of small amplitude eps (semi-axes R (1 + eps), R / (1 + eps)),
 at rest, at the Laplace pressure sigma / R of the circle.
 Reference: the 2D Rayleigh/Lamb frequency omega^2 = n (n^2 - 1) sigma / ((rho_in +
-rho_out) R^3) with rho_out = 0, and the viscous decay rate 2 n (n - 1) nu / R^2
-(:mod:`.analytic`). The surface-tension coefficient is the physical sigma; no
+rho_out) R^3) with rho_out = 0, and the decay rate of the viscous normal mode
+(:func:`.analytic.drop_normal_mode_2d`), 4.6% below Lamb's irrotational 2 n (n - 1) nu /
+R^2 at this viscosity (nu / (omega R^2) = 0.004): the vorticity layer at the surface that
+the irrotational estimate leaves out. The surface-tension coefficient is the physical sigma; no
 model constant is fitted. A second, circular drop at rest measures the Laplace jump and
 the spurious currents, the standard first check of a surface-tension model.
 Units: R = rho = sigma = 1, so omega = sqrt(6) and the period is 2.565.
@@ -32,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cases.droplet_oscillation.analytic import drop_decay_rate_2d, drop_period_2d
+from cases.droplet_oscillation.analytic import drop_normal_mode_2d, drop_period_2d
 from sph import Domain
 from sph.particles import FLUID, OUTER, WALL, Particles, disc_rings
 from validation import metrics as M
@@ -47,7 +49,8 @@ SCALE = "R"  # the length resolutions are counted across
 PRIMARY = "period_error"  # the error the convergence and cost charts use
 METRICS = {
     "period_error": "|T_fit - T_ref| / T_ref from a damped-cosine fit of the x semi-axis",
-    "decay_error": "|gamma_fit - gamma_ref| / gamma_ref",
+    "decay_error": "|gamma_fit - gamma_ref| / gamma_ref, gamma_ref the viscous normal "
+                   "mode's decay rate",
     "area_drift": "(sum m/rho at t_end - at t = 0) / at t = 0",
     "laplace_jump_error": "|dp - sigma / R| / (sigma / R) of a circular drop at rest, dp the "
                           "mean pressure inside r < R/2 minus outside r > 3R/2 (0 in "
@@ -81,7 +84,13 @@ GATES = [
     Gate("period_error", 0.05,
          "period within 5% of the linear value of Rayleigh and Lamb (1932): the initial "
          "amplitude eps brings an O(eps^2) nonlinear shift of under 1%, and the fit over "
-         "two periods resolves the period to better than 0.5%"),
+         "four periods resolves the period to better than 0.5%"),
+    Gate("decay_error", 0.10,
+         "the viscous damping of the mode within 10% of the normal mode's rate (Lamb's "
+         "problem solved without the irrotational approximation): the drop starts at rest "
+         "and the vorticity layer at its surface forms over the first periods (Prosperetti "
+         "1980), which moves a rate fitted over four periods by a few per cent; a drop with "
+         "no damping is 100% off, one with ten times the viscosity 900%"),
     Gate("fit_residual", 0.15,
          "the series must be a damped oscillation for its period to mean anything: the "
          "higher modes and rim noise of a drop that oscillates leave a residual well "
@@ -203,20 +212,27 @@ def _static_drop(p: Params, still) -> dict:
     return static_metrics(p, jump, float(np.max(still.probes[0].as_arrays()[1])))
 
 
+# an outer phase at most this fraction of the drop's density, with its kinematic viscosity,
+# damps the mode by about that fraction of the drop's own damping: the decay is scored
+# against the drop in vacuum
+LIGHT_OUTSIDE = 0.01
+
+
 def score(p: Params, t, a, area_drift: float, rho_out: float = 0.0) -> dict:
     """Period, decay and the fit's own quality of the semi-axis series, against the Lamb
     values (any solver). The fit starts from the series, not from the expected period."""
     fit = M.fit_damped_cosine(t, a)
     period_ref = drop_period_2d(p.sigma, p.R, p.rho0, p.nu, rho_out)
-    gamma_ref = drop_decay_rate_2d(p.nu, p.R)
+    light = rho_out <= LIGHT_OUTSIDE * p.rho0
+    gamma_ref = (-drop_normal_mode_2d(p.sigma, p.R, p.rho0, p.nu).real
+                 if light and p.nu > 0 else math.nan)
     eps_r = p.eps * p.R
     out = {
         "period": fit["period"],
         "period_ref": period_ref,
         "period_error": abs(fit["period"] - period_ref) / period_ref,
         "decay_rate": fit["decay_rate"],
-        "decay_error": (abs(fit["decay_rate"] - gamma_ref) / gamma_ref if gamma_ref > 0
-                        else math.nan),
+        "decay_error": abs(fit["decay_rate"] - gamma_ref) / gamma_ref,
         "area_drift": float(area_drift),
         "fit_residual": fit["residual"],
         "amplitude_error": (abs(fit["initial_amplitude"] - eps_r) / eps_r if eps_r > 0
@@ -224,7 +240,12 @@ def score(p: Params, t, a, area_drift: float, rho_out: float = 0.0) -> dict:
     }
     fitted = ("period", "period_error", "decay_rate", "decay_error", "fit_residual",
               "amplitude_error")
-    return Metrics(out, dict.fromkeys(fitted, fit["reason"]) if fit["reason"] else {})
+    why = dict.fromkeys(fitted, fit["reason"]) if fit["reason"] else {}
+    if gamma_ref != gamma_ref:
+        why.setdefault("decay_error", "the reference decay is that of a viscous drop in "
+                       f"vacuum, not in a fluid of {rho_out / p.rho0:g} times its density"
+                       if p.nu > 0 else "an inviscid drop has no decay to compare")
+    return Metrics(out, why)
 
 
 def metrics(p: Params, sim, setup: Setup, companions: dict) -> dict:

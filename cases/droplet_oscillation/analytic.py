@@ -34,11 +34,13 @@ def _mode_matrix(s: complex, sigma, radius, rho, nu, n) -> np.ndarray:
     """The linear conditions on (A, B, H) at r = R for phi = A r^n cos n theta, psi =
     B I_n(k r) sin n theta (k^2 = s / nu) and the surface r = R + H cos n theta, all
     times e^(s t): kinematic, zero shear stress, normal stress against the capillary
-    pressure sigma (n^2 - 1) H / R^2."""
-    from scipy.special import iv, ivp
+    pressure sigma (n^2 - 1) H / R^2. The column of B holds I_n and I_n' scaled by
+    exp(-Re kR), which scales the determinant alike and keeps it finite for small nu."""
+    from scipy.special import ive
 
     mu, k = rho * nu, cmath.sqrt(s / nu)
-    big, slope = iv(n, k * radius), ivp(n, k * radius)
+    x = k * radius
+    big, slope = ive(n, x), 0.5 * (ive(n - 1, x) + ive(n + 1, x))
     shear = k * k * big + 2 * n * n * big / radius**2 - 2 * k * slope / radius
     return np.array([
         [n * radius ** (n - 1), n * big / radius, -s],
@@ -57,12 +59,12 @@ def drop_normal_mode_2d(sigma: float, radius: float, rho: float, nu: float,
     2 n (n - 1) nu / R^2. At nu / (omega R^2) = 0.004 the rate is 4.6% below Lamb's, a
     boundary-layer correction of order (nu / (omega R^2))^(1/2)."""
     from scipy.optimize import fsolve
-    from scipy.special import iv
+    from scipy.special import ive
 
     def residual(v):
         s = complex(*v)
         d = np.linalg.det(_mode_matrix(s, sigma, radius, rho, nu, mode))
-        d /= iv(mode, cmath.sqrt(s / nu) * radius)  # the Bessel function's growth out
+        d /= ive(mode, cmath.sqrt(s / nu) * radius)  # the B column's scale out
         return [d.real, d.imag]
 
     start = [-drop_decay_rate_2d(nu, radius, mode), drop_frequency_2d(sigma, radius, rho,

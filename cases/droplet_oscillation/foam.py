@@ -91,8 +91,18 @@ def foam_companion_metrics(p, name: str, spec: FoamSpec, case_dir) -> dict:
     return static_metrics(p, jump, fastest)
 
 
+def _decay_gate() -> Gate:
+    from cases.droplet_oscillation import GATES as SPH_GATES
+
+    [gate] = [g for g in SPH_GATES if g.metric == "decay_error"]
+    return gate.for_grid_solver(", the light outer phase's own damping (a thousandth of "
+                                "the drop's density and viscosity) left out of the "
+                                "reference")
+
+
 GATES = [
     Gate("period_error", 0.05,
          "the same 5% limit as SPH, against the two-phase period of Lamb (1932): the "
          "O(eps^2) nonlinear shift is under 1%"),
+    _decay_gate(),
 ]

@@ -1,5 +1,5 @@
 """The drop's page: the x semi-axis of every method against the damped linear
-oscillation of Lamb (1932)."""
+oscillation, the viscous normal mode of Lamb's problem (1932)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from cases.droplet_oscillation.analytic import drop_decay_rate_2d, drop_frequency_2d
+from cases.droplet_oscillation.analytic import drop_normal_mode_2d
 from validation.report import plots as P
 from validation.report.analysis import across
 
@@ -17,11 +17,10 @@ def plots(runs: list, folder) -> list:
 
     p = Params()
     t = np.linspace(0, p.t_end, 400)
-    w, g = drop_frequency_2d(p.sigma, p.R, p.rho0), drop_decay_rate_2d(p.nu, p.R)
-    wd = math.sqrt(w * w - g * g)
+    s = drop_normal_mode_2d(p.sigma, p.R, p.rho0, p.nu)
     a0 = p.R * (1 + p.eps)
-    curve = p.R + (a0 - p.R) * np.exp(-g * t) * np.cos(wd * t)
-    return [P.series_plot(runs, "semi_axis", (t, curve, "Lamb (1932), linear, inviscid-limit"),
+    curve = p.R + (a0 - p.R) * np.exp(s.real * t) * np.cos(s.imag * t)
+    return [P.series_plot(runs, "semi_axis", (t, curve, "linear viscous normal mode"),
                           "t", "x semi-axis / R", folder / "droplet_semi_axis.png",
                           1.0, 1 / p.R)]
 
