@@ -64,3 +64,42 @@ def test_the_impact_peak_is_judged_against_the_experiment_band_and_the_plateau_a
     failed = {g["metric"] for g in check_gates(GATES, loud, "wcsph") if not g["pass"]}
     assert loud["p1_peak_in_band"] == pytest.approx((16.0 - median) / (hi - median))
     assert "p1_peak_in_band" in failed
+
+
+def _particles(x):
+    from types import SimpleNamespace
+
+    n = len(x)
+    state = SimpleNamespace(x=np.asarray(x), m=np.full(n, 1.0), rho=np.full(n, 1.0))
+    return SimpleNamespace(state=state, nf=n)
+
+
+def test_the_dam_break_front_is_where_the_floor_band_is_half_water_for_particles_and_cells():
+    """A block of water 2a long ends at x = 2a for particles (the kernel-summed fraction,
+    mirrored in the floor) and for cells alike; a tongue one particle row thick (a/25,
+    under a/20) running 1.5a ahead of it moves the front by under a spacing, a tongue
+    three rows thick carries it to the tongue's end."""
+    from cases.dam_break import FRONT_BAND, Params, band_front, band_heights
+    from validation.probes import floor_band_fraction
+
+    p = Params()
+    dx = p.a / 25
+    grid = np.arange(0.5 * dx, 2 * p.a, dx)
+    block = [(x, y) for x in grid for y in np.arange(0.5 * dx, p.a, dx)]
+    tongue = [(x, 0.5 * dx) for x in np.arange(2 * p.a + 0.5 * dx, 3.5 * p.a, dx)]
+    thick = tongue + [(x, 1.5 * dx) for x, _ in tongue] + [(x, 2.5 * dx) for x, _ in tongue]
+    xs = np.arange(0, 6 * p.a, dx / 4)
+    for water, end, within in ((block, 2 * p.a, 0.1 * dx), (block + tongue, 2 * p.a, dx),
+                               (block + thick, tongue[-1][0] + 0.5 * dx, 0.1 * dx)):
+        # volumes dx^2: unit mass and density scaled to the spacing
+        sim = _particles(water)
+        sim.state.m[:] = dx * dx
+        front = band_front(xs, floor_band_fraction(sim, xs, FRONT_BAND * p.a, dx))
+        assert front == pytest.approx(end, abs=within), (len(water), front)
+    cells = np.arange(0.5 * dx, 6 * p.a, dx)
+    alpha = np.where(cells < 2 * p.a, 1.0, 0.0)
+    heights = band_heights(p)
+    rows = [np.where(y < dx, np.where(cells < 3.5 * p.a, 1.0, 0.0), alpha) for y in heights]
+    assert band_front(cells, np.mean([alpha] * len(heights), axis=0)) == \
+        pytest.approx(2 * p.a, abs=0.5 * dx)
+    assert band_front(cells, np.mean(rows, axis=0)) == pytest.approx(2 * p.a, abs=0.5 * dx)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -104,3 +105,57 @@ def probe_series(probes) -> dict:
             t, y = probe.as_arrays()
             out[probe.name] = {"t": np.asarray(t).tolist(), "y": np.asarray(y).tolist()}
     return out
+
+
+FRACTION_KERNEL = "wendland_c2"  # the kernel of the water fraction, for every particle solver
+FRACTION_HDX = 1.3  # its smoothing length in particle spacings
+
+
+@functools.cache
+def _kernel_values():
+    """W(r) of the fraction's kernel at each of an array of distances (2D)."""
+    from numba import njit
+
+    from sph.kernels import get_kernel
+
+    w = get_kernel(FRACTION_KERNEL).impl.w
+
+    @njit
+    def values(r, h, norm):
+        out = np.empty_like(r)
+        for k in range(r.size):
+            out[k] = w(r[k], h, norm, 2)
+        return out
+
+    return values
+
+
+def floor_band_fraction(sim, xs, band: float, dx: float, rows: int = 8):
+    """The water fraction of the band 0 <= y <= ``band`` above the floor at each x of
+    ``xs``: the mean over ``rows`` heights y_k = (k + 1/2) band / rows of the colour
+    c(x, y) = sum_j V_j [W(|r - r_j|) + W(|r - r_j'|)], V_j = m_j / rho_j over the fluid
+    particles, r_j' the image of particle j in the floor, which fills the kernel's
+    support below the floor as the water above it does (c = 1 in the water at the floor,
+    1/2 on a flat free surface). The kernel is Wendland C2 with h = 1.3 dx for every
+    particle solver, so that the same measurement is made of each."""
+    from scipy.spatial import cKDTree
+
+    from sph.kernels import get_kernel
+
+    kernel = get_kernel(FRACTION_KERNEL)
+    h = FRACTION_HDX * dx
+    reach = kernel.support * h
+    s, nf = sim.state, sim.nf
+    x, volume = s.x[:nf, :2], s.m[:nf] / s.rho[:nf]
+    near = x[:, 1] < band + reach
+    x, volume = x[near], volume[near]
+    images = np.vstack([x, x * [1.0, -1.0]])
+    heights = (np.arange(rows) + 0.5) * band / rows
+    points = np.array([(px, y) for px in xs for y in heights])
+    if not len(images):
+        return np.zeros(len(xs))
+    pairs = cKDTree(points).sparse_distance_matrix(cKDTree(images), reach,
+                                                   output_type="coo_matrix")
+    w = _kernel_values()(pairs.data, h, kernel.norm(2, h))
+    colour = np.bincount(pairs.row, w * np.tile(volume, 2)[pairs.col], len(points))
+    return colour.reshape(len(xs), rows).mean(axis=1)

@@ -35,10 +35,10 @@ import numpy as np
 
 from validation import metrics as M
 from validation.case import Gate, Metrics, Setup, scheme_options
-from validation.foam.read import grid_series
+from validation.foam.read import grid_series, last_crossing
 from validation.geometry import water_column
 from validation.params import require_non_negative, require_positive, require_resolution
-from validation.probes import Series, probe_series
+from validation.probes import Series, floor_band_fraction, probe_series
 from validation.references import load_table
 
 NAME = "dam_break"
@@ -117,11 +117,28 @@ GATES = [
 WCSPH = dict(viscosity="artificial", diffusion="fourtakas", wall_velocity="free_slip")
 
 
-def front(sim, dx):
-    """Surge front: the largest x of fluid within two spacings of the floor, plus dx/2."""
-    x = sim.state.x[: sim.nf]
-    low = x[:, 1] < 2 * dx
-    return float(x[low, 0].max() + 0.5 * dx) if np.any(low) else math.nan
+FRONT_BAND = 0.1  # in a: the floor band whose water fraction marks the front
+FRONT_ROWS = 8  # heights the band's fraction is averaged over, at (k + 1/2) band / rows
+
+
+def band_heights(p: Params) -> np.ndarray:
+    """The heights at which every solver samples the floor band's water fraction."""
+    return (np.arange(FRONT_ROWS) + 0.5) * FRONT_BAND * p.a / FRONT_ROWS
+
+
+def band_front(x, fraction) -> float:
+    """The surge front, the same for every solver: the largest x at which the water
+    fraction of the floor band 0 <= y <= a/10, averaged over its height, falls through
+    1/2 (linear between samples). A tongue thinner than a/20 running ahead of the surge
+    moves it by under a particle spacing; a lone particle or droplet does not move it."""
+    return last_crossing(x, fraction)
+
+
+def front(sim, p: Params) -> float:
+    """The particles' front: :func:`band_front` of the kernel-summed water fraction of
+    the band (:func:`validation.probes.floor_band_fraction`) every quarter spacing."""
+    xs = np.arange(0.0, p.tank_length * p.a, 0.25 * p.dx)
+    return band_front(xs, floor_band_fraction(sim, xs, FRONT_BAND * p.a, p.dx, FRONT_ROWS))
 
 
 def back_height(sim, dx):
@@ -136,12 +153,13 @@ def setup(p: Params, scheme: str, options: dict | None = None) -> Setup:
                                  p.tank_length * p.a, 4 * p.a)
     U = math.sqrt(2 * p.g * 2 * p.a)
     dt_probe = 0.02 * math.sqrt(p.a / p.g)
-    probes = [Series("front", lambda s: front(s, p.dx), dt_probe),
+    probes = [Series("front", lambda s: front(s, p), dt_probe),
               Series("height", lambda s: back_height(s, p.dx), dt_probe)]
     opts = scheme_options(scheme, dict(rho0=p.rho0, gravity=(0.0, -p.g), U=U, nu=0.0),
                           {"wcsph": dict(WCSPH, alpha=p.alpha)})
     return Setup(particles=parts, domain=domain, scheme_options=opts, probes=probes,
-                 notes={"U": U, "front_probe": "max x of fluid within 2 dx of the floor"})
+                 notes={"U": U, "front_probe": "where the water fraction of the floor band "
+                                               "0 <= y <= a/10 falls through 1/2"})
 
 
 def _lag_and_error(T, Z, table: str) -> tuple:

@@ -5,12 +5,12 @@ Every wall is no-slip (U = V = 0 on the tank's outer faces), as interFoam's: the
 solvers then solve the same problem; the top is closed (the air above the surge barely
 moves before T = 3.3).
 
-The front is the T = 0.5 crossing along the floor's first cell row and the residual
-height the crossing up the back wall's first column, read from Gerris's own
-``OutputLocation`` probes at the SPH probe interval, as interFoam's from its sampled
-lines. The metrics and gates are those of SPH and interFoam; ``front_vs_reference``
-compares this front with interFoam's finest mesh, so it is the cross-check of the
-grid reference.
+The front is that of every solver (:func:`cases.dam_break.band_front`), from T sampled
+along the floor band at each of its heights, and the residual height the T = 0.5
+crossing up the back wall's first column, read from Gerris's own ``OutputLocation``
+probes at the SPH probe interval, as interFoam's from its sampled lines. The metrics and
+gates are those of SPH and interFoam; ``front_vs_reference`` compares this front with
+interFoam's finest mesh, so it is the cross-check of the grid reference.
 """
 
 from __future__ import annotations
@@ -36,7 +36,9 @@ def gerris_files(p, level: int) -> list:
     side = BOX * p.a
     h = side / 2**level
     nx, ny = BOXES
-    floor = [(h * (i + 0.5), 0.5 * h) for i in range(nx * 2**level)]
+    from cases.dam_break import band_heights
+
+    floor = [(h * (i + 0.5), y) for y in band_heights(p) for i in range(nx * 2**level)]
     back = [(0.5 * h, h * (j + 0.5)) for j in range(ny * 2**level)]
     tank = Tank(side, BOXES, (p.a, 2 * p.a), p.rho0, p.g, p.t_end)
     return tank_files("dam_break", "The Martin & Moyce column", level, tank,
@@ -51,9 +53,22 @@ def crossings(path, along: str, offset: float) -> dict:
                               for tab in tables]}
 
 
+def band_fronts(path, offset: float) -> dict:
+    """{"t", "y"}: :func:`cases.dam_break.band_front` of the floor band's points, written
+    height after height along x (tank coordinates: ``offset`` added to Gerris's x)."""
+    from cases.dam_break import FRONT_ROWS, band_front
+
+    times, tables = location(path)
+    fronts = []
+    for tab in tables:
+        x = np.asarray(tab["x"]).reshape(FRONT_ROWS, -1)[0] + offset
+        fronts.append(band_front(x, np.asarray(tab["T"]).reshape(FRONT_ROWS, -1).mean(axis=0)))
+    return {"t": times, "y": fronts}
+
+
 def gerris_series(p, case_dir) -> dict:
     half = 0.5 * BOX * p.a
-    return {"front": crossings(case_dir / "floor", "x", half),
+    return {"front": band_fronts(case_dir / "floor", half),
             "height": crossings(case_dir / "back", "y", half)}
 
 

@@ -25,7 +25,9 @@ from validation.case import Gate
 from validation.foam.read import cell_fields, written_times
 from validation.foam.spec import FoamSpec, Phase, capillary_dt
 
-CELLS = (10, 20, 40)  # meshes of make validate, cells across R
+# meshes of make validate, cells across R: four periods at 40 cells would take about two
+# hours on a 2-core machine (a two-period run took 55 minutes)
+CELLS = (5, 10, 20)
 DENSITY_RATIO = 1000.0
 BOX = 2.5  # half-width of the box, in R
 SUBSAMPLE = 8
