@@ -10,6 +10,11 @@ of the same instant release. Both experiments opened a gate, which takes a few t
 milliseconds: the measured fronts lag an instant release by a time offset (the page's
 front_lag metrics), so the gates compare the front speed after the release, not the
 position.
+Front: one definition for every solver (:func:`band_front`), the largest x at which the
+water fraction of the floor band 0 <= y <= a/10, averaged over its height, falls through
+1/2: from the cells' volume fraction in a grid solver, from a kernel-summed colour field
+of the particles in a particle solver. A tongue thinner than a/20 ahead of the surge, which
+a finer mesh resolves and a coarser one smears, does not carry the front with it.
 Modelled: gravity, pressure, walls, Monaghan artificial viscosity (alpha = 0.02, the
 usual dam-break value, standing in for the unresolved turbulent dissipation); water's
 molecular viscosity and surface tension are negligible at this scale (Re ~ 10^5,
