@@ -14,7 +14,10 @@ wall (``sensor_pressure``), sampled at 20 kHz, as the experiment's sensor was.
 Walls: no-slip, for every solver. Water wets the tank's walls, and the load after the
 run-up is set by how much momentum the jet keeps on the wall: with free-slip walls the
 mean load over 3.5 <= t* <= 5.5 was 0.93 rho g H in wcsph at H/30 and 0.92 in Gerris at
-7.5 cells across H, with no-slip walls 0.61 and 0.64, against the measured 0.59.
+7.5 cells across H, with no-slip walls 0.61 and 0.64, against the measured 0.59. The
+wall condition enters wcsph through its artificial viscosity, which acts against the wall
+particles' velocity; dfsph and Müller's method run without viscosity (nu = 0), so no wall
+condition enters them.
 Plateau: the gated reference is the converged grid solution, interFoam's finest mesh,
 where Gerris confirms it. Both grid solvers converge to a mean load 10.5% above the
 measured series (interFoam 0.656 at 40 cells across H, Gerris 0.654 at 30; 0.606 and
