@@ -29,8 +29,11 @@ the plunging run-up entrains, the gate's withdrawal), and the paper gives no sca
 the load after the peak. The measured plateau is still reported (p1_plateau_error).
 Modelled: as ``dam_break`` (gravity, pressure, artificial viscosity alpha = 0.02), with
 no-slip walls. The impact is resolved at dx = H/60 = 5 mm, close to the sensor's size.
-Found (the figures are on the case page and in the known-failure ledger): the peak at P1
-is the acoustic spike of a weakly-compressible impact, which scales with c0.
+Found (the figures are on the case page and in the known-failure ledger): wcsph's P1
+series carries a spike of 10 to 16 rho g H, 0.1 to 0.2 in t* after the surge arrives, far
+above the experiment's band of first peaks; it is not the acoustic spike of a weakly-
+compressible impact, which would scale with c0 (10.8 and 10.5 at H/30 with c0 = 10 U and
+20 U).
 Runtime: about 3 minutes with wcsph at the default dx = H/60 on 2 cores.
 """
 
