@@ -18,10 +18,12 @@ a finer mesh resolves and a coarser one smears, does not carry the front with it
 Modelled: gravity, pressure, walls, Monaghan artificial viscosity (alpha = 0.02, the
 usual dam-break value, standing in for the unresolved turbulent dissipation); water's
 molecular viscosity and surface tension are negligible at this scale (Re ~ 10^5,
-We ~ 10^3) and are not computed. The walls are free-slip: the wall boundary layer,
-sqrt(nu t) ~ 0.3 mm at t = 0.1 s, is far thinner than any particle spacing here. With
-no-slip walls the artificial viscosity brakes the water sliding down the back wall and
-the residual height errs far beyond its gate.
+We ~ 10^3) and are not computed. The walls are free-slip, for every solver: the wall
+boundary layer, sqrt(nu t) ~ 0.3 mm at t = 0.1 s, is far thinner than any particle
+spacing or cell here (the finest: 1.1 mm), so a no-slip condition would put the wall's
+friction into one spacing, an artefact of the resolution. Measured: with no-slip walls
+wcsph's artificial viscosity brakes the water sliding down the back wall and the residual
+height errs far beyond its gate, and Gerris's front runs faster the finer its mesh.
 Found: at a/50 a few particles cross the face of the free-slip back wall near the free
 surface, where the pressure that holds them out is close to zero, and stay inside the
 wall layer, falling slowly; the highest-particle probe then reads them, and the residual

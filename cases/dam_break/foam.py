@@ -1,5 +1,6 @@
 """interFoam set-up of the Martin & Moyce dam break: the tank and column of the SPH case
-(6a x 4a, open at the top), water under air. The front is that of every solver
+(6a x 4a, open at the top), water under air, free-slip walls as for every solver of the
+case (see its description). The front is that of every solver
 (:func:`cases.dam_break.band_front`): alpha is sampled along the floor band at each of its
 heights and averaged over them; the residual height is the alpha = 0.5 crossing up the
 back wall's first column; both sampled by a ``sets`` function object at the SPH probe
@@ -26,7 +27,7 @@ def foam_spec(p, cells: int) -> FoamSpec:
 
     return tank_spec("dam_break", p.rho0, p.g, p.tank_length * p.a, 4 * p.a,
                      (p.a, 2 * p.a), h, p.t_end, 0.02 * math.sqrt(p.a / p.g),
-                     dict(band=band_heights(p).tolist()))
+                     dict(band=band_heights(p).tolist()), walls="slip")
 
 
 def foam_series(p, spec: FoamSpec, case_dir) -> dict:

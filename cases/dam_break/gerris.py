@@ -1,9 +1,10 @@
 """Gerris set-up of the Martin & Moyce dam break: the SPH case's tank (6a x 4a) built of
 3 x 2 square boxes of side 2a, each 2^level cells across (2^level / 2 across a), water
 under air with the interFoam set-up's densities and viscosities, no surface tension.
-Every wall is no-slip (U = V = 0 on the tank's outer faces), as interFoam's: the two grid
-solvers then solve the same problem; the top is closed (the air above the surge barely
-moves before T = 3.3).
+Every wall is free-slip, as for every solver of the case (see its description); the top
+is closed (the air above the surge barely moves before T = 3.3). With no-slip walls
+(U = V = 0 on the tank's faces) Gerris's front was the one that ran faster as its mesh
+was refined (dZ/dT 1.19 and 1.46 at levels 4 and 5, against 1.29 and 1.33 free-slip).
 
 The front is that of every solver (:func:`cases.dam_break.band_front`), from T sampled
 along the floor band at each of its heights, and the residual height the T = 0.5
@@ -40,7 +41,7 @@ def gerris_files(p, level: int) -> list:
 
     floor = [(h * (i + 0.5), y) for y in band_heights(p) for i in range(nx * 2**level)]
     back = [(0.5 * h, h * (j + 0.5)) for j in range(ny * 2**level)]
-    tank = Tank(side, BOXES, (p.a, 2 * p.a), p.rho0, p.g, p.t_end)
+    tank = Tank(side, BOXES, (p.a, 2 * p.a), p.rho0, p.g, p.t_end, slip=True)
     return tank_files("dam_break", "The Martin & Moyce column", level, tank,
                       f"step = {0.02 * math.sqrt(p.a / p.g)}", {"floor": floor, "back": back})
 

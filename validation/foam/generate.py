@@ -23,16 +23,19 @@ FACES = {"left": "(0 4 7 3)", "right": "(1 2 6 5)", "bottom": "(0 1 5 4)", "top"
 FIELDS = {
     "U": dict(cls="volVectorField", dims="[0 1 -1 0 0 0 0]", internal="(0 0 0)", bc={
         "wall": "        type noSlip;",
+        "slip": "        type slip;",
         "atmosphere": "        type pressureInletOutletVelocity;\n        value uniform (0 0 0);",
         "cyclic": "        type cyclic;",
     }),
     "p_rgh": dict(cls="volScalarField", dims="[1 -1 -2 0 0 0 0]", internal="0", bc={
         "wall": "        type fixedFluxPressure;\n        value uniform 0;",
+        "slip": "        type fixedFluxPressure;\n        value uniform 0;",
         "atmosphere": "        type totalPressure;\n        p0 uniform 0;",
         "cyclic": "        type cyclic;",
     }),
     "alpha.water": dict(cls="volScalarField", dims="[0 0 0 0 0 0 0]", internal="0", bc={
         "wall": "        type zeroGradient;",
+        "slip": "        type zeroGradient;",
         "atmosphere": "        type inletOutlet;\n        inletValue uniform 0;\n"
                       "        value uniform 0;",
         "cyclic": "        type cyclic;",

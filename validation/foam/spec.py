@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-ROLES = ("wall", "atmosphere", "cyclic")
+ROLES = ("wall", "slip", "atmosphere", "cyclic")
 SIDES = ("left", "right", "bottom", "top")
 
 
