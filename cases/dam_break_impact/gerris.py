@@ -5,10 +5,11 @@ no-slip walls, as interFoam's (with free-slip walls the mean load after the run-
 0.92 rho g H at 7.5 cells across H, as free-slip SPH's 0.93).
 
 The pressure at P1 is read, as interFoam's, in the wall cell at the sensor's height, by
-an ``OutputLocation`` probe at every time step (the sensor's 20 kHz is above Gerris's
-step rate on these meshes), the step capped at 0.005 sqrt(H / g) as interFoam's: with
-Gerris's own CFL-limited step the surge reached P1 14% early at level 5 (t* = 2.08); a
-closed box fixes its
+an ``OutputLocation`` probe every 0.005 sqrt(H / g), the event times Gerris's step lands
+on (interFoam's step is capped at the same interval). Sampled at every step instead, with
+its own CFL-limited step or with that cap as a ``dtmax``, Gerris's level 5 changes: a
+pressure pulse of 2.3 rho g H reaches P1 at t* = 2.1, 13% before the surge (the mechanism
+is not established); with the landing step its surge arrives on time. A closed box fixes its
 pressure only up to a constant, so the gauge is referred to a second point in the air at
 the top of the tank. The metrics and gates are those of SPH.
 """
@@ -39,10 +40,9 @@ def gerris_files(p, level: int) -> list:
     h = s / 2**level
     sensor = (p.tank_length - 0.5 * h, max(p.sensor_z, 0.5 * h))
     air = (0.5 * p.tank_length, BOXES[1] * s - 0.5 * h)
-    tank = Tank(s, BOXES, (p.width, p.H), p.rho0, p.g, p.t_end,
-                dt_max=0.005 * math.sqrt(p.H / p.g))
+    tank = Tank(s, BOXES, (p.width, p.H), p.rho0, p.g, p.t_end)
     return tank_files("dam_break_impact", "The Lobovsky et al. (2014) dam break", level, tank,
-                      "istep = 1", {"sensor": [sensor, air]})
+                      f"step = {0.005 * math.sqrt(p.H / p.g)}", {"sensor": [sensor, air]})
 
 
 def gerris_series(p, case_dir) -> dict:

@@ -23,7 +23,6 @@ class Tank:
     g: float
     t_end: float
     slip: bool = False  # free-slip walls (Gerris's default boundary) instead of no-slip
-    dt_max: float | None = None  # a cap on Gerris's time step
 
 
 def tank_files(name: str, title: str, level: int, tank: Tank, probe_event: str,
@@ -44,8 +43,7 @@ def tank_files(name: str, title: str, level: int, tank: Tank, probe_event: str,
                    side=tank.side, half=half, rho=tank.rho, rho_air=AIR.rho,
                    mu=tank.rho * WATER_NU, mu_air=AIR.rho * AIR.nu, g=tank.g,
                    column=tank.column, t_end=tank.t_end, probe_event=probe_event,
-                   probes=list(probes), edges=edges, outer=outer, slip=tank.slip,
-                   dt_max=tank.dt_max)
+                   probes=list(probes), edges=edges, outer=outer, slip=tank.slip)
     files = [(str(folder / "tank.gfs.j2"), f"{name}.gfs", context)]
     for probe, xy in probes.items():
         shifted = [(x - half, y - half) for x, y in xy]
