@@ -101,7 +101,8 @@ def simulation(dx: float, dim: int = 2, shuffle: bool = False, **extra) -> Simul
 def probes(dx: float) -> list[Series]:
     """Front and back height every 0.02 sqrt(a / g), the dam-break case's own probes."""
     every = 0.02 * math.sqrt(WIDTH / G)
-    return [Series("front", lambda s: dam_break.front(s, dx), every),
+    case = dam_break.Params(a=WIDTH, g=G, dx=dx, tank_length=TANK / WIDTH)
+    return [Series("front", lambda s: dam_break.front(s, case), every),
             Series("height", lambda s: dam_break.back_height(s, dx), every)]
 
 

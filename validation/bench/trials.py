@@ -69,10 +69,11 @@ def speed(dx: float, threads: int, repeats: int, forms: dict) -> dict:
 def accuracy(forms: dict, coarsen: float = 1.0) -> dict:
     """The gated metrics of the two cases in each of ``forms`` (base first), and their
     relative differences; ``coarsen`` multiplies the cases' default spacing."""
+    import functools
     from dataclasses import replace
 
-    from validation.case import get_case
-    from validation.runner import build_simulation
+    from validation.case import case_metrics, get_case
+    from validation.runner import build_simulation, run_companion
 
     base, other = list(forms)
     out = {}
@@ -84,7 +85,8 @@ def accuracy(forms: dict, coarsen: float = 1.0) -> dict:
         for form, opts in forms.items():
             sim, setup = build_simulation(case, "wcsph", params, opts, None)
             res = sim.run(params.t_end, callbacks=setup.probes)
-            values = case.metrics(params, sim, setup)
+            values = case_metrics(case, params, sim, setup, functools.partial(
+                run_companion, case, "wcsph", opts, None))
             row[form] = {"status": res.status, **{m: values[m] for m in metrics}}
         row["relative_difference"] = {
             m: abs(row[other][m] - row[base][m]) / abs(row[base][m]) for m in metrics}
