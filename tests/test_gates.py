@@ -9,6 +9,8 @@ that a known failure that gets worse, or ends with another status, fails loudly,
 that passes fails as an unexpected pass until the ledger loses it.
 """
 
+import math
+
 import pytest
 
 from validation.case import case_names, get_case
@@ -39,6 +41,12 @@ def param(name: str, method: str, *rest):
                                                              raises=AssertionError))
 
 
+def within(value: float, level) -> bool:
+    """Whether ``value`` lies within a ledger level's bound; a metric that has no value
+    where the ledger recorded none is within it, as the verdict judges it."""
+    return value <= level.bound or (math.isnan(value) and math.isnan(level.value))
+
+
 def _within_known_bounds(name: str, method: str, result: dict) -> None:
     """A known failure beyond its bound, or with another status than the ledger's, raises
     a RuntimeError: not an AssertionError, so that a strict expected failure cannot
@@ -49,7 +57,7 @@ def _within_known_bounds(name: str, method: str, result: dict) -> None:
         raise RuntimeError(f"{name} {method}: {result['status']} {result['reason']}; the "
                            f"ledger expects {', '.join(sorted(statuses))}")
     worse = {m: level.quantity(result, m) for m, level, _ in known
-             if not level.quantity(result, m) <= level.bound}
+             if not within(level.quantity(result, m), level)}
     if worse:
         raise RuntimeError(f"{name} {method}: beyond the bound of a known failure: {worse}")
 

@@ -58,11 +58,14 @@ def open_client(address: str | None, workers: int, cores_per_worker: int = 1,
         return
     with dask.config.set({"distributed.scheduler.allowed-failures": 1,
                           "distributed.worker.daemon": False}):
+        # the workers' own log lines stay out of the command's output: a run's failure comes
+        # back with its result, and a heartbeat that outlives the scheduler after a signal
+        # would otherwise log an error with its traceback
         with _workers_ignore_sigint():  # the command handles Ctrl-C, and ends them
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                    resources={"cores": cores_per_worker},
                                    dashboard_address=":0" if _has_bokeh() else None,
-                                   silence_logs=logging.ERROR)
+                                   silence_logs=logging.CRITICAL)  # see below
         client = Client(cluster)
         try:
             if _has_bokeh():
