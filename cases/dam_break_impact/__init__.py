@@ -97,8 +97,8 @@ GATES = [
          "10% of the mean pressure at P1 over 3.5 <= t* <= 5.5 of the converged grid "
          "solution (interFoam's finest mesh, confirmed by Gerris): the quasi-static load "
          "of the run-up, nearly hydrostatic, which a method that moves the right amount of "
-         "water against the wall gets right; the measured mean lies 10.5% below both grid "
-         "solvers, a gap the 2D model leaves (see the case's description)"),
+         "water against the wall gets right; the measured mean lies below both converged "
+         "grid solvers, a gap the 2D model leaves (see the case's description)"),
     Gate("unfinished", 0.0,
          "Müller's method at its default rule (support 3 dx, k = (3 U)^2 = 18 g H) must "
          "finish the scene at every resolution; the surge meets the far wall at about "
