@@ -66,11 +66,12 @@ def test_the_impact_peak_is_judged_against_the_experiment_band_and_the_plateau_a
     assert "p1_peak_in_band" in failed
 
 
-def _particles(x):
+def _particles(x, volume: float):
+    """A stand-in simulation of fluid particles at ``x``, each of ``volume`` (unit density)."""
     from types import SimpleNamespace
 
     n = len(x)
-    state = SimpleNamespace(x=np.asarray(x), m=np.full(n, 1.0), rho=np.full(n, 1.0))
+    state = SimpleNamespace(x=np.asarray(x), m=np.full(n, volume), rho=np.full(n, 1.0))
     return SimpleNamespace(state=state, nf=n)
 
 
@@ -91,9 +92,7 @@ def test_the_dam_break_front_is_where_the_floor_band_is_half_water_for_particles
     xs = np.arange(0, 6 * p.a, dx / 4)
     for water, end, within in ((block, 2 * p.a, 0.1 * dx), (block + tongue, 2 * p.a, dx),
                                (block + thick, tongue[-1][0] + 0.5 * dx, 0.1 * dx)):
-        # volumes dx^2: unit mass and density scaled to the spacing
-        sim = _particles(water)
-        sim.state.m[:] = dx * dx
+        sim = _particles(water, dx * dx)
         front = band_front(xs, floor_band_fraction(sim, xs, FRONT_BAND * p.a, dx))
         assert front == pytest.approx(end, abs=within), (len(water), front)
     cells = np.arange(0.5 * dx, 6 * p.a, dx)

@@ -56,6 +56,12 @@ class Damping:
             sim.state.v[: sim.nf] *= math.exp(-sim.dt / self.tau)
 
 
+def dampings(probes) -> list:
+    """The velocity dampings among ``probes``: what a companion run and a peer code apply
+    as the main run does."""
+    return [p for p in probes if isinstance(p, Damping)]
+
+
 def fluid(sim):
     """Copies of the fluid positions, velocities, densities and pressures."""
     s, nf = sim.state, sim.nf

@@ -22,7 +22,7 @@ from sph.simulation import LOG_COLUMNS, Health, Simulation
 from validation.case import CompanionRun, case_metrics, check_gates
 from validation.diagnosis import diagnose
 from validation.params import InputError
-from validation.probes import Damping, probe_series
+from validation.probes import dampings, probe_series
 from validation.progress import Progress
 from validation.result import envelope, with_estimate, write_json
 
@@ -101,7 +101,7 @@ def run_companion(case, scheme_name: str, scheme_overrides, health, name: str, c
     applies it the same way)."""
     sim, setup = build_simulation(case, scheme_name, companion.params, scheme_overrides,
                                   health)
-    damping = [p for p in setup.probes if isinstance(p, Damping)]
+    damping = dampings(setup.probes)
     res = sim.run(companion.t_end, callbacks=damping + list(companion.probes))
     return CompanionRun(sim, res.status, res.reason, companion.probes)
 

@@ -27,7 +27,7 @@ import numpy as np
 
 from validation.case import check_gates
 from validation.params import InputError, as_dict
-from validation.probes import Damping, probe_series
+from validation.probes import dampings, probe_series
 from validation.result import envelope, write_json
 from validation.reuse import cached, code_digest
 from validation.solvers.base import Solver
@@ -258,7 +258,7 @@ class PeerSolver(Solver):
         out.mkdir(parents=True, exist_ok=True)
         settings, arrays, setup = self.scene(case, params, scheme)
         probes = setup.probes if probes is None else probes
-        damping = [p for p in setup.probes if isinstance(p, Damping)]
+        damping = dampings(setup.probes)
         settings.update(t_end=t_end, sample_times=sample_times(probes, t_end),
                         damping=[damping[0].tau, damping[0].until] if damping else None)
         (out / "scene.json").write_text(json.dumps(settings))
