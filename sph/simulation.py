@@ -44,6 +44,7 @@ class Health:
     max_kinetic_energy: float = 0.0  # bound on sum m v^2 / 2 (J, J/m in 2D); 0 means none
     escape_margin: float = 0.0  # 0 means one kernel support
     wall_tolerance: float = 0.5  # in dx: how far past a wall face a fluid particle may be
+    # (any fluid particle past a face is flagged: ``Simulation.past_wall``)
     every: int = 10
     max_steps: int = 0  # a step budget; 0 means none (status "over_budget" when hit)
 
@@ -127,6 +128,7 @@ class Simulation:
         self.step_count = 0
         self.timings: dict[str, float] = {}  # wall seconds by phase, see :meth:`phase_times`
         self._walls = self._walled_faces()
+        self.past_wall: dict = {}  # the first and the deepest fluid particle past a face
         for init in scheme.inits:
             init(self)
 
@@ -233,16 +235,29 @@ class Simulation:
 
     def _through_wall(self) -> str:
         """A reason if a fluid particle lies more than ``wall_tolerance`` dx past a face
-        that has wall particles behind it, else ''."""
-        tol = self.health.wall_tolerance * self.scheme.cfg.dx
+        that has wall particles behind it, else ''. Any depth past a face is flagged in
+        ``past_wall``: the step and time it was first seen, the deepest (in dx) and its
+        face; a sound wall model keeps every fluid particle on its side of the face."""
+        dx = self.scheme.cfg.dx
         x = self.state.x[: self.nf]
         for d, side, face in self._walls:
             beyond = (face - x[:, d]) if side < 0 else (x[:, d] - face)
             worst = float(beyond.max(initial=-np.inf))
-            if worst > tol:
+            if worst > 0.0:
+                self._flag_past_wall(d, face, worst / dx, int(np.count_nonzero(beyond > 0)))
+            if worst > self.health.wall_tolerance * dx:
                 return (f"a fluid particle passed through the wall at x{d} = {face:g} "
-                        f"({worst:.3g} beyond the face, allowed {tol:.3g})")
+                        f"({worst:.3g} beyond the face, allowed "
+                        f"{self.health.wall_tolerance * dx:.3g})")
         return ""
+
+    def _flag_past_wall(self, axis: int, face: float, depth: float, count: int) -> None:
+        flag = self.past_wall
+        if not flag:
+            flag.update(first_step=self.step_count, first_t=self.t, depth=0.0, particles=0)
+        if depth > flag["depth"]:
+            flag.update(depth=depth, face=f"x{axis} = {face:g}", at_t=self.t)
+        flag["particles"] = max(flag["particles"], count)
 
     def health_check(self, comp: float, ke: float, finite: bool) -> tuple[str, str]:
         """("", "") while the run may go on, else its (status, reason): non-finite values,

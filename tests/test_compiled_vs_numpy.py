@@ -17,9 +17,10 @@ from sph.terms import TERMS
 pytestmark = pytest.mark.unit
 
 
-def reference_adami(st, c, nf, dim, free_slip=False):
+def reference_adami(st, c, nf, dim, free_slip=False, suction=True):
     """Wall pressure, density and velocity of Adami et al. (2012), eqs. (22)-(23); the
-    free-slip velocity keeps the fluid's tangential and the wall's normal component."""
+    free-slip velocity keeps the fluid's tangential and the wall's normal component;
+    without suction the pressure is clamped at zero."""
     x, v, rho, p = st.x, st.v, st.rho, st.p
     xij, r, mask = pairs(x, c["cutoff"])
     w, _ = wendland_c2(r, c["h"], dim)
@@ -29,6 +30,7 @@ def reference_adami(st, c, nf, dim, free_slip=False):
     sump = (W * p[None, :nf]).sum(1)
     sumrx = ((W * rho[None, :nf])[..., None] * xij[nf:, :nf]).sum(1)
     pw = np.where(sumw > 0, (sump + sumrx @ g) / np.where(sumw > 0, sumw, 1), 0.0)
+    pw = pw if suction else np.maximum(pw, 0.0)
     vf = (W[..., None] * v[None, :nf]).sum(1) / np.where(sumw > 0, sumw, 1)[:, None]
     if free_slip:
         n = -sumrx / np.linalg.norm(sumrx, axis=1)[:, None]
@@ -42,17 +44,21 @@ def reference_adami(st, c, nf, dim, free_slip=False):
 
 @pytest.mark.parametrize("dim", (2, 3))
 @pytest.mark.parametrize("wall_velocity", ("no_slip", "free_slip"))
-def test_adami_wall_extrapolation(dim, wall_velocity, rng):
+@pytest.mark.parametrize("suction", (True, False))
+def test_adami_wall_extrapolation(dim, wall_velocity, suction, rng):
     from sph.builder import SchemeBuilder
     from sph.walls.dummy_adami import contribute
 
     parts, state, domain = _random_state(rng, dim)
     scheme = make_scheme("wcsph", dim=dim, dx=0.05, gravity=(0, -9.81, 0)[:dim], U=2.0,
-                         wall_velocity=wall_velocity)
+                         wall_velocity=wall_velocity, wall_suction=suction)
     b = SchemeBuilder(scheme.cfg)
     contribute(b)
     nf = parts.n_fluid
-    want = reference_adami(state, scheme.consts, nf, dim, wall_velocity == "free_slip")
+    want = reference_adami(state, scheme.consts, nf, dim, wall_velocity == "free_slip",
+                           suction)
+    raw = reference_adami(state, scheme.consts, nf, dim)["p"]
+    assert (raw < 0).any() and (raw > 0).any()  # the clamp has work to do
     _run(b.terms["walls"][0], state, domain, scheme.consts, nf, dim,
          finisher=b.finishers["walls"], targets="wall", sources="fluid")
     for field, value in want.items():

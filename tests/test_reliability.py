@@ -130,6 +130,32 @@ def test_a_fluid_particle_pushed_through_a_wall_ends_the_run_diverged(tmp_path):
     assert res.steps == 0
 
 
+def test_a_fluid_particle_just_past_a_wall_face_is_flagged_and_the_run_goes_on():
+    from validation.diagnosis import diagnose, past_wall
+    from validation.runner import build_simulation
+
+    case = get_case("dam_break")
+    params = build_params(case.Params, {"dx": case.Params().dx * 2})
+    sim, _ = build_simulation(case, "wcsph", params)
+    sim.state.x[0, 0] = -0.2 * params.dx  # past the left face, within the tolerance
+    res = sim.run(sim.t + 20 * 1e-5)
+    assert res.status == "ok" and sim.past_wall["first_step"] == 0
+    assert sim.past_wall["face"] == "x0 = 0" and sim.past_wall["depth"] > 0.1
+    line = past_wall({"diagnosis": diagnose(sim, res.log)})
+    assert line.startswith("fluid past the wall face x0 = 0 from t = 0 s (step 0)")
+
+
+def test_no_fluid_particle_past_a_wall_face_is_no_flag():
+    from validation.diagnosis import past_wall
+    from validation.runner import build_simulation
+
+    case = get_case("dam_break")
+    params = build_params(case.Params, {"dx": case.Params().dx * 2})
+    sim, _ = build_simulation(case, "wcsph", params)
+    sim.run(sim.t + 20 * 1e-5)
+    assert sim.past_wall == {} and past_wall({"diagnosis": {"past_wall": {}}}) == ""
+
+
 def test_the_kinetic_energy_bound_is_configurable_and_ends_the_run(tmp_path):
     from sph.simulation import Health
 

@@ -112,6 +112,11 @@ def cmd_run(args, argv) -> int:
         verdict = ("pass" if g["pass"] else "FAIL") if judged else \
             f"not judged: {notes[g['metric']]}"
         print(f"  gate {g['metric']} <= {g['limit']:g}: {verdict}{status}")
+    from validation.diagnosis import past_wall  # scipy: only once a run has ended
+
+    flagged = past_wall(result)
+    if flagged:
+        print(f"  flag: {flagged}")
     print(f"  wrote {out}/result.json")
     return 0 if result["status"] == "ok" else 1
 

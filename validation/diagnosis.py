@@ -11,7 +11,10 @@ reach their end time.
   scale): well above 1, the flow gained energy that gravity or the start did not give
   it;
 * the closest pair of fluid particles at the end, over dx: far below 1, particles have
-  paired up under negative pressure (the tensile instability, Swegle et al. 1995).
+  paired up under negative pressure (the tensile instability, Swegle et al. 1995);
+* a fluid particle past a wall face (``sph.simulation.Simulation.past_wall``): when it was
+  first seen, how deep the deepest went (in dx) and through which face, flagged on the
+  case page for every run, finished or not.
 """
 
 from __future__ import annotations
@@ -46,12 +49,23 @@ def diagnose(sim, log: list) -> dict:
         "tension_start": tension,
         "kinetic_energy_peak": float(peak) / scale if scale > 0 else math.nan,
         "closest_pair": closest_pair(s.x[:nf]) / cfg.dx,
+        "past_wall": dict(getattr(sim, "past_wall", {})),
     }
 
 
 def _g(value, fmt: str) -> str:
     """``value`` in ``fmt``; "not finite" for a value a run's state left as NaN (null)."""
     return "not finite" if value is None or not math.isfinite(value) else format(value, fmt)
+
+
+def past_wall(r: dict) -> str:
+    """One line for a run in which a fluid particle passed a wall face, else ''."""
+    flag = (r.get("diagnosis") or {}).get("past_wall") or {}
+    if not flag:
+        return ""
+    return (f"fluid past the wall face {flag['face']} from t = {flag['first_t']:.4g} s "
+            f"(step {flag['first_step']}); the deepest {flag['depth']:.2g} dx past it "
+            f"at t = {flag['at_t']:.4g} s, up to {flag['particles']} particles at once.")
 
 
 def sentence(r: dict) -> str:

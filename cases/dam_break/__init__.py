@@ -24,11 +24,13 @@ spacing or cell here (the finest: 1.1 mm), so a no-slip condition would put the 
 friction into one spacing, an artefact of the resolution. Measured: with no-slip walls
 wcsph's artificial viscosity brakes the water sliding down the back wall and the residual
 height errs far beyond its gate, and Gerris's front runs faster the finer its mesh.
-Found: at a/50 a few particles cross the face of the free-slip back wall near the free
-surface, where the pressure that holds them out is close to zero, and stay inside the
-wall layer, falling slowly; the highest-particle probe then reads them, and the residual
-height fails its gate there alone (the figures: the case page and the known-failure
-ledger).
+Walls that never pull (wcsph): the back wall rises above the water that drains down
+it, and the dummy walls' extrapolated pressure, p_w = (sum p_f W + g . sum rho_f x_wf W)
+/ sum W (Adami et al. 2012), is negative on its particles above the surface. Left so, the
+wall holds the last particles at its face against gravity: at a/50 they cross the face
+and slide down at a fraction of the bulk's speed, and the highest-particle probe reads
+them. A free surface at zero pressure cannot pull on a wall, so wcsph runs with
+``wall_suction`` off, p_w = max(p_w, 0) (the clamp PySPH applies to these walls).
 Runtime: about 25 s with wcsph at the default dx = a/25 on 2 cores.
 """
 
@@ -117,11 +119,11 @@ GATES = [
 ]
 
 
-# wcsph for an inviscid surge: artificial viscosity, delta-SPH without its hydrostatic
-# part (Fourtakas et al. 2019), free-slip walls (see the docstring)
 # wcsph's own choices for a surge over a dry floor: Monaghan's artificial viscosity
-# (alpha), Fourtakas et al.'s hydrostatic-corrected diffusion, free-slip walls
-WCSPH = dict(viscosity="artificial", diffusion="fourtakas", wall_velocity="free_slip")
+# (alpha), Fourtakas et al.'s hydrostatic-corrected diffusion, free-slip walls that never
+# pull on the water (see the docstring)
+WCSPH = dict(viscosity="artificial", diffusion="fourtakas", wall_velocity="free_slip",
+             wall_suction=False)
 
 
 FRONT_BAND = 0.1  # in a: the floor band whose water fraction marks the front

@@ -9,12 +9,24 @@ v~_w = v_f - ((v_f - v_w) . n) n, with n the unit vector from the wall particle 
 the fluid, -sum_f rho_f x_wf W_wf normalised (the sum the pressure already needs).
 
 The walls are fixed (a_w = 0); v_w is the prescribed wall velocity stored in ``s.v``.
+
+Where a wall rises above a free surface, the extrapolation's hydrostatic part
+g . x_wf < 0 makes p_w negative on the wall particles above the water: the wall then
+pulls the fluid near it and holds a particle at its face against gravity. With
+``wall_suction`` off, p_w = max(p_w, 0), the clamp PySPH applies to its Adami walls
+(``ClampWallPressure``): a wall under a free surface at zero pressure pushes the fluid
+and never pulls it.
 """
 
 from numba import njit
 
+from sph.config import option
 from sph.loops.model import SCALAR, TIMES_VJ, TIMES_XIJ, Finisher, Term
 from sph.walls import WALLS
+
+OPTIONS = {"wall_suction": option(True, "adami walls: the extrapolated wall pressure may be "
+                                  "negative (off: p_w = max(p_w, 0), a wall that pushes the "
+                                  "fluid and never pulls it)")}
 
 
 @njit(cache=True, inline="always")
@@ -24,7 +36,7 @@ def pair(i, j, r, xv, w, f, lap, s):
 
 @njit(cache=True, inline="always")
 def finish(i, s, p_out, rho_out, vt_out, sumw, sump, sumrx, sumv, gx, gy, gz, rho0, b_tait,
-           inv_gamma, free_slip):
+           inv_gamma, free_slip, wall_suction):
     dim = s.x.shape[1]
     if sumw > 0.0:
         g = (gx, gy, gz)
@@ -34,6 +46,8 @@ def finish(i, s, p_out, rho_out, vt_out, sumw, sump, sumrx, sumv, gx, gy, gz, rh
         p = (sump + gdot) / sumw
     else:
         p = 0.0
+    if wall_suction == 0.0:
+        p = max(p, 0.0)
     p_out[i] = p
     base = 1.0 + p / b_tait
     if base == 1.0:

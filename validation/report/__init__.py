@@ -13,7 +13,7 @@ import jinja2
 import numpy as np
 
 from validation.case import case_names, get_case, optional_part
-from validation.diagnosis import sentence
+from validation.diagnosis import past_wall, sentence
 from validation.ledger import chaotic
 from validation.references import source_of
 from validation.report import analysis as A
@@ -91,6 +91,8 @@ def case_page(name: str, runs: list, folder: Path) -> dict:
         "findings": findings(case, runs),
         "stopped": [(A.method(r), A.across(r), sentence(r)) for r in runs
                     if of(r).family == "particles" and r["status"] != "ok"],
+        "past_wall": [(A.method(r), A.across(r), past_wall(r)) for r in runs
+                      if of(r).family == "particles" and past_wall(r)],
         "sources": [source_of(t) for t in getattr(case, "REFERENCES", ())],
         "grid_solver": any(s.expresses(case) for s in grid_solvers()),
         "snapshots": snapshot_figure(name, runs, folder),
