@@ -1,15 +1,19 @@
-"""  faster at every thread count on the dam break, with the same sums to round-off.
-``muller`` — Müller, Charypar & Gross (2003), as in the seed: poly6 summation density,
+"""``muller`` — Müller, Charypar & Gross (2003), as in the seed: poly6 summation density,
 p = k (rho - rho0), mean pressure with the spiky gradient, viscosity-kernel Laplacian,
-colour-field surface tension, reflecting walls, symplectic Euler with the adaptive
-step of the limits below (a fixed step when the option ``dt`` is set). Its defaults
-follow one rule, the same for every case: a support radius of 3 dx (about 28
-neighbours in 2D, pi 3^2, against about 21 in wcsph's Wendland support of 2.6 dx) and
-k = (3 U)^2, U the scene's velocity scale (sqrt(2 g H) for a collapsing column of
-height H, so k = 18 g H; sqrt(g H) for a column at rest; sqrt(sigma / (rho R)) for a
-drop of radius R): a Mach number of 1/3 and density variations of about
-(U / c)^2 = 11% (Monaghan 1994), a soft fluid that buys the large steps interactive
-use wants; wcsph's c0 = 10 U keeps them near 1%.
+colour-field surface tension (or CSF, ``surface_tension=csf``), reflecting walls,
+symplectic Euler with the adaptive step of the limits below (a fixed step when the
+option ``dt`` is set). Its defaults follow one rule, the same for every case: a support
+radius of 3 dx (about 28 neighbours in 2D, pi 3^2, against about 21 in wcsph's Wendland
+support of 2.6 dx) and k = (3 U)^2, U the scene's velocity scale (sqrt(2 g H) for a
+collapsing column of height H, so k = 18 g H; sqrt(g H) for a column at rest;
+sqrt(sigma / (rho R)) for a drop of radius R): a Mach number of 1/3 and density
+variations of about (U / c)^2 = 11% (Monaghan 1994), a soft fluid that buys the large
+steps interactive use wants; wcsph's c0 = 10 U keeps them near 1%.
+The colour-field force, eq. (19), f = -sigma lap(c) n / |n|, takes -lap(c) / |n| for the
+curvature; where only the fluid carries the colour, lap(c) at the surface is the second
+derivative across the fluid's half of the interface, of order 1 / h, not the curvature
+1 / R, so the pull on a drop's rim grows as the support shrinks. CSF's
+kappa = -div(n / |n|) does not carry that term.
 """
 
 from __future__ import annotations
@@ -56,9 +60,7 @@ def muller(cfg):
         parts.continuity(b, replace(cfg, kernel=cfg.pressure_kernel))
     EOS.get(cfg.eos)(b)
     WALLS.get(cfg.walls)(b)
-    if cfg.sigma > 0 and cfg.surface_tension != "none":
-        parts.colour_pass(b)
-        parts.colour_update(b, h)
+    parts.surface_tension(b, h)
     b.add_term("forces", TERMS.get("mean_pressure")(cfg))
     viscous = parts.viscosity(b)
     parts.gravity(b)
