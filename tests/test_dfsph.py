@@ -16,7 +16,8 @@ from validation.runner import build_simulation, run_sph
 pytestmark = pytest.mark.unit
 
 
-def test_projected_jacobi_step_matches_numpy(rng):
+@pytest.mark.parametrize("clamp", (True, False))
+def test_projected_jacobi_step_matches_numpy(rng, clamp):
     n, nf, rho0, dt = 40, 30, 1000.0, 1e-3
     rho = rho0 * (1 + 0.01 * rng.standard_normal(n))
     drho = 10 * rng.standard_normal(n)
@@ -24,13 +25,15 @@ def test_projected_jacobi_step_matches_numpy(rng):
     total = np.where(rng.random(n) < 0.5, rng.random(n), 0.0)
     before = total.copy()
     e = rho[:nf] - rho0 + dt * drho[:nf]
-    active = (e > 0) | (before[:nf] > 0)
+    active = (e > 0) | (before[:nf] > 0) | (not clamp)
     want = np.abs(np.where(active, e, 0)).sum() / (nf * rho0)
-    assert math.isclose(solver.residual(rho, drho, total, nf, rho0, dt, 1.0), want,
-                        rel_tol=1e-12)
+    assert math.isclose(solver.residual(rho, drho, total, nf, rho0, dt, 1.0, clamp=clamp),
+                        want, rel_tol=1e-12)
     kappa = np.zeros(n)
-    solver.increment(rho, drho, alpha, kappa, total, nf, rho0, dt, 1.0, 0.5)
-    new = np.maximum(before[:nf] + 0.5 * e * alpha[:nf] / dt**2, 0)
+    solver.increment(rho, drho, alpha, kappa, total, nf, rho0, dt, 1.0, 0.5, clamp)
+    new = before[:nf] + 0.5 * e * alpha[:nf] / dt**2
+    new = np.maximum(new, 0) if clamp else new
+    assert clamp or (new < 0).any()  # unclamped, some totals go negative
     np.testing.assert_allclose(total[:nf], new, rtol=1e-13, atol=1e-300)
     np.testing.assert_allclose(kappa[:nf], new - before[:nf], rtol=1e-12, atol=1e-14)
     assert np.array_equal(total[nf:], before[nf:])

@@ -131,7 +131,7 @@ def _run_job(case, solver, params, args):
         size = solver.parse_size(text) if text else solver.default_size(case)
     job = solver.job(case.NAME, args.scheme, size, _own_options(solver, args))
     out = args.out or job.out + params_suffix(case, params)
-    return dataclasses.replace(job, out=str(out))
+    return dataclasses.replace(job, out=str(out), pilot=True)
 
 
 def _preflight(case, params, solver, job, args):

@@ -17,7 +17,11 @@ wall time, and the refusal of a run that cannot finish.
 * Compilation: the generated loops the scheme's passes use that Numba's cache does not
   hold yet (:func:`sph.loops.cache.uncached_lines`), at a cost per line of source.
 * An implicit scheme's solve: the mean iterations per step of the latest finished run of
-  the same case and scheme, where there is one, each at ``ITERATION_COST`` of a step.
+  the same case and scheme, where there is one, each at ``ITERATION_COST`` of a step;
+  for a first run on its own (the run command), of a pilot: the run's own set-up for its
+  first ``PILOT_STEPS`` steps (:func:`pilot_iterations`; it compiles what the run then
+  loads from the cache, so a first dry run of such a scheme takes that compilation).
+  A suite's runs are estimated together before any starts and take no pilot.
 
 A ``MemoryError`` while the particles are made is a refusal too, with the size asked.
 """
@@ -46,6 +50,8 @@ COMPILE_S_PER_LINE = 0.02
 # the dfsph runs at the gate resolution of a full validate here (the column at 84
 # iterations a step, the dam break and the impact at 25, Poiseuille at none)
 ITERATION_COST = 0.45
+PILOT_STEPS = 10  # a first implicit run's pilot: the column at rest needs 55 iterations on
+# its first step and 84 a step over its whole run at H/30; the dam break 20 to 26
 BASE_MEMORY = 300 * 2**20  # a process with NumPy, Numba and the compiled passes loaded
 PROBE_MEMORY = 2 * 2**30  # at most this much for the coarse set-ups of an estimate
 BENCH = Path("reports") / "bench.json"
@@ -192,10 +198,12 @@ def iterations_seen(paths) -> float | None:
 
 
 def sph_estimate(case, scheme: str, params, options: dict | None = None,
-                 history=None) -> dict:
+                 history=None, pilot: bool = False) -> dict:
     """The estimate of an SPH run (see the module docstring); ``history()``, where the
     scheme iterates a solve, gives the mean solver iterations per step of an earlier run
-    of the same case and scheme (None: none); it is not called for the other schemes."""
+    of the same case and scheme (None: none); it is not called for the other schemes.
+    With ``pilot`` (a run on its own), a scheme that iterates and has no such run
+    measures its iterations with :func:`pilot_iterations`."""
     from sph.schemes import make_scheme
 
     n, setup = _probe(case, params, scheme, options)
@@ -218,12 +226,34 @@ def sph_estimate(case, scheme: str, params, options: dict | None = None,
     rate, per, source = _bench_rates(dim, n)
     compile_s = COMPILE_S_PER_LINE * uncompiled_lines(built, dim, setup.domain)
     iterations = history() if history and built.solver_passes else None
+    piloted = {}
+    if pilot and built.solver_passes and iterations is None:
+        iterations, pilot_s = pilot_iterations(case, scheme, params, options)
+        compile_s = COMPILE_S_PER_LINE * uncompiled_lines(built, dim, setup.domain)
+        piloted = {"pilot_iterations": iterations, "pilot_s": pilot_s}
     solve = 1.0 + ITERATION_COST * (iterations or 0.0)
     return {"particles": n, "steps": steps,
             "memory_bytes": BASE_MEMORY + n * per,
             "wall_s": START_S + compile_s
             + n * steps * rate * _pairs_factor(built, scheme) * solve,
-            "compile_s": compile_s, "source": source}
+            "compile_s": compile_s, "source": source, **piloted}
+
+
+def pilot_iterations(case, scheme: str, params, options: dict | None = None):
+    """(the mean solver iterations per step, the seconds it took) of the run's own set-up
+    over its first ``PILOT_STEPS`` steps (0 iterations where the pilot stops at once)."""
+    import time
+
+    from validation.runner import build_simulation
+
+    t0 = time.perf_counter()
+    sim, _ = build_simulation(case, scheme, params, options)
+    sim.health.max_steps = PILOT_STEPS
+    res = sim.run(params.t_end)
+    width = len(sim.scheme.log_columns)
+    rows = [row[-width:] for row in res.log] if width else []
+    mean = sum(map(sum, rows)) / len(rows) if rows else 0.0
+    return float(mean), time.perf_counter() - t0
 
 
 def uncompiled_lines(built, dim: int, domain) -> int:

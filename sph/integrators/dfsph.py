@@ -26,6 +26,11 @@ the answer of the last step; the condition is SPlisHSPlasH's). Without the condi
 droplet that flew off the impact case's surge kept the stiffness it had in the bulk,
 which the bulk's mean error never called back, and its next contact multiplied the
 kinetic energy by 60 in one step.
+With ``solver_clamp`` off, the constraint is two-sided: the totals may fall below 0 and
+every particle's error counts, for a fluid that fills its domain (a periodic square,
+a closed box), where an expanded particle must be pulled back as a compressed one is
+pushed: one-sided, such a fluid only ever pushes, and its density drifts until the
+solver hits its cap every step.
 A solver that ends at ``max_iterations`` above its tolerance counts as unconverged;
 when more than ``unconverged_fraction`` of the steps (after the first 200) are, the run
 ends ``diverged``.
@@ -34,8 +39,13 @@ ends ``diverged``.
 import numpy as np
 from numba import njit, prange
 
+from sph.config import option
 from sph.integrators import INTEGRATORS
 from sph.updates import drift, kick
+
+OPTIONS = {"solver_clamp": option(True, "dfsph: each total stiffness stays >= 0, so a free "
+                                  "surface pulls on nothing (off: a two-sided constraint, "
+                                  "for a fluid that fills its domain)")}
 
 RELAXATION = 0.5  # omega above
 GRACE_STEPS = 200  # steps before the unconverged share is judged: the start from the
@@ -50,43 +60,48 @@ def error(rho, drho, i, rho0, dt, with_rho):
 
 
 @njit(cache=True, parallel=True)
-def residual_terms(rho, drho, total, out, nf, rho0, dt, with_rho):
+def residual_terms(rho, drho, total, out, nf, rho0, dt, with_rho, clamp):
     """out_i = |e_i| / rho0, e_i = with_rho (rho_i - rho0) + dt drho_i, where the constraint
-    is active (e_i > 0, or a total stiffness > 0 to give back), else 0."""
+    is active (e_i > 0, or a total stiffness > 0 to give back; everywhere unclamped),
+    else 0."""
     for i in prange(nf):
         e = error(rho, drho, i, rho0, dt, with_rho)
-        out[i] = abs(e) / rho0 if (e > 0.0 or total[i] > 0.0) else 0.0
+        active = e > 0.0 or total[i] > 0.0 or not clamp
+        out[i] = abs(e) / rho0 if active else 0.0
 
 
-def residual(rho, drho, total, nf, rho0, dt, with_rho, scratch=None) -> float:
+def residual(rho, drho, total, nf, rho0, dt, with_rho, scratch=None, clamp=True) -> float:
     """The mean of :func:`residual_terms` over the fluid. The sum is NumPy's over the
     array, in the same order on any number of threads, so that the iteration count, and
     with it the run, does not depend on the thread count."""
     out = np.empty(nf) if scratch is None else scratch[:nf]
-    residual_terms(rho, drho, total, out, nf, rho0, dt, with_rho)
+    residual_terms(rho, drho, total, out, nf, rho0, dt, with_rho, clamp)
     return float(np.sum(out)) / max(nf, 1)
 
 
 @njit(cache=True, parallel=True)
-def increment(rho, drho, alpha, kappa, total, nf, rho0, dt, with_rho, omega):
-    """kappa_i = the projected increment max(total_i + omega e_i alpha_i / dt^2, 0) - total_i,
-    added into total_i."""
+def increment(rho, drho, alpha, kappa, total, nf, rho0, dt, with_rho, omega, clamp):
+    """kappa_i = the projected increment max(total_i + omega e_i alpha_i / dt^2, 0) - total_i
+    (not projected unclamped), added into total_i."""
     inv = omega / (dt * dt)
     for i in prange(nf):
         e = error(rho, drho, i, rho0, dt, with_rho)
-        new = max(total[i] + inv * e * alpha[i], 0.0)
+        new = total[i] + inv * e * alpha[i]
+        if clamp:
+            new = max(new, 0.0)
         kappa[i] = new - total[i]
         total[i] = new
 
 
 @njit(cache=True, parallel=True)
-def warm_start(rho, drho, kappa, total, nf, rho0, dt, with_rho):
+def warm_start(rho, drho, kappa, total, nf, rho0, dt, with_rho, clamp):
     """kappa_i = total_i where particle i is predicted to compress (e_i > 0), else 0 (and
     its total with it): a particle that moves apart, or is alone, keeps no stiffness
-    from the last step that the bulk's mean error would never call back."""
+    from the last step that the bulk's mean error would never call back. Unclamped,
+    every particle keeps its total."""
     for i in prange(nf):
         e = error(rho, drho, i, rho0, dt, with_rho)
-        if e <= 0.0:
+        if e <= 0.0 and clamp:
             total[i] = 0.0
         kappa[i] = total[i]
 
@@ -104,6 +119,7 @@ class DivergenceFree:
     def __init__(self, cfg):
         self.cfg = cfg
         self.cap = int(cfg.max_iterations)
+        self.clamp = bool(cfg.value("solver_clamp"))
         self.unconverged = 0
         self.scratch = np.empty(0)
 
@@ -119,20 +135,21 @@ class DivergenceFree:
         if self.scratch.shape[0] < nf:
             self.scratch = np.empty(nf)
         sim.solve("drho")
-        warm_start(s.rho, s.drho, s.kappa, total, nf, rho0, dt, with_rho)
-        moved = bool(np.any(total[:nf]))
+        warm_start(s.rho, s.drho, s.kappa, total, nf, rho0, dt, with_rho, self.clamp)
+        moved = bool(np.any(total[:nf] != 0.0))
         if moved:
             self._apply(sim, dt)
         it = 0
         while True:
             if moved:
                 sim.solve("drho")  # the rate of the velocities the last kick left
-            if residual(s.rho, s.drho, total, nf, rho0, dt, with_rho, self.scratch) <= tol:
+            if residual(s.rho, s.drho, total, nf, rho0, dt, with_rho, self.scratch,
+                        self.clamp) <= tol:
                 return it, True
             if it == self.cap:
                 return it, False
             increment(s.rho, s.drho, s.alpha, s.kappa, total, nf, rho0, dt, with_rho,
-                      RELAXATION)
+                      RELAXATION, self.clamp)
             self._apply(sim, dt)
             moved = True
             it += 1

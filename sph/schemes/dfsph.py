@@ -66,9 +66,11 @@ def calibrate_lattice(sim) -> None:
 
 
 def warm_from_pressure(sim) -> None:
-    """Start the density solver from the initial pressure: kappa = p / rho."""
+    """Start the density solver from the initial pressure: kappa = p / rho (its positive
+    part where the solver keeps each stiffness >= 0, ``solver_clamp``)."""
     s, nf = sim.state, sim.nf
-    s.kappa_d[:nf] = np.maximum(s.p[:nf], 0.0) / s.rho[:nf]
+    p = s.p[:nf] if not sim.scheme.cfg.value("solver_clamp") else np.maximum(s.p[:nf], 0.0)
+    s.kappa_d[:nf] = p / s.rho[:nf]
 
 
 @add_scheme("dfsph", DFSPH_DEFAULTS, engineering=True)

@@ -79,7 +79,9 @@ class PySPH(PeerSolver):
             ("wendland", cfg.hdx, 2.0)
         settings = {"dx": params.dx, "kernel": kernel, "hdx": hdx, "rho0": cfg.rho0,
                     "nu": cfg.nu,
-                    "c0": cfg.c0_factor * cfg.U, "gamma": cfg.gamma, "alpha": cfg.alpha,
+                    "c0": cfg.c0_factor * cfg.U, "gamma": cfg.gamma,
+                    # the same method: artificial viscosity only where this suite's has it
+                    "alpha": cfg.alpha if cfg.viscosity == "artificial" else 0.0,
                     "delta": cfg.delta, "sigma": cfg.sigma,
                     "gravity": list(cfg.gravity), "g": math.hypot(*cfg.gravity),
                     "t_end": params.t_end, "lo": list(setup.domain.lo),

@@ -89,8 +89,8 @@ class OwnSPH(Solver):
         def history():
             return iterations_seen(mine.parent.glob(f"{mine.name[:-1]}*/result.json"))
 
-        return dict(sph_estimate(case, job.scheme, params, job.scheme_overrides, history),
-                    solver=self.name)
+        return dict(sph_estimate(case, job.scheme, params, job.scheme_overrides, history,
+                                 pilot=job.pilot), solver=self.name)
 
     def execute(self, job: Job, case, params, estimate: dict | None) -> tuple:
         import numba

@@ -172,10 +172,15 @@ def app_class(s, arrays, name, pipe):
             return tension_equations(s) if name == "csf" else super().create_equations()
 
         def create_domain(self):
-            lo, hi = s["lo"], s["hi"]
-            if not s["periodic"][0]:
+            lo, hi, periodic = s["lo"], s["hi"], s["periodic"]
+            if not any(periodic):
                 return None
-            return DomainManager(xmin=lo[0], xmax=hi[0], periodic_in_x=True)
+            bounds = {}
+            for axis, name in enumerate("xy"):
+                if periodic[axis]:
+                    bounds.update({f"{name}min": lo[axis], f"{name}max": hi[axis],
+                                   f"periodic_in_{name}": True})
+            return DomainManager(**bounds)
 
         def create_particles(self):
             if name == "csf":

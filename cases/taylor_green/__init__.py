@@ -1,0 +1,168 @@
+"""The decaying Taylor-Green vortex in a periodic square (Taylor & Green 1937).
+
+Physics: u = -U e^(b t) cos(2 pi x / L) sin(2 pi y / L), v = U e^(b t) sin(2 pi x / L)
+cos(2 pi y / L), b = -8 pi^2 nu / L^2, an exact solution of the Navier-Stokes equations
+whose pressure, -rho U^2 e^(2 b t) (cos(4 pi x / L) + cos(4 pi y / L)) / 4, holds the
+vortices' rotation (``analytic.py``). Re = U L / nu = 100 by default (``--set Re=...``):
+the speed falls to e^(2 b) = 21% of U by t = 2 L / U. The particles start on a square
+lattice with the exact velocity and pressure (the density from the pressure through the
+scheme's equation of state).
+Reference: the exact decay rate b of the largest speed and 2 b of the kinetic energy,
+fitted over 0 <= t <= t_end, and the exact field at t_end.
+Modelled: pressure and laminar viscosity (Morris et al. 1997 in wcsph and dfsph), no
+walls, gravity or free surface; nothing in the flow needs artificial viscosity, and the
+delta-SPH diffusion of wcsph acts on the density alone. dfsph holds its density
+constraint two-sided (``solver_clamp`` off): the fluid fills the square, so an expanded
+particle must be pulled back as a compressed one is pushed. The same vortex is the first
+test of PySPH's ``taylor_green`` example and of Adami et al. (2013).
+Disorder: the vortex stretches the lattice along its stagnation lines; where the
+pressure is negative (the vortex cores, at zero background pressure) a compressible
+scheme's particles may cluster (the tensile instability). The spread of the nearest-
+neighbour distance at the end measures how far the lattice has come apart.
+Runtime: about 10 s with wcsph at the default dx = L/50 on 2 cores.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from sph import Domain
+from sph.particles import block
+from validation.case import Gate, Metrics, Setup, scheme_options
+from validation.geometry import lattice_smoothing
+from validation.params import require_positive, require_resolution
+from validation.probes import Series, probe_series
+
+from .analytic import decay_rate, pressure, velocity
+
+NAME = "taylor_green"
+ORDER = 25  # place in lists and the report's navigation
+SCALE = "L"  # the length resolutions are counted across
+PRIMARY = "decay_error"  # the error the convergence and cost charts use
+FREE_SURFACE = False  # nothing to see in particle snapshots of a full square
+SWEEP = (2.0, 1.0, 0.5)  # dx factors of the sweep: L/25, L/50 (gated), L/100
+SWEEP_QUICK = (2.0, 1.5, 1.0)  # L/25 to L/50
+METRICS = {
+    "decay_error": "|fitted decay rate of the largest speed - b| / |b|, b = -8 pi^2 / Re",
+    "ke_decay_error": "|fitted decay rate of the kinetic energy - 2 b| / |2 b|",
+    "decay_ratio": "fitted decay rate of the largest speed over b (1: exact; 2: twice as "
+                   "fast)",
+    "ke_decay_ratio": "fitted decay rate of the kinetic energy over 2 b",
+    "velocity_l1": "sum |v - v_exact| / sum |v_exact| over the particles at t_end",
+    "neighbour_spread": "standard deviation of the nearest-neighbour distance at t_end, "
+                        "over dx (0 on the start lattice)",
+}
+
+
+@dataclass(frozen=True)
+class Params:
+    L: float = 1.0
+    U: float = 1.0
+    Re: float = 100.0
+    rho0: float = 1.0
+    dx: float = 1.0 / 50
+    t_end: float = 2.0
+    hdx: float = 1.5  # Wendland C2 h/dx: at 1.3 the lattice makes the Laplacian 2.6% weak
+
+    @property
+    def nu(self) -> float:
+        return self.U * self.L / self.Re
+
+    def check(self):
+        require_positive(self, "L", "U", "Re", "rho0", "dx", "t_end", "hdx")
+        require_resolution("L", self.L, self.dx, 8)
+
+
+GATES = [
+    Gate("decay_error", 0.05,
+         "the exact rate b = -8 pi^2 / Re within 5%: the Morris Laplacian is second order "
+         "on an ordered set of particles, and a vortex whose particles stay ordered decays "
+         "at the viscous rate; a scheme that adds dissipation (artificial viscosity, "
+         "particle noise) decays faster, one with none decays at zero"),
+    Gate("ke_decay_error", 0.05,
+         "the kinetic energy's exact rate 2 b within 5%, the same budget as the largest "
+         "speed: the energy is the whole field's, not one particle's"),
+    Gate("velocity_l1", 0.05,
+         "the field at t_end within 5% of the exact one in L1: an error in the rate "
+         "alone of 5% over b t_end = -1.6 leaves an amplitude error of 8%, so this bounds "
+         "the shape of the vortices too"),
+]
+
+
+def max_speed(sim) -> float:
+    v = sim.state.v[: sim.nf]
+    return float(np.sqrt(np.max(np.sum(v * v, axis=1))))
+
+
+def kinetic_energy(sim) -> float:
+    s, nf = sim.state, sim.nf
+    return float(0.5 * np.sum(s.m[:nf] * np.sum(s.v[:nf] ** 2, axis=1)))
+
+
+def setup(p: Params, scheme: str, options: dict | None = None) -> Setup:
+    fluid = block((0.0, 0.0), (p.L, p.L), p.dx, p.rho0)
+    x, y = fluid.x[:, 0], fluid.x[:, 1]
+    fluid.v[:] = velocity(x, y, 0.0, p.U, p.nu, p.L)
+    fluid.p[:] = pressure(x, y, 0.0, p.U, p.nu, p.L, p.rho0)
+    interval = p.t_end / 40
+    opts = scheme_options(scheme, dict(rho0=p.rho0, nu=p.nu, U=p.U, walls="none"),
+                          {"wcsph": dict(viscosity="laminar",
+                                         **lattice_smoothing(scheme, p.hdx)),
+                           "dfsph": dict(solver_clamp=False)})
+    return Setup(particles=fluid,
+                 domain=Domain(lo=(0.0, 0.0), hi=(p.L, p.L), periodic=(True, True)),
+                 scheme_options=opts,
+                 probes=[Series("max_speed", max_speed, interval),
+                         Series("kinetic_energy", kinetic_energy, interval)],
+                 notes={"Re": p.Re, "b": decay_rate(p.nu, p.L)},
+                 start_at_pressure=True)
+
+
+def fitted_rate(t, y) -> float:
+    """The slope of ln y against t, least squares over every sample with y > 0."""
+    t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float)
+    keep = np.isfinite(y) & (y > 0)
+    return float(np.polyfit(t[keep], np.log(y[keep]), 1)[0]) if keep.sum() >= 3 else math.nan
+
+
+def score_series(p: Params, series: dict, grid: dict | None = None) -> Metrics:
+    """The decay-rate errors of the largest speed and of the kinetic energy, from the
+    series of any solver, fitted over the whole run."""
+    b = decay_rate(p.nu, p.L)
+    out, why = {}, {}
+    for key, name, exact in (("decay", "max_speed", b), ("ke_decay", "kinetic_energy", 2 * b)):
+        s = series.get(name) or {}
+        t, y = s.get("t", []), s.get("y", [])
+        rate = fitted_rate(t, y) if len(t) >= 3 else math.nan
+        if math.isfinite(rate) and t[-1] < 0.5 * p.t_end:
+            rate, why[f"{key}_error"] = math.nan, (f"the series ends at t = {t[-1]:.3g}, "
+                                                   "before half of t_end")
+        elif not math.isfinite(rate):
+            why[f"{key}_error"] = f"fewer than three positive samples of {name} to fit to"
+        out[f"{key}_error"] = abs(rate - exact) / abs(exact)
+        out[f"{key}_ratio"] = rate / exact
+        if f"{key}_error" in why:
+            why[f"{key}_ratio"] = why[f"{key}_error"]
+    return Metrics(out, why)
+
+
+def field_errors(p: Params, x, v, t: float, dx: float) -> dict:
+    """The L1 error of the velocity field against the exact one at t, and the spread of
+    the nearest-neighbour distance (periodic) over dx, of the points x with velocities v."""
+    exact = velocity(x[:, 0], x[:, 1], t, p.U, p.nu, p.L)
+    l1 = float(np.sum(np.linalg.norm(v - exact, axis=1)) /
+               np.sum(np.linalg.norm(exact, axis=1)))
+    tree = cKDTree(np.mod(x, p.L), boxsize=p.L)
+    d, _ = tree.query(np.mod(x, p.L), k=2)
+    return {"velocity_l1": l1, "neighbour_spread": float(np.std(d[:, 1]) / dx)}
+
+
+def metrics(p: Params, sim, setup: Setup) -> Metrics:
+    out = score_series(p, probe_series(setup.probes))
+    s, nf = sim.state, sim.nf
+    out.update(field_errors(p, s.x[:nf], s.v[:nf], sim.t, p.dx))
+    return out
