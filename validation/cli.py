@@ -131,7 +131,7 @@ def _run_job(case, solver, params, args):
         size = solver.parse_size(text) if text else solver.default_size(case)
     job = solver.job(case.NAME, args.scheme, size, _own_options(solver, args))
     out = args.out or job.out + params_suffix(case, params)
-    return dataclasses.replace(job, out=str(out), pilot=True)
+    return dataclasses.replace(job, out=str(out))
 
 
 def _preflight(case, params, solver, job, args):
@@ -139,10 +139,13 @@ def _preflight(case, params, solver, job, args):
     the memory available or the given bounds is refused with a one-line error."""
     from validation.preflight import describe, refusal
 
+    bounds = bound("--max-wall", args.max_wall), bound("--max-memory", args.max_memory)
     estimate = solver.estimate(case, params, job)
+    if estimate.get("iterations_from") == "none" and not args.dry_run and \
+            not refusal(estimate, *bounds):  # a pilot only for a run that may start
+        estimate = solver.estimate(case, params, dataclasses.replace(job, pilot=True))
     print(describe(estimate), flush=True)
-    why = refusal(estimate, bound("--max-wall", args.max_wall),
-                  bound("--max-memory", args.max_memory))
+    why = refusal(estimate, *bounds)
     if why:
         verb = "it would be refused" if args.dry_run else "refused"
         raise InputError(f"{case.NAME}: {verb} before it started: {why}")

@@ -18,10 +18,11 @@ wall time, and the refusal of a run that cannot finish.
   hold yet (:func:`sph.loops.cache.uncached_lines`), at a cost per line of source.
 * An implicit scheme's solve: the mean iterations per step of the latest finished run of
   the same case and scheme, where there is one, each at ``ITERATION_COST`` of a step;
-  for a first run on its own (the run command), of a pilot: the run's own set-up for its
-  first ``PILOT_STEPS`` steps (:func:`pilot_iterations`; it compiles what the run then
-  loads from the cache, so a first dry run of such a scheme takes that compilation).
-  A suite's runs are estimated together before any starts and take no pilot.
+  for a first run on its own (the run command) that its memory and bounds let start, of
+  a pilot: the run's own set-up for its first ``PILOT_STEPS`` steps
+  (:func:`pilot_iterations`; it compiles what the run then loads from the cache). A dry
+  run, and a suite's runs, estimated together before any starts, take no pilot
+  (``iterations_from`` says which).
 
 A ``MemoryError`` while the particles are made is a refusal too, with the size asked.
 """
@@ -226,11 +227,13 @@ def sph_estimate(case, scheme: str, params, options: dict | None = None,
     rate, per, source = _bench_rates(dim, n)
     compile_s = COMPILE_S_PER_LINE * uncompiled_lines(built, dim, setup.domain)
     iterations = history() if history and built.solver_passes else None
-    piloted = {}
+    piloted = {"iterations_from": "history" if iterations is not None else "none"} \
+        if built.solver_passes else {}
     if pilot and built.solver_passes and iterations is None:
         iterations, pilot_s = pilot_iterations(case, scheme, params, options)
         compile_s = COMPILE_S_PER_LINE * uncompiled_lines(built, dim, setup.domain)
-        piloted = {"pilot_iterations": iterations, "pilot_s": pilot_s}
+        piloted = {"iterations_from": "pilot", "pilot_iterations": iterations,
+                   "pilot_s": pilot_s}
     solve = 1.0 + ITERATION_COST * (iterations or 0.0)
     return {"particles": n, "steps": steps,
             "memory_bytes": BASE_MEMORY + n * per,
