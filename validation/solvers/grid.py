@@ -14,7 +14,6 @@ import json
 from pathlib import Path
 
 from validation.case import (
-    RUN_METRICS,
     case_names,
     get_case,
     optional_part,
@@ -195,13 +194,15 @@ class GridSolver(Solver):
 def rescored(case, run: dict, grid: dict | None = None) -> dict:
     """``run`` with its metrics computed again from its stored probe series by the case's
     ``score_series`` (as the case defines them now; ``grid`` is the grid reference's
-    series), unchanged when the case scores fields rather than series. The metrics every
-    run has (``RUN_METRICS``, such as ``unfinished``) are kept: series do not give them."""
+    series), unchanged when the case scores fields rather than series. The metrics the
+    series do not give are kept with their notes: those every run has (``RUN_METRICS``,
+    such as ``unfinished``) and those a case measures on the fields at the end."""
     score = getattr(case, "score_series", None)
     if score is None or run.get("status") != "ok" or not run.get("series"):
         return run
     names = set(case.Params.__dataclass_fields__)
     params = build_params(case.Params, {k: v for k, v in run["params"].items() if k in names})
     metrics, notes = split_metrics(score(params, run["series"], grid))
-    metrics.update({k: run["metrics"][k] for k in RUN_METRICS if k in run.get("metrics", {})})
-    return dict(run, metrics=metrics, metric_notes=notes)
+    own = {k: v for k, v in run.get("metrics", {}).items() if k not in metrics}
+    kept = {k: v for k, v in run.get("metric_notes", {}).items() if k in own}
+    return dict(run, metrics={**metrics, **own}, metric_notes={**notes, **kept})
