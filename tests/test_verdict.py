@@ -279,3 +279,27 @@ def test_a_peer_run_at_another_resolution_is_no_second_opinion():
     [finer] = [g for r in judged if r["solver"] == "sph" and V.across(r) == 60
                for g in r["gates"]]
     assert finer["counts"] and not finer["pass"] and finer["peer_result"] is None
+
+
+def test_a_run_scored_again_from_its_series_keeps_what_it_measured_on_its_fields():
+    """The Taylor-Green vortex scores its decay from its series and its L1 error and
+    disorder from the particles at the end: scored again from the series, the run keeps
+    the latter, with their notes, and takes the series' values anew."""
+    from validation.solvers.grid import rescored
+
+    case = get_case("taylor_green")
+    p = case.Params()
+    t = [0.05 * k for k in range(41)]
+    series = {"max_speed": {"t": t, "y": [math.exp(-1.5 * s) for s in t]},
+              "kinetic_energy": {"t": t, "y": [math.exp(-3.0 * s) for s in t]}}
+    run = {"status": "ok", "series": series, "params": {"dx": p.dx, "Re": p.Re},
+           "metrics": {"decay_error": 9.0, "velocity_l1": 0.3, "neighbour_spread": 0.1,
+                       "unfinished": 0.0},
+           "metric_notes": {"neighbour_spread": "as measured"}}
+    again = rescored(case, run)
+    b = -8 * math.pi**2 / p.Re
+    assert again["metrics"]["decay_error"] == pytest.approx(abs(-1.5 - b) / abs(b))
+    assert {k: again["metrics"][k] for k in ("velocity_l1", "neighbour_spread",
+                                              "unfinished")} == \
+        {"velocity_l1": 0.3, "neighbour_spread": 0.1, "unfinished": 0.0}
+    assert again["metric_notes"]["neighbour_spread"] == "as measured"
