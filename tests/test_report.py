@@ -37,7 +37,8 @@ def test_the_peers_are_second_opinions_paired_with_their_methods(quick_report):
     data = json.loads((work / "reports" / "results.json").read_text())
     peers = [r for r in data["runs"] if r["solver"] == "pysph"]
     assert {r["case"] for r in peers} == {"hydrostatic_column", "poiseuille", "dam_break",
-                                          "dam_break_impact", "droplet_oscillation"}
+                                          "dam_break_impact", "droplet_oscillation",
+                                          "taylor_green"}
     assert not any(g.get("counts") for r in peers for g in r["gates"])
     pairs = {(c["case"], tuple(c["methods"])) for c in data["peer_check"]}
     assert ("hydrostatic_column", ("sph-wcsph", "pysph-wcsph")) in pairs

@@ -244,13 +244,22 @@ def sph_estimate(case, scheme: str, params, options: dict | None = None,
 
 def pilot_iterations(case, scheme: str, params, options: dict | None = None):
     """(the mean solver iterations per step, the seconds it took) of the run's own set-up
-    over its first ``PILOT_STEPS`` steps (0 iterations where the pilot stops at once)."""
+    over its first ``PILOT_STEPS`` steps (0 iterations where the pilot stops at once). It
+    builds the simulation as ``validation.runner.build_simulation`` does, without
+    importing the runner, which reaches this module through ``validation.result``."""
     import time
 
-    from validation.runner import build_simulation
+    from sph.eos import start_at_pressure
+    from sph.schemes import make_scheme
+    from sph.simulation import Simulation
 
     t0 = time.perf_counter()
-    sim, _ = build_simulation(case, scheme, params, options)
+    setup = case.setup(params, scheme, dict(options or {}))
+    setup.scheme_options.update(options or {})
+    built = make_scheme(scheme, dim=setup.domain.dim, dx=params.dx, **setup.scheme_options)
+    if setup.start_at_pressure:
+        start_at_pressure(setup.particles, built.consts)
+    sim = Simulation(setup.particles, built, setup.domain)
     sim.health.max_steps = PILOT_STEPS
     res = sim.run(params.t_end)
     width = len(sim.scheme.log_columns)
