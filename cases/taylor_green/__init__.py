@@ -150,19 +150,34 @@ def score_series(p: Params, series: dict, grid: dict | None = None) -> Metrics:
     return Metrics(out, why)
 
 
-def field_errors(p: Params, x, v, t: float, dx: float) -> dict:
-    """The L1 error of the velocity field against the exact one at t, and the spread of
-    the nearest-neighbour distance (periodic) over dx, of the points x with velocities v."""
+def velocity_l1(p: Params, x, v, t: float) -> float:
+    """sum |v - v_exact| / sum |v_exact| over the points x with velocities v at time t."""
     exact = velocity(x[:, 0], x[:, 1], t, p.U, p.nu, p.L)
-    l1 = float(np.sum(np.linalg.norm(v - exact, axis=1)) /
-               np.sum(np.linalg.norm(exact, axis=1)))
+    return float(np.sum(np.linalg.norm(v - exact, axis=1)) /
+                 np.sum(np.linalg.norm(exact, axis=1)))
+
+
+def neighbour_spread(p: Params, x, dx: float) -> float:
+    """The standard deviation of each point's distance to its nearest neighbour in the
+    periodic square, over dx."""
     tree = cKDTree(np.mod(x, p.L), boxsize=p.L)
     d, _ = tree.query(np.mod(x, p.L), k=2)
-    return {"velocity_l1": l1, "neighbour_spread": float(np.std(d[:, 1]) / dx)}
+    return float(np.std(d[:, 1]) / dx)
+
+
+def grid_metrics(p: Params, series: dict, xy, v, t: float) -> Metrics:
+    """A grid solver's metrics: the decays from its series, the L1 error of its cell
+    velocities v at the centres xy at t; a grid has no particles to spread."""
+    out = score_series(p, series)
+    out["velocity_l1"] = velocity_l1(p, xy, v, t)
+    out["neighbour_spread"] = math.nan
+    out.reasons["neighbour_spread"] = "a grid has no particles"
+    return out
 
 
 def metrics(p: Params, sim, setup: Setup) -> Metrics:
     out = score_series(p, probe_series(setup.probes))
     s, nf = sim.state, sim.nf
-    out.update(field_errors(p, s.x[:nf], s.v[:nf], sim.t, p.dx))
+    out["velocity_l1"] = velocity_l1(p, s.x[:nf], s.v[:nf], sim.t)
+    out["neighbour_spread"] = neighbour_spread(p, s.x[:nf], p.dx)
     return out

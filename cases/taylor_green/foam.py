@@ -10,8 +10,6 @@ spread.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from validation.case import Gate
@@ -45,14 +43,10 @@ def foam_series(p, spec: FoamSpec, case_dir) -> dict:
 
 
 def foam_metrics(p, spec: FoamSpec, case_dir, series: dict) -> dict:
-    from cases.taylor_green import field_errors, score_series
+    from cases.taylor_green import grid_metrics
 
-    out = score_series(p, series)
     f = cell_fields(case_dir)
-    out.update(field_errors(p, f.xy[:, :2], f["U"][:, :2], f.t, spec.spacing))
-    out["neighbour_spread"] = math.nan
-    out.reasons["neighbour_spread"] = "a grid has no particles"
-    return out
+    return grid_metrics(p, series, f.xy[:, :2], f["U"][:, :2], f.t)
 
 
 GATES = [

@@ -8,8 +8,6 @@ field at the end; a grid has no particles, so no neighbour spread.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from validation.gerris.read import read_vtk, scalar_sum, stats_max
@@ -38,16 +36,11 @@ def gerris_series(p, case_dir) -> dict:
 
 
 def gerris_metrics(p, series: dict, case_dir) -> dict:
-    from cases.taylor_green import field_errors, score_series
+    from cases.taylor_green import grid_metrics
 
-    out = score_series(p, series)
     field = read_vtk(case_dir / "end.vtk")
     xy = field["xy"] + 0.5 * p.L  # Gerris's box is centred on the origin
-    v = np.stack([field["U"], field["V"]], axis=1)
-    out.update(field_errors(p, xy, v, p.t_end, p.L / math.sqrt(len(xy))))
-    out["neighbour_spread"] = math.nan
-    out.reasons["neighbour_spread"] = "a grid has no particles"
-    return out
+    return grid_metrics(p, series, xy, np.stack([field["U"], field["V"]], axis=1), p.t_end)
 
 
 GATES = FOAM_GATES  # the exact rates and field, as for interFoam
