@@ -118,13 +118,14 @@ FRACTION_HDX = 1.3  # its smoothing length in particle spacings
 
 
 @functools.cache
-def _kernel_values():
-    """W(r) of the fraction's kernel at each of an array of distances (2D)."""
+def kernel_values(name: str = FRACTION_KERNEL):
+    """values(r, h, norm): W(r) of the kernel ``name`` at each of an array of distances
+    (2D), for the measurements made on particles."""
     from numba import njit
 
     from sph.kernels import get_kernel
 
-    w = get_kernel(FRACTION_KERNEL).impl.w
+    w = get_kernel(name).impl.w
 
     @njit
     def values(r, h, norm):
@@ -162,6 +163,6 @@ def floor_band_fraction(sim, xs, band: float, dx: float, rows: int = 8):
         return np.zeros(len(xs))
     pairs = cKDTree(points).sparse_distance_matrix(cKDTree(images), reach,
                                                    output_type="coo_matrix")
-    w = _kernel_values()(pairs.data, h, kernel.norm(2, h))
+    w = kernel_values()(pairs.data, h, kernel.norm(2, h))
     colour = np.bincount(pairs.row, w * np.tile(volume, 2)[pairs.col], len(points))
     return colour.reshape(len(xs), rows).mean(axis=1)

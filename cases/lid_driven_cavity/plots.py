@@ -1,0 +1,55 @@
+"""The lid-driven cavity's page: the centreline profiles of every method at the end of
+its run against Ghia et al.'s (1982) tables, and what the finest runs find."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from validation.report import plots as P
+from validation.verdict import across
+
+from . import ghia
+
+
+def plots(runs: list, folder) -> list:
+    from cases.lid_driven_cavity import Params
+
+    ref = ghia.centrelines(Params().Re)
+
+    def table(name, t, coord):
+        c, value = ref["u" if name == "u_centre" else "v"]
+        return np.interp(coord, np.concatenate([[0.0], c, [1.0]]),
+                         np.concatenate([[0.0], value, [1.0 if name == "u_centre" else 0.0]]))
+
+    return [P.profile_plot(runs, ["u_centre"], table, "u / U (x = L/2)", "y / L",
+                           folder / "lid_driven_cavity_u.png", transpose=True,
+                           vlim=(-0.5, 1.1)),
+            P.profile_plot(runs, ["v_centre"], table, "x / L", "v / U (y = L/2)",
+                           folder / "lid_driven_cavity_v.png", vlim=(-0.6, 0.4))]
+
+
+def _num(value) -> float:
+    """A metric as stored: a number, or NaN where the JSON holds none (null)."""
+    return float(value) if isinstance(value, int | float) else math.nan
+
+
+def findings(runs: list) -> list:
+    """The profile error and the vortex's centre of each method's finest finished run."""
+    finest = {}
+    for r in runs:
+        if r.get("status") == "ok" and math.isfinite(_num(r["metrics"].get("vortex_error"))):
+            method = (r["solver"], r["scheme"])
+            if method not in finest or across(r) > across(finest[method]):
+                finest[method] = r
+    out = []
+    for (solver, scheme), r in sorted(finest.items()):
+        m = r["metrics"]
+        error = _num(m.get("profile_error"))
+        profile = f"the centrelines within {error:.2g} U of Ghia's" if math.isfinite(error) \
+            else "not steady by the time cap"
+        out.append(f"{solver} {scheme} at {across(r):.0f} across L: "
+                   f"{profile}; the primary vortex {m['vortex_error']:.2g} L from Ghia's "
+                   f"centre.")
+    return out
