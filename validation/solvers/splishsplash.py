@@ -8,7 +8,9 @@ case's density, gravity and viscosity (``peers/splishsplash_case.py``).
 
 It imports only with the system's GL libraries preloaded (``apt-get install libgl1
 libopengl0``). It expresses the 2D cases without a periodic axis (it has no periodic
-boundaries) whose probes it can feed; a case without walls has none. Its DFSPH keeps
+boundaries) whose probes it can feed, and whose walls are at rest (its boundaries here
+are the box's static sides, so a moving lid cannot be given them); a case without walls
+has none. Its DFSPH keeps
 no pressure field, so a metric of pressure is not available from it.
 
 Surface tension is its implicit model of Jeske et al. (2023), written for its pressure
@@ -25,6 +27,8 @@ from __future__ import annotations
 
 import math
 import os
+
+import numpy as np
 
 from sph.particles import FLUID, WALL
 from validation.solvers.peer import PeerSolver
@@ -69,8 +73,10 @@ class SPlisHSPlasH(PeerSolver):
 
     def expresses(self, case) -> bool:
         setup = case.setup(case.Params(), "dfsph")
+        parts = setup.particles
+        moving = bool(np.any(parts.v[parts.kind == WALL]))  # its walls here are at rest
         return setup.domain.dim == 2 and not any(setup.domain.periodic) and \
-            replayable(setup.probes)
+            replayable(setup.probes) and not moving
 
     def scene(self, case, params, scheme: str) -> tuple:
         own = self.counterpart(scheme)

@@ -2,7 +2,9 @@
 ``.venv-peers`` by ``validation/solvers/pysph.py``; never imported by the project.
 
 It reads ``scene.json`` and ``scene.npz`` from the working folder: the case's own fluid
-and wall particles (positions, velocities, masses, densities, pressures), its box and
+and wall particles (positions, velocities, masses, densities, pressures; a wall
+particle's velocity is its wall's prescribed one, which PySPH's no-slip wall equations
+read from the solid's u and v), its box and
 periodic axes, and the method's parameters (rho0, c0, nu, gravity, h / dx, the Tait
 exponent, the artificial viscosity), and runs them with one of PySPH's own schemes:
 
@@ -188,8 +190,8 @@ def app_class(s, arrays, name, pipe):
             f, w = arrays["fluid"], arrays["wall"]
             fluid = get_particle_array(name="fluid", x=f[:, 0], y=f[:, 1], u=f[:, 2],
                                        v=f[:, 3], rho=f[:, 4], p=f[:, 5], m=f[:, 6], h=h)
-            solid = get_particle_array(name="solid", x=w[:, 0], y=w[:, 1], rho=w[:, 4],
-                                       m=w[:, 6], h=h)
+            solid = get_particle_array(name="solid", x=w[:, 0], y=w[:, 1], u=w[:, 2],
+                                       v=w[:, 3], rho=w[:, 4], m=w[:, 6], h=h)
             self.scheme.setup_properties([fluid, solid])
             for prop in ("rho", "p"):
                 if prop in fluid.properties:
