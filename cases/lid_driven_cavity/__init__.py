@@ -21,7 +21,8 @@ Walls: each scheme's no-slip walls with the lid's velocity given to the wall par
 above y = L, corners included (Adami et al. 2012 dummy particles in wcsph, Akinci et al.
 2012 boundary particles in dfsph and Müller's scheme, whose reflecting faces cannot move).
 The box is full, so dfsph holds its density constraint two-sided, as in a periodic box.
-Runtime: about 2 minutes with wcsph at the default dx = L/50 on 2 cores.
+Runtime: about 35 s with wcsph at the default dx = L/50 on one core; the main job's runs of
+the case take about 6 minutes on 2 workers, interFoam's 64 cells 4 of them.
 """
 
 from __future__ import annotations
