@@ -1,7 +1,7 @@
 """The building blocks the schemes share: their constants, the density by summation or
 continuity, the colour-field pass, gravity, viscosity, CSF surface tension, the
-integrator and the step's limits. A scheme (a file of :mod:`sph.schemes`) is a list of
-these and of registered parts."""
+integrator, the step's limits and particle shifting. A scheme (a file of
+:mod:`sph.schemes`) is a list of these and of registered parts."""
 
 from __future__ import annotations
 
@@ -11,12 +11,14 @@ import numpy as np
 
 from sph.builder import SchemeBuilder
 from sph.integrators import INTEGRATORS
+from sph.kernels import get_kernel
 from sph.terms import TERMS, curvature_band
 from sph.terms import curvature as curvature_term
 from sph.updates import (
     add_body_force,
     colour_tension,
     correct_density,
+    drift,
     integrate_density,
     predict_density,
 )
@@ -182,4 +184,32 @@ def colour_update(b: SchemeBuilder, h: float) -> None:
 
     b.add_update("post", tension)
     b.parts.append("force:colour_tension")
+
+
+def shifting(b: SchemeBuilder, h: float) -> None:
+    """delta-plus-SPH particle shifting (:mod:`sph.terms.shifting`) after every drift,
+    with C = CFL Ma (2h)^2 and W(dx) of the scheme's kernel: on the positions the drift
+    left (the neighbours rebuilt when they are stale), each fluid particle moves by its
+    shift and, with continuity density, takes the density correction."""
+    from sph.terms.shifting import FINISHER
+
+    cfg, k = b.cfg, get_kernel(b.cfg.kernel)
+    b.consts["shift_w0"] = float(k.impl.w(cfg.dx, h, k.norm(cfg.dim, h), cfg.dim))
+    b.consts["shift_coef"] = cfg.cfl / cfg.c0_factor * (2.0 * h) ** 2
+    b.add_solver_term("shifting", TERMS.get("shifting")(cfg), finisher=FINISHER,
+                      include_self=True)
+    continuity = cfg.density == "continuity"
+
+    def shift(sim):
+        s, nf = sim.state, sim.nf
+        if sim.cells.stale(s.x):
+            sim.build_neighbours()
+        else:
+            sim.cells.refresh(s.x)
+        sim.solve("shifting")
+        drift(s.x, s.shift, nf, 1.0, sim.cells.lo, sim.cells.box, sim.cells.periodic)
+        if continuity:
+            s.rho[:nf] += s.shift_rho[:nf]
+
+    b.constraints.append(shift)
 

@@ -1,0 +1,81 @@
+"""Particle shifting of delta-plus SPH (Sun, Colagrossi, Marrone & Zhang 2017, "The
+delta-plus-SPH model: simple procedures for a further improvement of the SPH scheme",
+Comput. Methods Appl. Mech. Engrg. 315, 25-49), after every drift:
+
+dr_i = -C sum_j [1 + R (W_ij / W(dx))^n] grad_i W_ij V_j,   C = CFL Ma (2h)^2,
+
+with R = 0.2 and n = 4 (Monaghan's 2000 anti-clustering factor), Ma = U / c0, CFL the
+acoustic step coefficient ``cfl`` and V_j = m_j / rho_j over fluid and wall particles
+(a wall's particles fill the support, so a wall neither attracts nor repels). It is the
+Fickian shift of Lind et al. (2012) with a diffusion coefficient fixed by the Mach
+number instead of the particle speed: particles move down the gradient of their
+concentration, which spreads a cluster and fills a void.
+Free surface: where C_i = sum_j V_j W_ij (j = i included) is below ``BAND`` (the
+free surface cuts the particle's support) or |grad C_i| h > ``normal_threshold``, only
+the shift along the surface is kept, dr_i <- (I - n n) dr_i, n = grad C_i / |grad C_i|
+(Sun et al.'s normal-direction correction, with the surface region found from the
+concentration and its gradient, which the sum already holds, rather than from the
+renormalisation matrix's eigenvalue). A shift along the normal would carry particles
+out of the fluid.
+Fields: the density follows the move to first order, rho_i <- rho_i + dr_i . grad rho_i,
+grad rho_i = sum_j (rho_j - rho_i) grad_i W_ij V_j (the Taylor correction of Lind et al.
+2012), so that a shifted particle carries the density of where it now is. The velocity
+is not corrected: the shift per step is C |grad C| <~ CFL Ma (2h)^2 / h ~ 0.05 dx at
+Ma = 0.1, and the velocity's Taylor term is that much smaller than the drift's.
+"""
+
+from numba import njit
+
+from sph.config import option
+from sph.loops.model import SCALAR, TIMES_XIJ, Finisher, Term
+from sph.terms import TERMS
+
+OPTIONS = {"shifting": option(False, "wcsph: delta-plus-SPH particle shifting after each "
+                              "drift (Sun et al. 2017), tangential at a free surface")}
+FIELDS = {"shift": "vector", "shift_rho": "scalar"}
+R, POWER = 0.2, 4  # the anti-clustering factor 1 + R (W / W(dx))^n
+BAND = 0.97  # C_i below this: a particle whose support the free surface cuts
+
+
+@njit(cache=True, inline="always")
+def pair(i, j, r, xv, w, f, lap, s, shift_w0):
+    vj = s.m[j] / s.rho[j]
+    q = w / shift_w0
+    return (vj * f * (1.0 + R * q**POWER), vj * f, vj * f * (s.rho[j] - s.rho[i]), vj * w)
+
+
+@njit(cache=True, inline="always")
+def finish(i, s, shift_out, rho_out, total, grad_c, grad_rho, conc, shift_coef, h,
+           normal_threshold):
+    """dr_i from the sums, tangential where the concentration gradient marks a free
+    surface, and its density correction dr_i . grad rho_i."""
+    dim = s.x.shape[1]
+    norm2 = 0.0
+    along = 0.0
+    for d in range(dim):
+        shift_out[i, d] = -shift_coef * total[d]
+        norm2 += grad_c[d] * grad_c[d]
+        along += shift_out[i, d] * grad_c[d]
+    if norm2 > 0.0 and (conc < BAND or norm2 * h * h > normal_threshold * normal_threshold):
+        for d in range(dim):
+            shift_out[i, d] -= along * grad_c[d] / norm2
+    corr = 0.0
+    for d in range(dim):
+        corr += shift_out[i, d] * grad_rho[d]
+    rho_out[i] = corr
+
+
+@TERMS.add("shifting")
+def build(cfg) -> Term:
+    return Term(
+        name="shifting",
+        module=__name__,
+        kernel=cfg.kernel,
+        needs=("w", "f"),
+        slots=((TIMES_XIJ, "shift_total"), (TIMES_XIJ, "shift_grad_c"),
+               (TIMES_XIJ, "shift_grad_rho"), (SCALAR, "shift_conc")),
+        compact=True,
+    )
+
+
+FINISHER = Finisher(__name__, "finish", ("shift", "shift_rho"))

@@ -1,0 +1,42 @@
+"""delta-plus-SPH particle shifting (Sun et al. 2017): dr_i = -C sum_j [1 + R (W_ij /
+W(dx))^4] grad W_ij V_j, only its part along the surface where |grad C_i| h exceeds the
+normal threshold, and the density correction dr_i . grad rho_i."""
+
+import numpy as np
+import pytest
+
+from sph.terms.shifting import BAND, FINISHER, POWER, R
+from terms.common import check_term, wendland_pairs
+
+pytestmark = pytest.mark.unit
+
+
+def reference(st, c, nf, dim):
+    M, X, w, F, mj, rhoi, rhoj = wendland_pairs(st, c, nf, dim, include_self=True)
+    vf = np.where(M, mj / rhoj * F, 0.0)
+    total = ((vf * (1 + R * (w / c["shift_w0"]) ** POWER))[..., None] * X).sum(1)
+    grad_c = (vf[..., None] * X).sum(1)
+    grad_rho = ((vf * (rhoj - rhoi))[..., None] * X).sum(1)
+    dr = -c["shift_coef"] * total
+    norm2 = (grad_c**2).sum(1)
+    conc = np.where(M, mj / rhoj * w, 0.0).sum(1)
+    surface = (norm2 > 0) & ((conc < BAND) | (norm2 * c["h"] ** 2 > c["normal_threshold"] ** 2))
+    along = (dr * grad_c).sum(1) / np.where(surface, norm2, 1.0)
+    dr = np.where(surface[:, None], dr - along[:, None] * grad_c, dr)
+    return {"shift": dr, "shift_rho": (dr * grad_rho).sum(1)}
+
+
+@pytest.mark.parametrize("dim", (2, 3))
+def test_shifting(dim, rng):
+    want = check_term("shifting", reference, rng, dim, scheme="wcsph", include_self=True,
+                      finisher=lambda cfg: FINISHER, rtol=1e-11, shifting=True)
+    assert np.abs(want["shift"]).max() > 0
+
+
+@pytest.mark.parametrize("threshold", (0.0, 1e9))
+def test_both_sides_of_the_free_surface_test_are_checked(threshold, rng):
+    """A threshold of 0 makes every particle a surface one (tangential shifts only), a
+    huge one none (the full shift)."""
+    check_term("shifting", reference, rng, 2, scheme="wcsph", include_self=True,
+               finisher=lambda cfg: FINISHER, rtol=1e-11, shifting=True,
+               normal_threshold=threshold)
