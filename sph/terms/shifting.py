@@ -5,8 +5,7 @@ Comput. Methods Appl. Mech. Engrg. 315, 25-49), after every drift:
 dr_i = -C sum_j [1 + R (W_ij / W(dx))^n] grad_i W_ij V_j,   C = CFL Ma (2h)^2,
 
 with R = 0.2 and n = 4 (Monaghan's 2000 anti-clustering factor), Ma = U / c0, CFL the
-acoustic step coefficient ``cfl`` and V_j = m_j / rho_j over fluid and wall particles
-(a wall's particles fill the support, so a wall neither attracts nor repels). It is the
+acoustic step coefficient ``cfl`` and V_j = m_j / rho_j over the fluid particles. It is the
 Fickian shift of Lind et al. (2012) with a diffusion coefficient fixed by the Mach
 number instead of the particle speed: particles move down the gradient of their
 concentration, which spreads a cluster and fills a void.
@@ -16,7 +15,12 @@ the shift along the surface is kept, dr_i <- (I - n n) dr_i, n = grad C_i / |gra
 (Sun et al.'s normal-direction correction, with the surface region found from the
 concentration and its gradient, which the sum already holds, rather than from the
 renormalisation matrix's eigenvalue). A shift along the normal would carry particles
-out of the fluid.
+out of the fluid. A particle with a wall particle in its support is not shifted: with
+the walls in the sums, the fluid compressed against a floor (its wall particles sit on
+the uncompressed lattice) sees a lower concentration in the wall and creeps into it (on
+the hydrostatic column a particle passed the floor's face by 0.85 dx after 4,080
+steps), and with them left out, the shift along one wall of a corner points into the
+other (0.57 dx, the same column).
 Fields: the density follows the move to first order, rho_i <- rho_i + dr_i . grad rho_i,
 grad rho_i = sum_j (rho_j - rho_i) grad_i W_ij V_j (the Taylor correction of Lind et al.
 2012), so that a shifted particle carries the density of where it now is. The velocity
@@ -39,17 +43,25 @@ BAND = 0.97  # C_i below this: a particle whose support the free surface cuts
 
 @njit(cache=True, inline="always")
 def pair(i, j, r, xv, w, f, lap, s, shift_w0):
+    if s.kind[j] != 0:  # a wall: counted, but the concentration is the fluid's own
+        return (0.0, 0.0, 0.0, 0.0, 1.0)
     vj = s.m[j] / s.rho[j]
     q = w / shift_w0
-    return (vj * f * (1.0 + R * q**POWER), vj * f, vj * f * (s.rho[j] - s.rho[i]), vj * w)
+    return (vj * f * (1.0 + R * q**POWER), vj * f, vj * f * (s.rho[j] - s.rho[i]), vj * w,
+            0.0)
 
 
 @njit(cache=True, inline="always")
-def finish(i, s, shift_out, rho_out, total, grad_c, grad_rho, conc, shift_coef, h,
-           normal_threshold):
-    """dr_i from the sums, tangential where the concentration gradient marks a free
-    surface, and its density correction dr_i . grad rho_i."""
+def finish(i, s, shift_out, rho_out, total, grad_c, grad_rho, conc, walls, shift_coef,
+           h, normal_threshold):
+    """dr_i from the sums, tangential where the concentration marks a free surface, none
+    next to a wall, and its density correction dr_i . grad rho_i."""
     dim = s.x.shape[1]
+    if walls > 0.0:
+        for d in range(dim):
+            shift_out[i, d] = 0.0
+        rho_out[i] = 0.0
+        return
     norm2 = 0.0
     along = 0.0
     for d in range(dim):
@@ -73,7 +85,8 @@ def build(cfg) -> Term:
         kernel=cfg.kernel,
         needs=("w", "f"),
         slots=((TIMES_XIJ, "shift_total"), (TIMES_XIJ, "shift_grad_c"),
-               (TIMES_XIJ, "shift_grad_rho"), (SCALAR, "shift_conc")),
+               (TIMES_XIJ, "shift_grad_rho"), (SCALAR, "shift_conc"),
+               (SCALAR, "shift_walls")),
         compact=True,
     )
 

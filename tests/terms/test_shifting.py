@@ -1,6 +1,7 @@
 """delta-plus-SPH particle shifting (Sun et al. 2017): dr_i = -C sum_j [1 + R (W_ij /
-W(dx))^4] grad W_ij V_j, only its part along the surface where |grad C_i| h exceeds the
-normal threshold, and the density correction dr_i . grad rho_i."""
+W(dx))^4] grad W_ij V_j over the fluid, only its part along the surface where the
+concentration is below the band or |grad C_i| h exceeds the normal threshold, and the
+density correction dr_i . grad rho_i; none with a wall particle in the support."""
 
 import numpy as np
 import pytest
@@ -13,6 +14,8 @@ pytestmark = pytest.mark.unit
 
 def reference(st, c, nf, dim):
     M, X, w, F, mj, rhoi, rhoj = wendland_pairs(st, c, nf, dim, include_self=True)
+    near_wall = (M & (st.kind != 0)[None, :]).any(1)
+    M = M & (st.kind == 0)[None, :]  # the fluid's own concentration
     vf = np.where(M, mj / rhoj * F, 0.0)
     total = ((vf * (1 + R * (w / c["shift_w0"]) ** POWER))[..., None] * X).sum(1)
     grad_c = (vf[..., None] * X).sum(1)
@@ -23,6 +26,7 @@ def reference(st, c, nf, dim):
     surface = (norm2 > 0) & ((conc < BAND) | (norm2 * c["h"] ** 2 > c["normal_threshold"] ** 2))
     along = (dr * grad_c).sum(1) / np.where(surface, norm2, 1.0)
     dr = np.where(surface[:, None], dr - along[:, None] * grad_c, dr)
+    dr = np.where(near_wall[:, None], 0.0, dr)
     return {"shift": dr, "shift_rho": (dr * grad_rho).sum(1)}
 
 
