@@ -8,6 +8,7 @@ import math
 import numpy as np
 
 from validation.report import plots as P
+from validation.report.analysis import finest_finished, number
 from validation.verdict import across
 
 from . import ghia
@@ -30,23 +31,13 @@ def plots(runs: list, folder) -> list:
                            folder / "lid_driven_cavity_v.png", vlim=(-0.6, 0.4))]
 
 
-def _num(value) -> float:
-    """A metric as stored: a number, or NaN where the JSON holds none (null)."""
-    return float(value) if isinstance(value, int | float) else math.nan
-
-
 def findings(runs: list) -> list:
     """The profile error and the vortex's centre of each method's finest finished run."""
-    finest = {}
-    for r in runs:
-        if r.get("status") == "ok" and math.isfinite(_num(r["metrics"].get("vortex_error"))):
-            method = (r["solver"], r["scheme"])
-            if method not in finest or across(r) > across(finest[method]):
-                finest[method] = r
+    finest = finest_finished(runs, "vortex_error")
     out = []
     for (solver, scheme), r in sorted(finest.items()):
         m = r["metrics"]
-        error = _num(m.get("profile_error"))
+        error = number(m.get("profile_error"))
         profile = f"the centrelines within {error:.2g} U of Ghia's" if math.isfinite(error) \
             else "not steady by the time cap"
         out.append(f"{solver} {scheme} at {across(r):.0f} across L: "

@@ -8,6 +8,8 @@ import math
 import numpy as np
 
 from validation.report import plots as P
+from validation.report.analysis import finest_finished, number
+from validation.verdict import across
 
 from .analytic import kinetic_energy, max_speed
 
@@ -29,26 +31,16 @@ def plots(runs: list, folder) -> list:
                           1 / kinetic_energy(0.0, p.U, p.nu, p.L, p.rho0))]
 
 
-def _num(value) -> float:
-    """A metric as stored: a number, or NaN where the JSON holds none (null)."""
-    return float(value) if isinstance(value, int | float) else math.nan
-
-
 def findings(runs: list) -> list:
     """The decay-rate error and the disorder of each method's finest finished run."""
-    finest = {}
-    for r in runs:
-        if r.get("status") == "ok" and math.isfinite(_num(r["metrics"].get("decay_error"))):
-            method = (r["solver"], r["scheme"])
-            if method not in finest or r["params"]["dx"] < finest[method]["params"]["dx"]:
-                finest[method] = r
+    finest = finest_finished(runs, "decay_error")
     out = []
     for (solver, scheme), r in sorted(finest.items()):
         m = r["metrics"]
-        spread = _num(m.get("neighbour_spread"))
+        spread = number(m.get("neighbour_spread"))
         tail = f"; the nearest-neighbour distance spreads by {spread:.2g} dx" \
             if math.isfinite(spread) else ""
-        out.append(f"{solver} {scheme} at L/{r['params']['L'] / r['params']['dx']:.0f}: the "
+        out.append(f"{solver} {scheme} at {across(r):.0f} across L: the "
                    f"largest speed decays at {m['decay_ratio']:.3g} times the exact rate, "
                    f"the kinetic energy at {m['ke_decay_ratio']:.3g} times{tail}.")
     return out

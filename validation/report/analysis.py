@@ -16,6 +16,23 @@ from validation.verdict import RED, across, counted, method
 CLASSES = ("stable, accurate", "stable, inaccurate", "unstable", "too slow")
 
 
+def number(value) -> float:
+    """A metric as stored: a number, or NaN where the JSON holds none (null)."""
+    return float(value) if isinstance(value, int | float) else math.nan
+
+
+def finest_finished(runs: list, metric: str) -> dict:
+    """{(solver, scheme): run}: each method's run that finished with a value of
+    ``metric``, at the most particles or cells across."""
+    finest: dict = {}
+    for r in runs:
+        if r.get("status") == "ok" and math.isfinite(number(r["metrics"].get(metric))):
+            key = (r["solver"], r["scheme"])
+            if key not in finest or across(r) > across(finest[key]):
+                finest[key] = r
+    return finest
+
+
 def error(r: dict) -> float:
     """The case's primary error of a finished run, NaN when it has none."""
     value = r.get("metrics", {}).get(get_case(r["case"]).PRIMARY)
