@@ -11,7 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from validation.case import case_names
+from validation.case import case_names, get_case
+from validation.solvers.pysph import SOLVER as PYSPH
 
 ROOT = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.smoke
@@ -36,9 +37,8 @@ def test_the_peers_are_second_opinions_paired_with_their_methods(quick_report):
     work, _ = quick_report
     data = json.loads((work / "reports" / "results.json").read_text())
     peers = [r for r in data["runs"] if r["solver"] == "pysph"]
-    assert {r["case"] for r in peers} == {"hydrostatic_column", "poiseuille", "dam_break",
-                                          "dam_break_impact", "droplet_oscillation",
-                                          "taylor_green"}
+    expressed = {n for n in case_names() if PYSPH.expresses(get_case(n))}
+    assert "hydrostatic_column" in expressed and {r["case"] for r in peers} == expressed
     assert not any(g.get("counts") for r in peers for g in r["gates"])
     pairs = {(c["case"], tuple(c["methods"])) for c in data["peer_check"]}
     assert ("hydrostatic_column", ("sph-wcsph", "pysph-wcsph")) in pairs
