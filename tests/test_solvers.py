@@ -134,7 +134,7 @@ def test_the_peers_express_the_cases_they_can():
     assert express["dam_break"] == (True, True)
     assert express["poiseuille"] == (True, False)  # SPlisHSPlasH has no periodic axis
     assert express["droplet_oscillation"] == (True, True)  # with their surface tension
-    assert express["lid_driven_cavity"] == (True, False)  # its lid moves; SPlisHSPlasH's walls do not
+    assert express["lid_driven_cavity"] == (True, False)  # SPlisHSPlasH's walls cannot move
 
 
 def test_an_unknown_peer_scheme_is_one_line():
