@@ -43,10 +43,11 @@ BYTES_PER_PARTICLE = 400.0
 SECONDS_PER_PARTICLE_STEP = {2: 2.0e-7, 3: 3.0e-7}
 BYTES_PER_CELL = 2000.0
 START_S = 0.5  # building the run and loading its compiled loops (a warm 138-step column: 0.43 s)
-# compiling a generated loop, per line of its source: first runs on this 2-core machine
-# with an empty cache took 14 s for wcsph's 438 lines and 2.7 s for dfsph's 195 on the
-# dam break, 6.5 s for dfsph's 355 on the column
-COMPILE_S_PER_LINE = 0.02
+# compiling a generated loop, per line of its source: first runs on 2-core machines of
+# this kind with an empty cache took 14 s for wcsph's 438 lines and 2.7 s for dfsph's 195
+# on the dam break, 6.5 s for dfsph's 355 on the column (0.02 s a line), and on another
+# host about 23 s for wcsph's 437 on the column (0.052 s a line): their geometric mean
+COMPILE_S_PER_LINE = 0.032
 # an iteration of an implicit scheme's solve in units of an explicit step's cost: fitted to
 # the dfsph runs at the gate resolution of a full validate here (the column at 84
 # iterations a step, the dam break and the impact at 25, Poiseuille at none)
