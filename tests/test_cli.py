@@ -253,15 +253,15 @@ def test_sweep_takes_set_t_end_out_and_threads_and_records_the_threads(tmp_path)
 
 
 def test_a_dry_run_and_a_refused_run_take_no_pilot(monkeypatch, tmp_path, capsys):
-    """A first dfsph run of a case measures its solver's iterations with a pilot, but
-    only a run that may start: neither a dry run nor a run its bounds refuse runs one."""
+    """A run on its own measures its estimate with a pilot of its own set-up, but only a
+    run that may start: neither a dry run nor a run its bounds refuse runs one."""
     from validation import preflight
     from validation.cli import main
 
     def pilot(*_):
         raise AssertionError("a pilot ran")
 
-    monkeypatch.setattr(preflight, "pilot_iterations", pilot)
+    monkeypatch.setattr(preflight, "pilot", pilot)
     monkeypatch.chdir(tmp_path)  # no earlier run of the case here
     assert main(["run", "hydrostatic_column", "--scheme", "dfsph", "--dry-run"]) == 0
     assert "about" in capsys.readouterr().out

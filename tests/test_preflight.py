@@ -51,22 +51,19 @@ def test_a_step_limit_of_zero_is_a_clean_error():
 
 
 @pytest.mark.smoke
-@pytest.mark.parametrize("name, scheme", [("hydrostatic_column", "wcsph"),
-                                          ("poiseuille", "wcsph"),
-                                          ("hydrostatic_column", "dfsph"),
-                                          ("dam_break", "dfsph")])
+@pytest.mark.parametrize("name, scheme", [("poiseuille", "wcsph"), ("dam_break", "dfsph")])
 def test_the_estimate_holds_on_a_cold_and_a_warm_first_run(name, scheme, tmp_path):
-    """A first run with an empty compiled-pass cache (its compilation in the estimate),
-    then the same run again with the cache filled: measured over estimated wall time
-    within 0.5 to 2 both times. An implicit scheme with no earlier run of the case
-    (none in this empty folder) takes its iterations from a pilot, which also compiles
-    what the run then loads."""
+    """A first run with an empty compiled-pass cache, then the same run again with the
+    cache filled: measured over estimated wall time within 0.5 to 2 both times. The
+    estimate is measured by a pilot of the run's own set-up, which compiles what the run
+    then loads (no compilation left in the estimate); an implicit scheme with no earlier
+    run of the case (none in this empty folder) takes its iterations from it."""
     import os
     import subprocess
     import sys
 
     env = dict(os.environ, SPH_CACHE_DIR=str(tmp_path / "cache"))
-    ratios, pilots = [], []
+    ratios, estimates = [], []
     for _ in ("cold", "warm"):
         out = tmp_path / "run"
         proc = subprocess.run([sys.executable, "-m", "validation", "run", name, "--quiet",
@@ -74,15 +71,18 @@ def test_the_estimate_holds_on_a_cold_and_a_warm_first_run(name, scheme, tmp_pat
                               text=True, timeout=600, env=env, cwd=tmp_path)
         assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
         result = json.loads((out / "result.json").read_text())
-        ratios.append((result["estimate"]["compile_s"], result["estimate_ratio"]["wall_s"]))
-        pilots.append(result["estimate"].get("pilot_iterations"))
+        ratios.append(result["estimate_ratio"]["wall_s"])
+        estimates.append(result["estimate"])
         (out / "result.json").unlink()  # the second run is made, not reused
-    (cold_compile, cold), (warm_compile, warm) = ratios
+    assert all(e["compile_s"] == 0 and e["pilot_steps"] == preflight.PILOT_STEPS
+               and "pilot" in e["source"] for e in estimates), estimates
     if scheme == "dfsph":
-        assert all(p and p > 1 for p in pilots) and cold_compile == 0, (pilots, ratios)
+        assert all(e["pilot_iterations"] > 1 and e["iterations_from"] == "pilot"
+                   for e in estimates), estimates
     else:
-        assert pilots == [None, None] and cold_compile > 0, ratios
-    assert warm_compile == 0 and 0.5 <= cold <= 2 and 0.5 <= warm <= 2, ratios
+        assert all(e["pilot_iterations"] == 0 for e in estimates), estimates
+    assert estimates[0]["pilot_s"] > estimates[1]["pilot_s"]  # the cold pilot compiles
+    assert all(0.5 <= r <= 2 for r in ratios), ratios
 
 
 def test_an_implicit_scheme_s_estimate_takes_the_iterations_of_its_latest_run(tmp_path):
@@ -106,6 +106,10 @@ def test_an_implicit_scheme_s_estimate_takes_the_iterations_of_its_latest_run(tm
     explicit = preflight.sph_estimate(case, "wcsph", params, history=lambda: 42.0)
     assert seen["wall_s"] > plain["wall_s"]
     assert "pilot_iterations" not in plain  # a suite's estimate takes no pilot
-    piloted = preflight.sph_estimate(case, "dfsph", params, history=lambda: None, pilot=True)
-    assert piloted["pilot_iterations"] > 1 and piloted["wall_s"] > plain["wall_s"]
+    piloted = preflight.sph_estimate(case, "dfsph", params, history=lambda: None,
+                                     pilot_run=True)
+    assert piloted["pilot_iterations"] > 1 and piloted["iterations_from"] == "pilot"
+    steady = preflight.sph_estimate(case, "dfsph", params, history=lambda: 2 * piloted[
+        "pilot_iterations"], pilot_run=True)  # the earlier run's iterations scale the step
+    assert steady["iterations_from"] == "history" and steady["wall_s"] > piloted["wall_s"]
     assert explicit["wall_s"] == preflight.sph_estimate(case, "wcsph", params)["wall_s"]

@@ -141,8 +141,7 @@ def _preflight(case, params, solver, job, args):
 
     bounds = bound("--max-wall", args.max_wall), bound("--max-memory", args.max_memory)
     estimate = solver.estimate(case, params, job)
-    if estimate.get("iterations_from") == "none" and not args.dry_run and \
-            not refusal(estimate, *bounds):  # a pilot only for a run that may start
+    if not args.dry_run and not refusal(estimate, *bounds):  # a pilot: a run that may start
         estimate = solver.estimate(case, params, dataclasses.replace(job, pilot=True))
     print(describe(estimate), flush=True)
     why = refusal(estimate, *bounds)

@@ -22,8 +22,8 @@ class Job:
     max_steps: int = 0
     gated: bool = False  # its gates count toward the suite's verdict
     threads: int = 1  # threads of the run (the suite's workers use one each)
-    # a run on its own that may start (the run command): an implicit scheme's first run
-    # of a case measures its solver's iterations with a short pilot for its estimate
+    # a run on its own that may start (the run command): a particle run's estimate is
+    # measured by a short pilot of its own set-up on this machine
     pilot: bool = False
 
     @property

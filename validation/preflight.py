@@ -17,12 +17,16 @@ wall time, and the refusal of a run that cannot finish.
 * Compilation: the generated loops the scheme's passes use that Numba's cache does not
   hold yet (:func:`sph.loops.cache.uncached_lines`), at a cost per line of source.
 * An implicit scheme's solve: the mean iterations per step of the latest finished run of
-  the same case and scheme, where there is one, each at ``ITERATION_COST`` of a step;
-  for a first run on its own (the run command) that its memory and bounds let start, of
-  a pilot: the run's own set-up for its first ``PILOT_STEPS`` steps
-  (:func:`pilot_iterations`; it compiles what the run then loads from the cache). A dry
-  run, and a suite's runs, estimated together before any starts, take no pilot
-  (``iterations_from`` says which).
+  the same case and scheme, where there is one, each at ``ITERATION_COST`` of a step.
+* A run on its own (the run command) that its memory and bounds let start is measured
+  instead by a pilot (:func:`pilot`): its own set-up, probes included, for its first
+  ``PILOT_STEPS`` steps on this machine. The seconds of a step after the first (which
+  loads the compiled loops) replace the bench's rate and the compile estimate (the pilot
+  compiles what the run then loads), and an implicit scheme with no earlier run takes
+  the pilot's iterations. The step's cost is scaled by the solve's iterations,
+  (1 + ITERATION_COST k_run) / (1 + ITERATION_COST k_pilot). A dry run, and a suite's
+  runs, estimated together before any starts, take no pilot (``iterations_from`` says
+  where the iterations came from).
 
 A ``MemoryError`` while the particles are made is a refusal too, with the size asked.
 """
@@ -52,6 +56,7 @@ COMPILE_S_PER_LINE = 0.032
 # the dfsph runs at the gate resolution of a full validate here (the column at 84
 # iterations a step, the dam break and the impact at 25, Poiseuille at none)
 ITERATION_COST = 0.45
+SPIKE = 10.0  # a pilot's step this many times its median is a compilation, not a step
 PILOT_STEPS = 10  # a first implicit run's pilot: the column at rest needs 55 iterations on
 # its first step and 84 a step over its whole run at H/30; the dam break 20 to 26
 BASE_MEMORY = 300 * 2**20  # a process with NumPy, Numba and the compiled passes loaded
@@ -200,12 +205,11 @@ def iterations_seen(paths) -> float | None:
 
 
 def sph_estimate(case, scheme: str, params, options: dict | None = None,
-                 history=None, pilot: bool = False) -> dict:
+                 history=None, pilot_run: bool = False) -> dict:
     """The estimate of an SPH run (see the module docstring); ``history()``, where the
     scheme iterates a solve, gives the mean solver iterations per step of an earlier run
     of the same case and scheme (None: none); it is not called for the other schemes.
-    With ``pilot`` (a run on its own), a scheme that iterates and has no such run
-    measures its iterations with :func:`pilot_iterations`."""
+    With ``pilot_run`` (a run on its own) the run is measured by :func:`pilot`."""
     from sph.schemes import make_scheme
 
     n, setup = _probe(case, params, scheme, options)
@@ -228,45 +232,64 @@ def sph_estimate(case, scheme: str, params, options: dict | None = None,
     rate, per, source = _bench_rates(dim, n)
     compile_s = COMPILE_S_PER_LINE * uncompiled_lines(built, dim, setup.domain)
     iterations = history() if history and built.solver_passes else None
-    piloted = {"iterations_from": "history" if iterations is not None else "none"} \
+    origin = {"iterations_from": "history" if iterations is not None else "none"} \
         if built.solver_passes else {}
-    if pilot and built.solver_passes and iterations is None:
-        iterations, pilot_s = pilot_iterations(case, scheme, params, options)
+    step_s = n * rate * _pairs_factor(built, scheme) * _solve(iterations)
+    start_s = START_S
+    measured = pilot(case, scheme, params, options) if pilot_run else None
+    if measured and math.isfinite(measured["pilot_step_s"]):
         compile_s = COMPILE_S_PER_LINE * uncompiled_lines(built, dim, setup.domain)
-        piloted = {"iterations_from": "pilot", "pilot_iterations": iterations,
-                   "pilot_s": pilot_s}
-    solve = 1.0 + ITERATION_COST * (iterations or 0.0)
+        if built.solver_passes and iterations is None:
+            iterations, origin = measured["pilot_iterations"], {"iterations_from": "pilot"}
+        step_s = measured["pilot_step_s"] * _solve(iterations) \
+            / _solve(measured["pilot_iterations"])
+        start_s, source = step_s, f"a {measured['pilot_steps']}-step pilot of this run"
     return {"particles": n, "steps": steps,
             "memory_bytes": BASE_MEMORY + n * per,
-            "wall_s": START_S + compile_s
-            + n * steps * rate * _pairs_factor(built, scheme) * solve,
-            "compile_s": compile_s, "source": source, **piloted}
+            "wall_s": start_s + compile_s + steps * step_s,
+            "compile_s": compile_s, "source": source, **origin, **(measured or {})}
 
 
-def pilot_iterations(case, scheme: str, params, options: dict | None = None):
-    """(the mean solver iterations per step, the seconds it took) of the run's own set-up
-    over its first ``PILOT_STEPS`` steps (0 iterations where the pilot stops at once). It
-    builds the simulation as ``validation.runner.build_simulation`` does, without
-    importing the runner, which reaches this module through ``validation.result``."""
+def _solve(iterations) -> float:
+    """A step's cost with ``iterations`` of an implicit solve, in explicit steps."""
+    return 1.0 + ITERATION_COST * (iterations or 0.0)
+
+
+def pilot(case, scheme: str, params, options: dict | None = None) -> dict:
+    """The run's own set-up and probes over its first ``PILOT_STEPS`` steps on this
+    machine: ``pilot_iterations`` (the mean solver iterations a step; 0 for an explicit
+    scheme or a pilot that stops at once), ``pilot_step_s`` (the mean wall seconds of a
+    step after the first; NaN with fewer than two steps), ``pilot_steps`` and ``pilot_s``
+    (its own seconds, its set-up and compilation included)."""
     import time
 
-    from sph.eos import start_at_pressure
-    from sph.schemes import make_scheme
-    from sph.simulation import Simulation
+    from validation.runner import build_simulation  # the runner reaches this module
 
     t0 = time.perf_counter()
-    setup = case.setup(params, scheme, dict(options or {}))
-    setup.scheme_options.update(options or {})
-    built = make_scheme(scheme, dim=setup.domain.dim, dx=params.dx, **setup.scheme_options)
-    if setup.start_at_pressure:
-        start_at_pressure(setup.particles, built.consts)
-    sim = Simulation(setup.particles, built, setup.domain)
+    sim, setup = build_simulation(case, scheme, params, options)
     sim.health.max_steps = PILOT_STEPS
-    res = sim.run(params.t_end)
+    marks: list[float] = []
+    res = sim.run(params.t_end, callbacks=[*setup.probes,
+                                           lambda _: marks.append(time.perf_counter())])
     width = len(sim.scheme.log_columns)
     rows = [row[-width:] for row in res.log] if width else []
     mean = sum(map(sum, rows)) / len(rows) if rows else 0.0
-    return float(mean), time.perf_counter() - t0
+    return {"pilot_iterations": float(mean), "pilot_step_s": _step_seconds(marks),
+            "pilot_steps": res.steps, "pilot_s": time.perf_counter() - t0}
+
+
+def _step_seconds(marks: list) -> float:
+    """The mean seconds of the steps between the clock ``marks`` (one before the first
+    step, one after each), the first step left out and any step over ``SPIKE`` times the
+    median too: a loop compiled at its first use (a solver pass, a cell-list rebuild)
+    is not a step's cost. NaN with fewer than two steps."""
+    import numpy as np
+
+    steps = np.diff(np.asarray(marks[1:], dtype=float))
+    if steps.size == 0:
+        return math.nan
+    kept = steps[steps <= SPIKE * float(np.median(steps))]
+    return float(np.mean(kept))
 
 
 def uncompiled_lines(built, dim: int, domain) -> int:

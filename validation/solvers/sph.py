@@ -90,7 +90,7 @@ class OwnSPH(Solver):
             return iterations_seen(mine.parent.glob(f"{mine.name[:-1]}*/result.json"))
 
         return dict(sph_estimate(case, job.scheme, params, job.scheme_overrides, history,
-                                 pilot=job.pilot), solver=self.name)
+                                 pilot_run=job.pilot), solver=self.name)
 
     def execute(self, job: Job, case, params, estimate: dict | None) -> tuple:
         import numba
