@@ -25,18 +25,64 @@ def fake_peers(folder):
     return launcher
 
 
-@pytest.fixture(scope="session")
-def quick_report(tmp_path_factory):
-    """``validate --quick`` run once per session in a fresh folder, with the fake peer
-    codes: (folder, process)."""
-    import os
+QUICK_TIMEOUT = 900  # seconds: validate --quick takes about 4 minutes here
+_QUICK: dict = {}
+
+
+def _launch_quick() -> None:
+    """``validate --quick`` started in a fresh folder with the fake peer codes, its output
+    in files there (a pipe would fill and stop it while the other tests run)."""
     import subprocess
     import sys
+    import tempfile
+    import time
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[1]
-    work = tmp_path_factory.mktemp("validate")
+    work = Path(tempfile.mkdtemp(prefix="sph-validate-"))
     env = dict(os.environ, PYTHONPATH=str(root), SPH_SUITE_PEERS=str(fake_peers(work)))
-    proc = subprocess.run([sys.executable, "-m", "validation", "validate", "--quick"],
-                          cwd=work, env=env, capture_output=True, text=True, timeout=900)
-    return work, proc
+    with open(work / "stdout.txt", "w") as out, open(work / "stderr.txt", "w") as err:
+        proc = subprocess.Popen([sys.executable, "-m", "validation", "validate", "--quick"],
+                                cwd=work, env=env, stdout=out, stderr=err)
+    _QUICK.update(work=work, proc=proc, started=time.monotonic())
+
+
+@pytest.hookimpl(trylast=True)
+def pytest_collection_modifyitems(config, items):
+    """Start the quick suite once the tests are selected, when one of them needs it: it
+    runs beside the tests that come before its first user."""
+    if any("quick_report" in getattr(item, "fixturenames", ()) for item in items):
+        _launch_quick()
+
+
+def pytest_sessionfinish(session, exitstatus):
+    """The quick suite stopped if the session ends before it, and its folder removed."""
+    import shutil
+
+    proc = _QUICK.get("proc")
+    if proc is not None and proc.poll() is None:
+        proc.kill()
+        proc.wait()
+    if "work" in _QUICK:
+        shutil.rmtree(_QUICK["work"], ignore_errors=True)
+
+
+@pytest.fixture(scope="session")
+def quick_report():
+    """``validate --quick`` run once per session in a fresh folder, with the fake peer
+    codes, started at collection: (folder, the finished process)."""
+    import subprocess
+    import time
+
+    if "proc" not in _QUICK:
+        _launch_quick()
+    proc, work = _QUICK["proc"], _QUICK["work"]
+    try:
+        proc.wait(timeout=max(QUICK_TIMEOUT - (time.monotonic() - _QUICK["started"]), 1))
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+        pytest.fail(f"validate --quick ran past {QUICK_TIMEOUT} s")
+    return work, subprocess.CompletedProcess(proc.args, proc.returncode,
+                                             (work / "stdout.txt").read_text(),
+                                             (work / "stderr.txt").read_text())

@@ -263,7 +263,7 @@ def pilot(case, scheme: str, params, options: dict | None = None) -> dict:
     (its own seconds, its set-up and compilation included)."""
     import time
 
-    from validation.runner import build_simulation  # the runner reaches this module
+    from validation.build import build_simulation
 
     t0 = time.perf_counter()
     sim, setup = build_simulation(case, scheme, params, options)

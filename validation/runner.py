@@ -14,11 +14,10 @@ from pathlib import Path
 import numpy as np
 
 from sph import SnapshotWriter
-from sph.eos import start_at_pressure
 from sph.output import write_log
-from sph.registry import UnknownName
-from sph.schemes import SCHEMES, make_scheme, variant_of
-from sph.simulation import LOG_COLUMNS, Health, Simulation
+from sph.schemes import variant_of
+from sph.simulation import LOG_COLUMNS, Health
+from validation.build import build_simulation
 from validation.case import CompanionRun, case_metrics, check_gates
 from validation.diagnosis import diagnose
 from validation.params import InputError
@@ -41,24 +40,6 @@ def check_writable(out_dir: Path) -> Path:
     for stale in out_dir.glob(".*.tmp*"):  # left by a writer that was killed mid-write
         stale.unlink(missing_ok=True)
     return out_dir
-
-
-def build_simulation(case, scheme_name: str, params, scheme_overrides: dict | None = None,
-                     health: Health | None = None):
-    """The simulation of ``case`` with ``scheme_name``; ``scheme_overrides`` replace the
-    case's scheme options (the stability maps vary cfl, c0_factor, stiffness this way)."""
-    if scheme_name not in SCHEMES:
-        raise InputError(f"unknown scheme '{scheme_name}'; allowed: {', '.join(SCHEMES.names())}")
-    setup = case.setup(params, scheme_name, dict(scheme_overrides or {}))
-    setup.scheme_options.update(scheme_overrides or {})
-    try:
-        scheme = make_scheme(scheme_name, dim=setup.domain.dim, dx=params.dx,
-                             **setup.scheme_options)
-    except (UnknownName, ValueError) as exc:
-        raise InputError(str(exc)) from None
-    if setup.start_at_pressure:
-        start_at_pressure(setup.particles, scheme.consts)
-    return Simulation(setup.particles, scheme, setup.domain, health=health), setup
 
 
 @contextlib.contextmanager
