@@ -202,10 +202,7 @@ def shifting(b: SchemeBuilder, h: float) -> None:
 
     def shift(sim):
         s, nf = sim.state, sim.nf
-        if sim.cells.stale(s.x):
-            sim.build_neighbours()
-        else:
-            sim.cells.refresh(s.x)
+        sim.update_neighbours()
         sim.solve("shifting")
         drift(s.x, s.shift, nf, 1.0, sim.cells.lo, sim.cells.box, sim.cells.periodic)
         if continuity:

@@ -142,11 +142,7 @@ class Simulation:
         self.dt = dt
         clock, tm = time.perf_counter, self.timings
         t0 = clock()
-        x = self.state.x
-        if self.cells.stale(x):
-            self.build_neighbours()
-        else:
-            self.cells.refresh(x)
+        self.update_neighbours()
         t1 = clock()
         tm["neighbours"] = tm.get("neighbours", 0.0) + t1 - t0
         for phase, stages in self._stages.items():
@@ -154,6 +150,15 @@ class Simulation:
                 stage(self)
             t0, t1 = t1, clock()
             tm[phase] = tm.get(phase, 0.0) + t1 - t0
+
+    def update_neighbours(self) -> None:
+        """The neighbour record at the current positions: binned afresh where a particle
+        has moved past the skin, else the positions it reads refreshed."""
+        x = self.state.x
+        if self.cells.stale(x):
+            self.build_neighbours()
+        else:
+            self.cells.refresh(x)
 
     def build_neighbours(self) -> CellList:
         """Bin the particles into cells afresh (the next fluid pass records neighbours)."""
