@@ -22,11 +22,11 @@ wall time, and the refusal of a run that cannot finish.
   instead by a pilot (:func:`pilot`): its own set-up, probes included, for its first
   ``PILOT_STEPS`` steps on this machine. The seconds of a step after the first (which
   loads the compiled loops) replace the bench's rate and the compile estimate (the pilot
-  compiles what the run then loads), and an implicit scheme with no earlier run takes
-  the pilot's iterations. The step's cost is scaled by the solve's iterations,
-  (1 + ITERATION_COST k_run) / (1 + ITERATION_COST k_pilot). A dry run, and a suite's
-  runs, estimated together before any starts, take no pilot (``iterations_from`` says
-  where the iterations came from).
+  compiles what the run then loads; the run's start, its first evaluation, is then one
+  step), and an implicit scheme with no earlier run takes the pilot's iterations. The
+  step's cost is scaled by the solve's iterations, (1 + ITERATION_COST k_run) /
+  (1 + ITERATION_COST k_pilot). A dry run, and a suite's runs, estimated together before
+  any starts, take no pilot (``iterations_from`` says where the iterations came from).
 
 A ``MemoryError`` while the particles are made is a refusal too, with the size asked.
 """
@@ -57,8 +57,8 @@ COMPILE_S_PER_LINE = 0.032
 # iterations a step, the dam break and the impact at 25, Poiseuille at none)
 ITERATION_COST = 0.45
 SPIKE = 10.0  # a pilot's step this many times its median is a compilation, not a step
-PILOT_STEPS = 10  # a first implicit run's pilot: the column at rest needs 55 iterations on
-# its first step and 84 a step over its whole run at H/30; the dam break 20 to 26
+PILOT_STEPS = 10  # a run's pilot: dfsph's column at rest needs 55 iterations on its
+# first step and 84 a step over its whole run at H/30; the dam break 20 to 26
 BASE_MEMORY = 300 * 2**20  # a process with NumPy, Numba and the compiled passes loaded
 PROBE_MEMORY = 2 * 2**30  # at most this much for the coarse set-ups of an estimate
 BENCH = Path("reports") / "bench.json"
