@@ -72,6 +72,7 @@ def test_the_estimate_holds_on_a_cold_and_a_warm_first_run(name, scheme, tmp_pat
         assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
         result = json.loads((out / "result.json").read_text())
         ratios.append(result["estimate_ratio"]["wall_s"])
+        assert result["estimate_ratio"]["size"] == 1  # the pilot's set-up is the run's
         estimates.append(result["estimate"])
         (out / "result.json").unlink()  # the second run is made, not reused
     assert all(e["compile_s"] == 0 and e["pilot_steps"] == preflight.PILOT_STEPS

@@ -3,7 +3,8 @@ wall time, and the refusal of a run that cannot finish.
 
 * Particles: the case is set up at 2 and 3 times the spacing and the count extrapolated
   with the power of dx fitted between them (:func:`_probe`); where the geometry is too
-  small for that, at the spacing itself. A grid solver estimates its own runs
+  small for that, at the spacing itself (a piloted run counts its pilot's set-up,
+  below). A grid solver estimates its own runs
   (``validation.solvers``): its mesh, and its committed runs' cost per cell-step.
 * Steps: t_end over the smallest of the scheme's step limits at the start, with the
   scene's velocity scale U for the flow speed and |g| for the acceleration. A grid run
@@ -209,10 +210,16 @@ def sph_estimate(case, scheme: str, params, options: dict | None = None,
     """The estimate of an SPH run (see the module docstring); ``history()``, where the
     scheme iterates a solve, gives the mean solver iterations per step of an earlier run
     of the same case and scheme (None: none); it is not called for the other schemes.
-    With ``pilot_run`` (a run on its own) the run is measured by :func:`pilot`."""
+    With ``pilot_run`` (a run on its own, once an estimate without it has let it start)
+    the run is measured by :func:`pilot`, whose set-up at the run's own spacing also
+    gives the particle count that the coarse set-ups of :func:`_probe` would extrapolate."""
     from sph.schemes import make_scheme
 
-    n, setup = _probe(case, params, scheme, options)
+    if pilot_run:
+        measured, setup = pilot(case, scheme, params, options)
+        n = int(setup.particles.n)
+    else:
+        measured, (n, setup) = None, _probe(case, params, scheme, options)
     dim, opts = setup.domain.dim, setup.scheme_options
     try:
         built = make_scheme(scheme, dim=dim, dx=params.dx, **{**opts, **(options or {})})
@@ -236,9 +243,7 @@ def sph_estimate(case, scheme: str, params, options: dict | None = None,
         if built.solver_passes else {}
     step_s = n * rate * _pairs_factor(built, scheme) * _solve(iterations)
     start_s = START_S
-    measured = pilot(case, scheme, params, options) if pilot_run else None
     if measured and math.isfinite(measured["pilot_step_s"]):
-        compile_s = COMPILE_S_PER_LINE * uncompiled_lines(built, dim, setup.domain)
         if built.solver_passes and iterations is None:
             iterations, origin = measured["pilot_iterations"], {"iterations_from": "pilot"}
         step_s = measured["pilot_step_s"] * _solve(iterations) \
@@ -255,12 +260,12 @@ def _solve(iterations) -> float:
     return 1.0 + ITERATION_COST * (iterations or 0.0)
 
 
-def pilot(case, scheme: str, params, options: dict | None = None) -> dict:
+def pilot(case, scheme: str, params, options: dict | None = None) -> tuple:
     """The run's own set-up and probes over its first ``PILOT_STEPS`` steps on this
-    machine: ``pilot_iterations`` (the mean solver iterations a step; 0 for an explicit
+    machine: ({``pilot_iterations`` (the mean solver iterations a step; 0 for an explicit
     scheme or a pilot that stops at once), ``pilot_step_s`` (the mean wall seconds of a
-    step after the first; NaN with fewer than two steps), ``pilot_steps`` and ``pilot_s``
-    (its own seconds, its set-up and compilation included)."""
+    step after the first; NaN with fewer than two steps), ``pilot_steps``, ``pilot_s``
+    (its own seconds, its set-up and compilation included)}, the set-up)."""
     import time
 
     from validation.build import build_simulation
@@ -275,7 +280,7 @@ def pilot(case, scheme: str, params, options: dict | None = None) -> dict:
     rows = [row[-width:] for row in res.log] if width else []
     mean = sum(map(sum, rows)) / len(rows) if rows else 0.0
     return {"pilot_iterations": float(mean), "pilot_step_s": _step_seconds(marks),
-            "pilot_steps": res.steps, "pilot_s": time.perf_counter() - t0}
+            "pilot_steps": res.steps, "pilot_s": time.perf_counter() - t0}, setup
 
 
 def _step_seconds(marks: list) -> float:
