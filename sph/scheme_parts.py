@@ -190,7 +190,8 @@ def shifting(b: SchemeBuilder, h: float) -> None:
     """delta-plus-SPH particle shifting (:mod:`sph.terms.shifting`) after every drift,
     with C = CFL Ma (2h)^2 and W(dx) of the scheme's kernel: on the positions the drift
     left (the neighbours rebuilt when they are stale), each fluid particle moves by its
-    shift and, with continuity density, takes the density correction."""
+    shift and takes the velocity's correction and, with continuity density, the
+    density's."""
     from sph.terms.shifting import FINISHER
 
     cfg, k = b.cfg, get_kernel(b.cfg.kernel)
@@ -205,6 +206,7 @@ def shifting(b: SchemeBuilder, h: float) -> None:
         sim.update_neighbours()
         sim.solve("shifting")
         drift(s.x, s.shift, nf, 1.0, sim.cells.lo, sim.cells.box, sim.cells.periodic)
+        s.v[:nf] += s.shift_v[:nf]
         if continuity:
             s.rho[:nf] += s.shift_rho[:nf]
 

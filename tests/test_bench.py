@@ -86,7 +86,7 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     _no_pysph(monkeypatch, tmp_path)
     tiny = Size(pysph_dx=(0.1,), threads=(1, 2), repeats=1, scaling=((2, 2e3), (2, 8e3)),
                 scaling_steps=2, startup_repeats=1, ceiling_t_end=0.01,
-                specialisation_steps=5, scene_dx=0.1, startup_schemes=("wcsph",),
+                specialisation_steps=5, scene_dx=0.1, startup_schemes=("muller",),
                 fused_coarsen=3.0, cell_order=(2, 2e3), scaling_rounds=2,
                 tile_size=(3, 3e3), blocking_sizes=((2, 2e3), (2, 8e3)))
     data = run_bench(out=tmp_path, size=tiny)
@@ -136,7 +136,7 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     # the skin and the symmetric pairs change the sums' order only
     for name in ("neighbour_skin", "pair_evaluation"):
         assert tried[name]["largest_relative_difference"] < 1e-6, tried[name]
-    assert list(on_disk["startup"]) == ["wcsph"] and on_disk["startup"]["wcsph"]["cold_s"] > 0
+    assert list(on_disk["startup"]) == ["muller"] and on_disk["startup"]["muller"]["cold_s"] > 0
     spec = on_disk["specialisation"]
     assert "term:surface_tension_csf" in spec["all_terms_parts"]
     assert "term:surface_tension_csf" not in spec["scene_terms_parts"]

@@ -24,7 +24,8 @@ per declared slot. A slot ``(kind, name)`` accumulates into the accumulator ``na
 * ``TIMES_VIJ``    — the number times v_i - vt_j (vt_j = v_j for fluid, the extrapolated
   wall velocity for dummy walls; i is always fluid in such passes),
 * ``TIMES_VJ``     — the number times v_j,
-* ``TIMES_XIJ_XIJ`` — the number times x_ij x_ij^T (a dim x dim tensor sum).
+* ``TIMES_XIJ_XIJ`` — the number times x_ij x_ij^T (a dim x dim tensor sum),
+* ``TIMES_VIJ_XIJ`` — the number times (v_i - vt_j) x_ij^T (a tensor: a velocity gradient).
 
 At the end of the pair loop the accumulators are stored into the State fields of the same
 name, or handed to the pass's :class:`Finisher` ``fin(i, s, *outputs, *accumulators,
@@ -63,6 +64,7 @@ from sph.loops.model import (
     SCALAR,
     SLOT_KINDS,
     TIMES_VIJ,
+    TIMES_VIJ_XIJ,
     TIMES_VJ,
     TIMES_XIJ,
     TIMES_XIJ_XIJ,
@@ -73,5 +75,5 @@ from sph.loops.model import (
 from sph.loops.onesided import FAST_FLAGS, MODES, generate_source
 
 __all__ = ["CompiledPass", "FAST_FLAGS", "Finisher", "MODES", "PAIR_ARGS", "Pass", "SCALAR",
-           "SLOT_KINDS", "TIMES_VIJ", "TIMES_VJ", "TIMES_XIJ", "TIMES_XIJ_XIJ", "Term",
-           "cache_dir", "compile_pass", "generate_source"]
+           "SLOT_KINDS", "TIMES_VIJ", "TIMES_VIJ_XIJ", "TIMES_VJ", "TIMES_XIJ", "TIMES_XIJ_XIJ",
+           "Term", "cache_dir", "compile_pass", "generate_source"]

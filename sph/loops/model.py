@@ -13,9 +13,10 @@ import inspect
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
-SCALAR, TIMES_XIJ, TIMES_VIJ, TIMES_VJ, TIMES_XIJ_XIJ = (
-    "scalar", "times_xij", "times_vij", "times_vj", "times_xij_xij")
-SLOT_KINDS = (SCALAR, TIMES_XIJ, TIMES_VIJ, TIMES_VJ, TIMES_XIJ_XIJ)
+SCALAR, TIMES_XIJ, TIMES_VIJ, TIMES_VJ, TIMES_XIJ_XIJ, TIMES_VIJ_XIJ = (
+    "scalar", "times_xij", "times_vij", "times_vj", "times_xij_xij", "times_vij_xij")
+SLOT_KINDS = (SCALAR, TIMES_XIJ, TIMES_VIJ, TIMES_VJ, TIMES_XIJ_XIJ, TIMES_VIJ_XIJ)
+TENSORS = (TIMES_XIJ_XIJ, TIMES_VIJ_XIJ)
 PAIR_ARGS = ("i", "j", "r", "xv", "w", "f", "lap", "s")  # before a pair function's params
 
 
@@ -105,7 +106,8 @@ class Pass:
             for kind, name in term.slots:
                 if kind not in SLOT_KINDS:
                     raise ValueError(f"term {term.name}: slot kind must be one of {SLOT_KINDS}")
-                shape = {SCALAR: "scalar", TIMES_XIJ_XIJ: "tensor"}.get(kind, "vector")
+                shape = ("scalar" if kind == SCALAR else "tensor" if kind in TENSORS
+                         else "vector")
                 if seen.setdefault(name, shape) != shape:
                     raise ValueError(f"pass {self.name}: accumulator {name} used with two shapes")
         return list((shape, name) for name, shape in seen.items())

@@ -10,7 +10,7 @@ import importlib.util
 from pathlib import Path
 
 from sph.kernels import get_kernel
-from sph.loops.model import TIMES_VIJ, Pass
+from sph.loops.model import TIMES_VIJ, TIMES_VIJ_XIJ, Pass
 from sph.loops.source import (
     accumulate,
     as_index,
@@ -274,7 +274,8 @@ def _pair_body(p: Pass, dim: int, kernels: list, mode: str = "scan",
         "xv = " + " + ".join(f"dx{d} * (vi{d} - {of_j('v', d, dim)})" for d in D),
     ]
     wall_xv = any(term.wall_velocity for term in p.terms)
-    if wall_xv or any(kind == TIMES_VIJ for term in p.terms for kind, _ in term.slots):
+    kinds = {kind for term in p.terms for kind, _ in term.slots}
+    if wall_xv or kinds & {TIMES_VIJ, TIMES_VIJ_XIJ}:
         lines += [
             "if j < nf:",
             *[f"    vtj{d} = {of_j('v', d, dim)}" for d in D],

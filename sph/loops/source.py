@@ -4,7 +4,7 @@ accumulation, and the reads of a neighbour's row."""
 
 from __future__ import annotations
 
-from sph.loops.model import SCALAR, TIMES_VIJ, TIMES_VJ, TIMES_XIJ, Pass, Term
+from sph.loops.model import SCALAR, TIMES_VIJ, TIMES_VIJ_XIJ, TIMES_VJ, TIMES_XIJ, Pass, Term
 from sph.neighbours import SPLIT
 
 
@@ -74,6 +74,8 @@ def accumulate(kind: str, name: str, val: str, dim: int) -> list[str]:
         return [f"a_{name}_{d} += {val} * (vi{d} - vtj{d})" for d in D]
     if kind == TIMES_VJ:
         return [f"a_{name}_{d} += {val} * {of_j('v', d, dim)}" for d in D]
+    if kind == TIMES_VIJ_XIJ:
+        return [f"a_{name}_{a}{b} += {val} * (vi{a} - vtj{a}) * dx{b}" for a in D for b in D]
     return [f"a_{name}_{a}{b} += {val} * dx{a} * dx{b}" for a in D for b in D]
 
 

@@ -18,7 +18,7 @@ axis with an odd number of slabs runs its last slab on its own, third.
 
 from __future__ import annotations
 
-from sph.loops.model import SCALAR, TIMES_VIJ, TIMES_VJ, TIMES_XIJ
+from sph.loops.model import SCALAR, TIMES_VIJ, TIMES_VIJ_XIJ, TIMES_VJ, TIMES_XIJ
 from sph.loops.source import (
     accumulate,
     as_index,
@@ -55,6 +55,8 @@ def _sum_into(kind: str, name: str, val: str, dim: int, target: str, cols: dict)
         terms = [val]
     elif kind in vec:
         terms = [f"{val} * {e}" for e in vec[kind]]
+    elif kind == TIMES_VIJ_XIJ:
+        terms = [f"{val} * (v{me}{a} - vt{other}{a}) * {sign}dx{b}" for a in D for b in D]
     else:
         terms = [f"{val} * dx{a} * dx{b}" for a in D for b in D]
     if target == "i":

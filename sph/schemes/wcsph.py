@@ -1,7 +1,7 @@
 """``wcsph`` — weakly-compressible SPH: Wendland C2, continuity density with delta-SPH
 diffusion, Tait EOS, momentum-conserving pressure gradient, Morris laminar viscosity,
 Adami dummy walls, free-surface CSF surface tension, kick-drift-kick with adaptive dt
-(``--option shifting=true``: with delta-plus-SPH particle shifting after every drift);
+(variant ``shifting``: with delta-plus-SPH particle shifting after every drift);
 its neighbour record has a Verlet skin of 0.1 cut-offs, which ``make bench`` finds
 faster at every thread count on the dam break, with the same sums to round-off.
 """
@@ -24,7 +24,11 @@ WCSPH_DEFAULTS = dict(kernel="wendland_c2", hdx=1.3, eos="tait", gamma=7.0,
                       integrator="kdk", neighbour_skin=0.1)
 
 
-@add_scheme("wcsph", WCSPH_DEFAULTS, engineering=True)
+# the particle shifting of delta-plus SPH (Sun et al. 2017), a named variant
+WCSPH_VARIANTS = {"plain": {}, "shifting": {"shifting": True}}
+
+
+@add_scheme("wcsph", WCSPH_DEFAULTS, WCSPH_VARIANTS, engineering=True)
 def wcsph(cfg):
     """Weakly-compressible SPH: Wendland C2, continuity density with delta-SPH diffusion,
     Tait EOS, Adami dummy walls, CSF surface tension, kick-drift-kick, adaptive step."""

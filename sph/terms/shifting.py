@@ -21,45 +21,49 @@ the uncompressed lattice) sees a lower concentration in the wall and creeps into
 the hydrostatic column a particle passed the floor's face by 0.85 dx after 4,080
 steps), and with them left out, the shift along one wall of a corner points into the
 other (0.57 dx, the same column).
-Fields: the density follows the move to first order, rho_i <- rho_i + dr_i . grad rho_i,
-grad rho_i = sum_j (rho_j - rho_i) grad_i W_ij V_j (the Taylor correction of Lind et al.
-2012), so that a shifted particle carries the density of where it now is. The velocity
-is not corrected: the shift per step is C |grad C| <~ CFL Ma (2h)^2 / h ~ 0.05 dx at
-Ma = 0.1, and the velocity's Taylor term is that much smaller than the drift's.
+Fields: the density and the velocity follow the move to first order (the Taylor
+correction of Lind et al. 2012), rho_i <- rho_i + dr_i . grad rho_i and v_i <- v_i +
+(grad v)_i dr_i, with grad rho_i = sum_j (rho_j - rho_i) grad_i W_ij V_j and (grad v)_i
+= sum_j (v_j - v_i) (grad_i W_ij)^T V_j, so that a shifted particle carries the fields of
+where it now is. A shift is small (C |grad C| <~ CFL Ma (2h)^2 / h ~ 0.05 dx a step at
+Ma = 0.1), so the velocity's correction moves little: the Taylor-Green vortex's
+kinetic energy decays at 0.976 of the exact rate at L/100 with it and without it.
 """
 
 from numba import njit
 
 from sph.config import option
-from sph.loops.model import SCALAR, TIMES_XIJ, Finisher, Term
+from sph.loops.model import SCALAR, TIMES_VIJ_XIJ, TIMES_XIJ, Finisher, Term
 from sph.terms import TERMS
 
 OPTIONS = {"shifting": option(False, "wcsph: delta-plus-SPH particle shifting after each "
                               "drift (Sun et al. 2017), tangential at a free surface")}
-FIELDS = {"shift": "vector", "shift_rho": "scalar"}
+FIELDS = {"shift": "vector", "shift_rho": "scalar", "shift_v": "vector"}
 R, POWER = 0.2, 4  # the anti-clustering factor 1 + R (W / W(dx))^n
 BAND = 0.97  # C_i below this: a particle whose support the free surface cuts
 
 
 @njit(cache=True, inline="always")
 def pair(i, j, r, xv, w, f, lap, s, shift_w0):
-    if s.kind[j] != 0:  # a wall: counted, but the concentration is the fluid's own
-        return (0.0, 0.0, 0.0, 0.0, 1.0)
+    if s.kind[j] != 0:  # a wall in the support: counted (the concentration is the fluid's)
+        return (0.0, 0.0, 0.0, 0.0, 1.0 if w > 0.0 else 0.0, 0.0)
     vj = s.m[j] / s.rho[j]
     q = w / shift_w0
     return (vj * f * (1.0 + R * q**POWER), vj * f, vj * f * (s.rho[j] - s.rho[i]), vj * w,
-            0.0)
+            0.0, vj * f)
 
 
 @njit(cache=True, inline="always")
-def finish(i, s, shift_out, rho_out, total, grad_c, grad_rho, conc, walls, shift_coef,
-           h, normal_threshold):
+def finish(i, s, shift_out, rho_out, v_out, total, grad_c, grad_rho, conc, walls, grad_v,
+           shift_coef, h, normal_threshold):
     """dr_i from the sums, tangential where the concentration marks a free surface, none
-    next to a wall, and its density correction dr_i . grad rho_i."""
+    next to a wall, and its corrections dr_i . grad rho_i and (grad v)_i dr_i; the sum
+    grad_v holds (v_i - v_j) x_ij^T V_j F_ij = -(grad v)_i."""
     dim = s.x.shape[1]
     if walls > 0.0:
         for d in range(dim):
             shift_out[i, d] = 0.0
+            v_out[i, d] = 0.0
         rho_out[i] = 0.0
         return
     norm2 = 0.0
@@ -74,6 +78,10 @@ def finish(i, s, shift_out, rho_out, total, grad_c, grad_rho, conc, walls, shift
     corr = 0.0
     for d in range(dim):
         corr += shift_out[i, d] * grad_rho[d]
+        dv = 0.0
+        for e in range(dim):
+            dv -= grad_v[d][e] * shift_out[i, e]
+        v_out[i, d] = dv
     rho_out[i] = corr
 
 
@@ -86,9 +94,9 @@ def build(cfg) -> Term:
         needs=("w", "f"),
         slots=((TIMES_XIJ, "shift_total"), (TIMES_XIJ, "shift_grad_c"),
                (TIMES_XIJ, "shift_grad_rho"), (SCALAR, "shift_conc"),
-               (SCALAR, "shift_walls")),
+               (SCALAR, "shift_walls"), (TIMES_VIJ_XIJ, "shift_grad_v")),
         compact=True,
     )
 
 
-FINISHER = Finisher(__name__, "finish", ("shift", "shift_rho"))
+FINISHER = Finisher(__name__, "finish", ("shift", "shift_rho", "shift_v"))

@@ -1,7 +1,8 @@
 """delta-plus-SPH particle shifting (Sun et al. 2017): dr_i = -C sum_j [1 + R (W_ij /
 W(dx))^4] grad W_ij V_j over the fluid, only its part along the surface where the
 concentration is below the band or |grad C_i| h exceeds the normal threshold, and the
-density correction dr_i . grad rho_i; none with a wall particle in the support."""
+density and velocity corrections dr_i . grad rho_i and (grad v)_i dr_i; none with a wall
+particle in the support."""
 
 import numpy as np
 import pytest
@@ -20,6 +21,8 @@ def reference(st, c, nf, dim):
     total = ((vf * (1 + R * (w / c["shift_w0"]) ** POWER))[..., None] * X).sum(1)
     grad_c = (vf[..., None] * X).sum(1)
     grad_rho = ((vf * (rhoj - rhoi))[..., None] * X).sum(1)
+    vij = st.v[:nf, None, :] - st.v[None, :, :]
+    grad_v = -np.einsum("ij,ija,ijb->iab", vf, vij, X)  # (grad v)_ab = d v_a / d x_b
     dr = -c["shift_coef"] * total
     norm2 = (grad_c**2).sum(1)
     conc = np.where(M, mj / rhoj * w, 0.0).sum(1)
@@ -27,14 +30,15 @@ def reference(st, c, nf, dim):
     along = (dr * grad_c).sum(1) / np.where(surface, norm2, 1.0)
     dr = np.where(surface[:, None], dr - along[:, None] * grad_c, dr)
     dr = np.where(near_wall[:, None], 0.0, dr)
-    return {"shift": dr, "shift_rho": (dr * grad_rho).sum(1)}
+    return {"shift": dr, "shift_rho": (dr * grad_rho).sum(1),
+            "shift_v": np.einsum("iab,ib->ia", grad_v, dr)}
 
 
 @pytest.mark.parametrize("dim", (2, 3))
 def test_shifting(dim, rng):
     want = check_term("shifting", reference, rng, dim, scheme="wcsph", include_self=True,
                       finisher=lambda cfg: FINISHER, rtol=1e-11, shifting=True)
-    assert np.abs(want["shift"]).max() > 0
+    assert np.abs(want["shift"]).max() > 0 and np.abs(want["shift_v"]).max() > 0
 
 
 @pytest.mark.parametrize("threshold", (0.0, 1e9))
