@@ -18,7 +18,14 @@ test of PySPH's ``taylor_green`` example and of Adami et al. (2013).
 Disorder: the vortex stretches the lattice along its stagnation lines; where the
 pressure is negative (the vortex cores, at zero background pressure) a compressible
 scheme's particles may cluster (the tensile instability). The spread of the nearest-
-neighbour distance at the end measures how far the lattice has come apart.
+neighbour distance at the end measures how far the lattice has come apart. wcsph's
+``shifting`` variant keeps it ordered: its kinetic energy decays at 0.987 and 0.976 of
+the exact rate at L/50 and L/100 (plain wcsph: 2.3 times the exact rate at L/50). The
+shortfall at fine spacings falls with the Mach number (0.984 at c0 = 14 U, 0.998 at 20 U,
+at L/100) and not with the step (cfl halved: 0.977), the kernel's reach (h/dx = 2:
+0.978) or the density diffusion (off: 0.979): it is the weak compressibility at Ma = 0.1.
+PySPH's WCSPH with Lind's Fickian shifting and its velocity correction (its
+``taylor_green`` example, c0 = 10 U) decays 2.0 times too fast at L/50.
 Runtime: about 10 s with wcsph at the default dx = L/50 on 2 cores.
 """
 
