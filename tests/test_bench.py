@@ -146,6 +146,11 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     assert all(r["ours"]["run_s"] > 0 and r["speedup"] is None for r in splish["rows"])
     assert all(r["ours"]["mean_iterations"] >= 0 for r in splish["rows"])
     assert not data["verdicts"]["splishsplash_speedup"]["met"]
+    costs = on_disk["variants"]
+    assert set(costs) == {"shifting"}
+    assert [r["threads"] for r in costs["shifting"]["speed"]] == [1, 2]
+    assert all(r["cost_ratio"] > 0 and r["option"]["s_per_step"] > 0
+               for r in costs["shifting"]["speed"])
     fusion = on_disk["fused_pass"]
     assert [r["threads"] for r in fusion["speed"]] == [1, 2]
     assert all(r["fused"]["s_per_step"] > 0 and r["speedup"] > 0 for r in fusion["speed"])
@@ -155,7 +160,8 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     html = (tmp_path / "bench.html").read_text()
     for section in ("Side by side with PySPH", "roofline", "hand-written loops", "Scaling",
                     "Start-up", "costs nothing", "One fused pass", "interFoam",
-                    "Loop options tried", "Cell order", "Record blocking, bounded (2D)"):
+                    "Loop options tried", "Cell order", "Record blocking, bounded (2D)",
+                    "The cost of the scheme's variants"):
         assert section in html
     for img in ("bench_front.png", "bench_scaling.png", "bench_phases.png",
                 "bench_roofline.png"):

@@ -153,6 +153,11 @@ def test_the_speed_block_comes_from_bench_json(tmp_path):
                  "options": {"neighbour_skin": 0.1}, "largest_relative_difference": 2e-12,
                  "speed": [{"threads": 1, "speedup": 1.1}, {"threads": 2, "speedup": 1.15}],
                  "is_default": True}},
+             "variants": {"shifting": {"scheme": "wcsph", "options": {"shifting": True}, "speed": [
+                 {"threads": 1, "cost_ratio": 1.6, "base": {"front_err": 0.15},
+                  "option": {"front_err": 0.14}},
+                 {"threads": 2, "cost_ratio": 1.7, "base": {"front_err": 0.15},
+                  "option": {"front_err": 0.13}}]}},
              "scaling": {"exponent": 1.01, "exponent_fluid": 0.97, "rounds": 5,
                          "per_decade": [{"dim": 2, "from": 9938, "to": 99975, "exponent": 1.02}],
                          "cell_order": {"dim": 2, "particles": 999554, "speedup": 2.0,
@@ -179,6 +184,7 @@ def test_the_speed_block_comes_from_bench_json(tmp_path):
     assert "exponent 1.01 against all particles, 0.97 against the fluid" in text
     assert "cpu-x, 2 cores" in text
     assert "| neighbour_skin=0.1 | 1.1 | 1.15 | 2e-12 | yes |" in text
+    assert "| wcsph shifting | 1.6 | 1.7 | 0.15, 0.13 |" in text
     assert "2D, 9,938 to 99,975 particles: exponent 1.02." in text
     assert "speed-up 2; tiles over rows 1.2)" in text
     assert "3D, 1,014,324 particles: 0.26 s per step in rows of cells, 0.2 s in tiles " \

@@ -27,6 +27,7 @@ from validation.bench import (
     splishsplash_side,
     startup,
     trials,
+    variants,
 )
 from validation.provenance import cpu_model, package_versions
 from validation.result import write_json
@@ -137,6 +138,7 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
     log(f"bench: plain loops / default loops per step = {loops['speedup']:.2f}")
     fusion = fused.run(size.scene_dx, size.threads, size.repeats, log, size.fused_coarsen)
     tried = trials.run(size.scene_dx, size.threads, size.repeats, log, size.fused_coarsen)
+    costs = variants.run(size.scene_dx, size.threads, size.repeats, log)
     splish = splishsplash_side.side_by_side(size.scene_dx, size.threads, size.repeats, log)
     data = {
         "quick": quick,
@@ -157,6 +159,7 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
         "loop_options": loops,
         "fused_pass": fusion,
         "loop_trials": tried,
+        "variants": costs,
         "splishsplash": splish,
         "interfoam": interfoam_cost(),
         "targets": {k: {"limit": v, "bound": ">=" if k.endswith("speedup") else "<=",

@@ -65,6 +65,7 @@ def speed_block(bench: dict) -> str:
         lines += ["", "Relative change of the gated metrics with the fused pass: "
                   + "; ".join(diffs) + "."]
     lines += _trials_lines(bench.get("loop_trials") or {})
+    lines += _variant_cost_lines(bench.get("variants") or {})
     lines += _scaling_lines(bench.get("scaling") or {})
     lines += _blocking_lines(bench.get("record_blocking") or {})
     return "\n".join(lines)
@@ -85,6 +86,23 @@ def _trials_lines(tried: dict) -> list:
         ups = " | ".join(_num(r["speedup"]) for r in t["speed"])
         lines.append(f"| {opt} | {ups} | {_num(t['largest_relative_difference'])} | "
                      f"{'yes' if t['is_default'] else 'no'} |")
+    return lines
+
+
+def _variant_cost_lines(costs: dict) -> list:
+    """One row per named variant of the bench scene's scheme: its seconds per step over
+    the plain scheme's at each thread count, and the front errors of both."""
+    if not costs:
+        return []
+    threads = [r["threads"] for r in next(iter(costs.values()))["speed"]]
+    lines = ["", "| variant | " + " | ".join(f"cost per step over plain, {t} thread(s)"
+                                             for t in threads)
+             + " | front error, plain and variant |", "| --- |" + " --- |" * (len(threads) + 1)]
+    for name, v in costs.items():
+        ratios = " | ".join(_num(r["cost_ratio"]) for r in v["speed"])
+        last = v["speed"][-1]
+        lines.append(f"| {v['scheme']} {name} | {ratios} | {_num(last['base']['front_err'])}, "
+                     f"{_num(last['option']['front_err'])} |")
     return lines
 
 
