@@ -1,4 +1,4 @@
-"""The main job's budget: ``make validate`` finishes in about half an hour on a 2-core
+"""The main job's budget: ``make validate`` finishes in about 50 minutes on a 2-core
 machine. It runs this suite's SPH in full (every scheme, variant and resolution: the
 verdicts are judged on them), each grid solver's runs whose estimate is within
 ``RUN_BUDGET_S`` or that are already finished here, and the peer SPH codes at the gate
