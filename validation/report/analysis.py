@@ -245,7 +245,8 @@ def variants_table(results: list, folder) -> list:
              and of(r).own]
     for scheme in SCHEMES.names():
         named = SCHEMES.get(scheme).variants
-        cases = [n for n in case_names() if any(r["case"] == n for r in sweep)]
+        cases = [n for n in case_names()
+                 if any(r["case"] == n and r["scheme"] == scheme for r in sweep)]
         if len(named) < 2 or not cases:
             continue
         rows = []
