@@ -88,7 +88,8 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
                 scaling_steps=2, startup_repeats=1, ceiling_t_end=0.01,
                 specialisation_steps=5, scene_dx=0.1, startup_schemes=("muller",),
                 fused_coarsen=3.0, cell_order=(2, 2e3), scaling_rounds=2,
-                tile_size=(3, 3e3), blocking_sizes=((2, 2e3), (2, 8e3)))
+                tile_size=(3, 3e3), blocking_sizes=((2, 2e3), (2, 8e3)),
+                trials=("pair_evaluation",))  # each option's own test: test_loop_options
     data = run_bench(out=tmp_path, size=tiny)
     assert "could not be installed" in capsys.readouterr().out
     on_disk = json.loads((tmp_path / "bench.json").read_text())
@@ -127,15 +128,14 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     assert set(blocked["cost_ratio"]) == {"density", "forces"}
     assert np.isfinite(blocked["bound_share_of_step"]), blocked
     tried = on_disk["loop_trials"]
-    assert set(tried) == {"neighbour_skin", "position_precision", "pair_evaluation"}
+    assert set(tried) == {"pair_evaluation"}
     for name, t in tried.items():
         assert [r["threads"] for r in t["speed"]] == [1, 2], name
         assert all(r["option"]["s_per_step"] > 0 for r in t["speed"]), name
         for case, row in t["accuracy"].items():
             assert row["option"]["status"] == row["base"]["status"] == "ok", (name, case)
-    # the skin and the symmetric pairs change the sums' order only
-    for name in ("neighbour_skin", "pair_evaluation"):
-        assert tried[name]["largest_relative_difference"] < 1e-6, tried[name]
+    # the symmetric pairs change the sums' order only
+    assert tried["pair_evaluation"]["largest_relative_difference"] < 1e-6, tried
     assert list(on_disk["startup"]) == ["muller"] and on_disk["startup"]["muller"]["cold_s"] > 0
     spec = on_disk["specialisation"]
     assert "term:surface_tension_csf" in spec["all_terms_parts"]

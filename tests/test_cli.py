@@ -46,12 +46,19 @@ def _run(*args):
          "--solver pysph takes none"),
     ],
 )
-def test_bad_input_is_one_line_and_exit_2(args, needle):
-    proc = _run(*args)
-    assert proc.returncode == 2, proc.stderr
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and needle in lines[0], proc.stderr
-    assert "Traceback" not in proc.stderr
+def test_bad_input_is_one_line_and_exit_2(args, needle, capsys):
+    """In this process (the command's own process is the dry-run test's): an error that
+    escaped ``main`` as a traceback would fail the test with it."""
+    from validation.cli import main
+
+    try:
+        code = main(list(args))
+    except SystemExit as exc:  # argparse's own errors
+        code = exc.code
+    err = capsys.readouterr().err
+    assert code == 2, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0], err
 
 
 def test_list_names_every_case_and_metric():

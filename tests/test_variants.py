@@ -64,9 +64,10 @@ def test_variants_that_set_what_a_case_sets_itself_do_not_apply():
     assert set(variants("droplet_oscillation", "muller")) == {"plain", "clamped"}
     assert set(variants("dam_break", "wcsph")) == {"plain", "shifting"}
     assert set(variants("dam_break", "dfsph")) == {"plain"}
-    jobs = [j for j in sweep_jobs(True, ["dam_break"]) if j.scheme == "muller"]
-    assert len(jobs) == 4 * 3 and len({j.out for j in jobs}) == len(jobs)
-    assert sum(j.gated for j in jobs) == 4
+    for quick, count in ((False, 4 * 3), (True, 3 + 3)):  # quick: variants at the gate only
+        jobs = [j for j in sweep_jobs(quick, ["dam_break"]) if j.scheme == "muller"]
+        assert len(jobs) == count and len({j.out for j in jobs}) == len(jobs)
+        assert sum(j.gated for j in jobs) == 4
 
 
 def test_closest_pair_matches_brute_force(rng):

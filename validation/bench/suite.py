@@ -51,6 +51,7 @@ class Size:
     scaling_rounds: int = scaling.ROUNDS  # windows per size, the sizes taking turns
     roofline_segments: int = 5  # stretches of the run, each followed by its bound
     blocking_sizes: tuple = (blocking.SMALL, blocking.LARGE)  # record in cache, and not
+    trials: tuple = tuple(trials.TRIALS)  # the loop options tried against the default loops
 
 
 FULL = Size(pysph_dx=(0.03, 0.015), threads=(1, 2), repeats=3, scaling=scaling.SIZES,
@@ -137,7 +138,8 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
     loops = specialisation.loop_options(size.scene_dx, size.repeats, max(size.threads))
     log(f"bench: plain loops / default loops per step = {loops['speedup']:.2f}")
     fusion = fused.run(size.scene_dx, size.threads, size.repeats, log, size.fused_coarsen)
-    tried = trials.run(size.scene_dx, size.threads, size.repeats, log, size.fused_coarsen)
+    tried = trials.run(size.scene_dx, size.threads, size.repeats, log, size.fused_coarsen,
+                       size.trials)
     costs = variants.run(size.scene_dx, size.threads, size.repeats, log)
     splish = splishsplash_side.side_by_side(size.scene_dx, size.threads, size.repeats, log)
     data = {

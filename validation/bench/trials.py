@@ -94,15 +94,17 @@ def accuracy(forms: dict, coarsen: float = 1.0) -> dict:
     return out
 
 
-def run(dx: float, threads: tuple, repeats: int, log=print, coarsen: float = 1.0) -> dict:
-    """Every trial: its options, speed rows, accuracy, and whether wcsph (the scene's
-    scheme) has the option by default."""
+def run(dx: float, threads: tuple, repeats: int, log=print, coarsen: float = 1.0,
+        names: tuple = tuple(TRIALS)) -> dict:
+    """Each trial of ``names`` (all by default): its options, speed rows, accuracy, and
+    whether wcsph (the scene's scheme) has the option by default."""
     from sph.config import all_options
     from sph.schemes import SCHEMES
 
     defaults = {k: v for k, (v, _) in all_options().items()} | SCHEMES.get("wcsph").defaults
     out = {}
-    for name, (off, opts) in TRIALS.items():
+    for name in names:
+        off, opts = TRIALS[name]
         forms = {"base": off, "option": opts}
         rows = [speed(dx, t, repeats, forms) for t in threads]
         for r in rows:

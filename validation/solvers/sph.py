@@ -1,7 +1,8 @@
 """This suite's own SPH core (``sph/``): every registered scheme and each of its named
 variants, at the case's spacing scaled by the sweep's factors (three doublings' worth
 of resolution, a factor of 4, in a full validate; the CI size, over a factor of 1.67, in
-a quick one). A case may set its own ``SWEEP`` and ``SWEEP_QUICK``. The gates count at
+a quick one, where a named variant runs at the gated level only: its convergence is the
+full run's). A case may set its own ``SWEEP`` and ``SWEEP_QUICK``. The gates count at
 the case default in a full run and at the finest quick level in a quick one.
 """
 
@@ -70,7 +71,8 @@ class OwnSPH(Solver):
         sizes, gated = self.sizes(case, quick)
         return [self.job(case_name, scheme, dx, options, gated=dx == gated)
                 for scheme in self.scheme_names()
-                for options in variants(case_name, scheme).values() for dx in sizes]
+                for name, options in variants(case_name, scheme).items()
+                for dx in (sizes if name == "plain" or not quick else (gated,))]
 
     def method(self, run: dict) -> str:
         """``sph-<scheme>``, with ``+<variant>`` for a named variant other than plain."""
