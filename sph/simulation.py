@@ -108,6 +108,7 @@ class Simulation:
         self.domain = domain
         self.health = health or Health()
         self.stop_reason = ""  # set (by a signal handler) to end the run as interrupted
+        self.finished = ""  # set (by a probe: the flow is steady) to end the run as ok
         self.reorder_every = int(scheme.cfg.reorder_every)
         self.reorder_tile = int(scheme.cfg.reorder_tile)
         self._reorders = scheme.cell_ordered or particles.n >= self.REORDER_MIN
@@ -308,7 +309,8 @@ class Simulation:
         self._add_time("output", t0)
 
     def run(self, t_end: float, callbacks=(), writer=None, output_times=(), progress=None):
-        """Advance to ``t_end``. ``callbacks`` are called as ``cb(sim)`` after every step;
+        """Advance to ``t_end``, or until a callback sets ``finished`` (the reason the run
+        may end early: ok). ``callbacks`` are called as ``cb(sim)`` after every step;
         ``writer.write(sim)`` is called at each of ``output_times`` (and at the end, or at a
         failure). Returns a :class:`RunResult`."""
         if not t_end > 0:
@@ -317,6 +319,7 @@ class Simulation:
         s, rho0 = self.state, self.scheme.cfg.rho0
         pending = sorted(t for t in output_times if t <= t_end + 1e-12)
         log, counts, worst = [], {}, {}
+        self.finished = ""
         self.evaluate()
         self.timings = {}
         status, reason = "ok", ""
@@ -349,6 +352,9 @@ class Simulation:
                        + tuple(self.step_info.get(c, 0) for c in self.scheme.log_columns))
             if progress is not None:
                 progress(self)
+            if self.finished:
+                reason = self.finished
+                break
         if writer is not None and (status != "ok" or not writer.written_at(self.t)):
             writer.write(self)
         return RunResult(status=status, reason=reason, steps=self.step_count, t=self.t,

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from cases.lid_driven_cavity import STEADY_TOL, Params, ghia, residuals, score_series
+from cases.lid_driven_cavity import STEADY_TOL, Params, ghia, residuals, score_series, steady
 from cases.lid_driven_cavity.sampling import (
     cell_sampler,
     particle_sampler,
@@ -16,6 +16,9 @@ from cases.lid_driven_cavity.sampling import (
     wall_points,
 )
 from sph.particles import block
+from validation.case import get_case
+from validation.probes import StopWhen
+from validation.runner import build_simulation
 
 pytestmark = pytest.mark.unit
 
@@ -77,3 +80,34 @@ def test_a_settling_series_is_steady_and_a_drifting_one_is_not():
     assert math.isnan(m["profile_error"]) and "not steady" in m.reasons["profile_error"]
     rt, r = residuals(p, t, drifting)
     assert len(rt) and np.all(r > STEADY_TOL)
+
+
+def test_a_settling_run_ends_once_steady_and_a_drifting_one_at_its_cap():
+    """The early stop's test on the same series as they grow: a settling one ends after
+    STEADY_CONFIRM windows in a row below the tolerance, well before the cap, and the
+    profiles scored there are Ghia's; a drifting one never ends early."""
+    p = Params()
+    t = np.arange(0.0, p.t_end + 1e-9, 0.1)
+    ref = ghia.centrelines(p.Re)
+    target = np.concatenate([ref["u"][1], ref["v"][1]])
+    for shape, ends in ((lambda s: 1 - math.exp(-s / 1.5), True),
+                        (lambda s: 1 - s / (2 * p.t_end), False)):
+        y = [target * shape(s) for s in t]
+        stop = next((k for k in range(1, len(t) + 1) if steady(p, t[:k], y[:k])), None)
+        assert (stop is not None) == ends
+        if ends:
+            assert t[stop - 1] <= 0.75 * p.t_end and "steady at t" in steady(p, t[:stop],
+                                                                                y[:stop])
+            assert not steady(p, t[:stop - 1], y[:stop - 1])
+            m = score_series(p, {"centrelines": {"t": t[:stop].tolist(), "y": y[:stop]}})
+            assert m["steady_residual"] < STEADY_TOL and m["profile_error"] < 0.02
+
+
+def test_a_probe_that_finds_the_flow_steady_ends_the_run_ok():
+    case = get_case("lid_driven_cavity")
+    p = Params(dx=1.0 / 10, t_end=1.0)
+    sim, setup = build_simulation(case, "wcsph", p)
+    stop = StopWhen(lambda s: "steady" if s.t >= 0.25 else "", 0.1)
+    res = sim.run(p.t_end, callbacks=[*setup.probes, stop])
+    assert res.status == "ok" and res.reason == "steady"
+    assert 0.25 <= res.t < 0.4

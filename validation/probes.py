@@ -30,6 +30,23 @@ class Series:
         return np.array(self.t), np.array(self.values, dtype=float)
 
 
+class StopWhen:
+    """Ends the run early, as finished, at the first check (every ``interval`` of
+    simulated time) where ``fn(sim)`` gives a reason, such as a flow found steady; the
+    run's time cap still holds."""
+
+    def __init__(self, fn, interval: float):
+        self.fn, self.interval = fn, interval
+        self._next = interval
+
+    def __call__(self, sim):
+        if reached(sim.t, self._next):
+            why = self.fn(sim)
+            if why:
+                sim.finished = why
+            self._next = (np.floor(sim.t / self.interval + 1e-9) + 1) * self.interval
+
+
 class AtTimes:
     """Keeps ``fn(sim)`` at the first step at or after each of ``times``."""
 

@@ -12,8 +12,10 @@ particle method's velocities carry a noise of a few per cent of U that the mean
 removes). The residual r = max |mean of a window - mean of the one before| / (U^2 W / L)
 is the largest change of a mean velocity per unit time L / U; the run is steady from
 the first window's end after which r stays below ``STEADY_TOL``, 1% of U over a window,
-half the profiles' gate. The run goes to the time cap t_end and the profiles are scored
-on the last window's mean, only if the run is steady by then.
+half the profiles' gate. An SPH run ends once ``STEADY_CONFIRM`` windows in a row are
+below it (checked every half window), or at the time cap t_end (the grid solvers and the
+peer codes run to the cap); the profiles are scored on the last window's mean, only if
+the run is steady by its end.
 Sampling: particles are interpolated by a Shepard-normalised Wendland C2 kernel at
 h = 1.5 dx over the fluid and a lattice of wall points at the walls' velocities, the
 same for every particle solver (``sampling.py``); cells bilinearly.
@@ -38,7 +40,7 @@ from sph.particles import WALL, block
 from validation.case import Gate, Metrics, Setup, scheme_options
 from validation.geometry import lattice_smoothing, with_walls
 from validation.params import require_positive, require_resolution
-from validation.probes import Series, probe_series
+from validation.probes import Series, StopWhen, probe_series
 
 from . import ghia
 from .sampling import centreline_values, particle_sampler, primary_vortex, wall_points
@@ -54,6 +56,7 @@ SWEEP_QUICK = (2.5, 2.0, 1.5)  # L/20 to L/33 (the gate level L/50 runs in the g
 SAMPLE_EVERY = 0.1  # in L / U: the centreline samples' interval
 STEADY_WINDOW = 2.0  # in L / U: the samples are averaged over windows this long
 STEADY_TOL = 5e-3  # the steady residual: the mean moves by 1% of U over a window
+STEADY_CONFIRM = 2  # a run ends early once this many windows in a row are below it
 METRICS = {
     "profile_error": "largest |u - u_Ghia| and |v - v_Ghia| / U over both centrelines' "
                      "tabulated points",
@@ -128,12 +131,25 @@ def setup(p: Params, scheme: str, options: dict | None = None) -> Setup:
     lid = (parts.kind == WALL) & (parts.x[:, 1] > p.L)
     parts.v[lid, 0] = p.U
     walls = wall_points(p.L, p.U, p.dx)
+    series = Series("centrelines", partial(centrelines, p, walls=walls),
+                    SAMPLE_EVERY * p.L / p.U)
     return Setup(particles=parts,
                  domain=Domain(lo=(0.0, 0.0), hi=(p.L, p.L)),
                  scheme_options=opts,
-                 probes=[Series("centrelines", partial(centrelines, p, walls=walls),
-                                SAMPLE_EVERY * p.L / p.U)],
+                 probes=[series, StopWhen(lambda sim: steady(p, series.t, series.values),
+                                          STEADY_WINDOW * p.L / p.U / 2)],
                  notes={"Re": p.Re})
+
+
+def steady(p: Params, t, y) -> str:
+    """Why the run may end now: the last STEADY_CONFIRM residuals below STEADY_TOL (the
+    last window's mean then differs from each of the STEADY_CONFIRM before it by under 1%
+    of U); "" while the flow still changes."""
+    r = residuals(p, t, y)[1]
+    if len(r) < STEADY_CONFIRM or not (r[-STEADY_CONFIRM:] < STEADY_TOL).all():
+        return ""
+    return (f"steady at t = {t[-1]:.3g} L/U: the centreline means moved by under "
+            f"{2 * STEADY_TOL:.0%} of U over each of the last {STEADY_CONFIRM} windows")
 
 
 def window_means(p: Params, t, y) -> tuple:

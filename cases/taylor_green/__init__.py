@@ -18,12 +18,20 @@ test of PySPH's ``taylor_green`` example and of Adami et al. (2013).
 Disorder: the vortex stretches the lattice along its stagnation lines; where the
 pressure is negative (the vortex cores, at zero background pressure) a compressible
 scheme's particles may cluster (the tensile instability). The spread of the nearest-
-neighbour distance at the end measures how far the lattice has come apart. wcsph's
-``shifting`` variant keeps it ordered: its kinetic energy decays at 0.987 and 0.976 of
-the exact rate at L/50 and L/100 (plain wcsph: 2.3 times the exact rate at L/50). The
-shortfall at fine spacings falls with the Mach number (0.984 at c0 = 14 U, 0.998 at 20 U,
-at L/100) and not with the step (cfl halved: 0.977), the kernel's reach (h/dx = 2:
-0.978) or the density diffusion (off: 0.979): it is the weak compressibility at Ma = 0.1.
+neighbour distance at the end measures how far the lattice has come apart.
+Mach number: wcsph runs at c0 = ``C0_FACTOR`` U = 14 U (Ma = 0.07) here, not the 10 U of
+the free-surface cases. Its ``shifting`` variant keeps the lattice ordered, and what is
+left of its error in the kinetic energy's decay rate has two parts of opposite sign,
+measured at L/25, L/50 and L/100: the weak compressibility slows the decay, by a
+shortfall that grows as the spacing falls and shrinks with the Mach number (0.976, 0.984
+and 0.998 of the exact rate at L/100 with c0 = 10, 14 and 20 U; not with the step, cfl
+halved: 0.977, the kernel's reach, h/dx = 2: 0.978, or the density diffusion, off:
+0.979), while the acoustic noise, which grows with c0 and with the spacing, speeds it
+(at L/50: 0.987, 1.012 and 1.050 of the exact rate at c0 = 10, 14 and 20 U; 1.087 at 20
+U without the density diffusion). At 14 U both stay under 2% from L/50 down: 1.040,
+1.012 and 0.984 at L/25, L/50 and L/100 (at 10 U: 1.009, 0.987, 0.976). Plain wcsph
+decays its kinetic energy 2.2 times too fast at L/50 (2.3 at 10 U), its particles
+clustered.
 PySPH's WCSPH with Lind's Fickian shifting and its velocity correction (its
 ``taylor_green`` example, c0 = 10 U) decays 2.0 times too fast at L/50.
 Runtime: about 10 s with wcsph at the default dx = L/50 on 2 cores.
@@ -53,6 +61,7 @@ PRIMARY = "decay_error"  # the error the convergence and cost charts use
 FREE_SURFACE = False  # nothing to see in particle snapshots of a full square
 SWEEP = (2.0, 1.0, 0.5)  # dx factors of the sweep: L/25, L/50 (gated), L/100
 SWEEP_QUICK = (2.0, 1.5, 1.0)  # L/25 to L/50
+C0_FACTOR = 14.0  # wcsph's c0 / U: the Mach number's two errors balanced (the docstring)
 METRICS = {
     "decay_error": "|fitted decay rate of the largest speed - b| / |b|, b = -8 pi^2 / Re",
     "ke_decay_error": "|fitted decay rate of the kinetic energy - 2 b| / |2 b|",
@@ -117,7 +126,7 @@ def setup(p: Params, scheme: str, options: dict | None = None) -> Setup:
     fluid.p[:] = pressure(x, y, 0.0, p.U, p.nu, p.L, p.rho0)
     interval = p.t_end / 40
     opts = scheme_options(scheme, dict(rho0=p.rho0, nu=p.nu, U=p.U, walls="none"),
-                          {"wcsph": dict(viscosity="laminar",
+                          {"wcsph": dict(viscosity="laminar", c0_factor=C0_FACTOR,
                                          **lattice_smoothing(scheme, p.hdx)),
                            "dfsph": dict(solver_clamp=False)})
     return Setup(particles=fluid,
