@@ -167,10 +167,11 @@ def window_means(p: Params, t, y) -> tuple:
     return np.array(ends[::-1]), np.array(means[::-1])
 
 
-def residuals(p: Params, t, y) -> tuple:
+def residuals(p: Params, t, y, windows: tuple | None = None) -> tuple:
     """(times, r): r = max |mean of a window - mean of the one before| / (U^2 W / L),
-    W = STEADY_WINDOW L / U, at each window's end after the first."""
-    ends, means = window_means(p, t, y)
+    W = STEADY_WINDOW L / U, at each window's end after the first (from ``windows``,
+    the :func:`window_means` of t and y, where they are at hand)."""
+    ends, means = windows if windows is not None else window_means(p, t, y)
     width = STEADY_WINDOW * p.L / p.U
     r = np.abs(np.diff(means, axis=0)).max(axis=1) * p.L / (p.U**2 * width) \
         if len(means) > 1 else np.array([])
@@ -183,7 +184,8 @@ def score_series(p: Params, series: dict, grid: dict | None = None) -> Metrics:
     s = series.get("centrelines") or {}
     t, y = s.get("t", []), s.get("y", [])
     out, why = {}, {}
-    rt, r = residuals(p, t, y)
+    windows = window_means(p, t, y)
+    rt, r = residuals(p, t, y, windows)
     out["steady_residual"] = float(r[-1]) if len(r) else math.nan
     above = np.nonzero(r >= STEADY_TOL)[0]
     steady = len(r) > 0 and r[-1] < STEADY_TOL
@@ -200,7 +202,7 @@ def score_series(p: Params, series: dict, grid: dict | None = None) -> Metrics:
         if not len(r):
             why["steady_residual"] = reason
         return Metrics({**out, **{name: math.nan for name in names}}, why)
-    last = window_means(p, t, y)[1][-1]
+    last = windows[1][-1]
     du, dv = (last[:nu] - ref["u"][1]) / p.U, (last[nu:] - ref["v"][1]) / p.U
     out.update(u_max_error=float(np.abs(du).max()), v_max_error=float(np.abs(dv).max()),
                u_l2=float(np.sqrt(np.mean(du**2))), v_l2=float(np.sqrt(np.mean(dv**2))))
