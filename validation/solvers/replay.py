@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from validation.probes import AtTimes, Damping, Series
+from validation.probes import AtTimes, Damping, Series, StopWhen
 
 
 @dataclass
@@ -58,8 +58,9 @@ def sample_times(probes, t_end: float) -> list:
 
 def replayable(probes) -> bool:
     """Whether every probe of a set-up can be fed from a peer's samples (or is a damping
-    the peer applies itself)."""
-    return all(isinstance(p, (Series, AtTimes, Damping)) for p in probes)
+    the peer applies itself, or an early stop, which a peer does not take: it runs to
+    the time cap)."""
+    return all(isinstance(p, (Series, AtTimes, Damping, StopWhen)) for p in probes)
 
 
 HEAD = 5  # t, dt, final, rows, columns
@@ -92,7 +93,7 @@ def replay(pipe, dim: int, probes: list, scheme: PeerScheme,
     p, m, all float64; the final sample is the state where the run ended. The first
     ``nf`` rows (all when None) are the case's fluid, any after them a surrounding
     phase that the peer needed."""
-    sim, probes = None, [p for p in probes if not isinstance(p, Damping)]
+    sim, probes = None, [p for p in probes if not isinstance(p, (Damping, StopWhen))]
     while True:
         head, data = _read(pipe)
         if head is None:
