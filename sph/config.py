@@ -135,6 +135,30 @@ def part_options() -> dict:
     return out
 
 
+def unread_options(scheme: str, options: dict, parts: list) -> None:
+    """A ``ValueError`` naming the first part option of ``options`` set away from its
+    default whose part the built scheme does not use (``parts``: its ``kind:name``
+    list), so that an option no part of the scheme reads is refused, not ignored."""
+    from sph.terms import OWNERS, TERMS
+
+    kinds = {"term": TERMS, **{k: r for k, r in registries().items() if k != "kernel"}}
+    used = set()
+    for part in parts:
+        kind, _, name = part.partition(":")
+        if kind in kinds:
+            used.add(kinds[kind].module_of(name.split(" ")[0]))
+    owners = dict(OWNERS)
+    for registry in registries().values():
+        owners.update(registry.owners())
+    fields_of = part_options()
+    for key, value in options.items():
+        if key in owners and owners[key] not in used and value != fields_of[key].default:
+            read = sorted(k for k, m in owners.items() if m in used)
+            raise ValueError(f"option '{key}' belongs to the part {owners[key]}, which "
+                             f"scheme {scheme} does not use with these options; the part "
+                             f"options it reads here: {', '.join(read) or 'none'}")
+
+
 def all_options() -> dict:
     """{name: (default, metadata)} of every scheme option, the parts' own included."""
     out = {f.name: (f.default, f.metadata) for f in fields(SchemeConfig)

@@ -33,6 +33,7 @@ class Registry:
         self.package = package
         self._items: dict[str, object] = {}
         self._options: dict = {}
+        self._owners: dict = {}  # option: the module that declares it
         self._discovered = package is None
 
     def discover(self) -> None:
@@ -47,11 +48,22 @@ class Registry:
                 if key in self._options:
                     raise ValueError(f"option '{key}' of {name} is declared twice")
                 self._options[key] = value
+                self._owners[key] = name
 
     def options(self) -> dict:
         """{name: dataclasses.Field} of the options its parts declare."""
         self.discover()
         return dict(self._options)
+
+    def owners(self) -> dict:
+        """{option: the module that declares it} of the options its parts declare."""
+        self.discover()
+        return dict(self._owners)
+
+    def module_of(self, name: str) -> str:
+        """The module that registered part ``name``; "" for a name it does not hold."""
+        self.discover()
+        return getattr(self._items.get(name), "__module__", "")
 
     def add(self, name: str):
         """Decorator that registers an object under ``name``."""

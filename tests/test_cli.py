@@ -44,6 +44,12 @@ def _run(*args):
         (["sweep", "poiseuille", "--solver", "sphh", "--dx", "1e-4"], "unknown solver"),
         (["run", "dam_break", "--solver", "pysph", "--option", "cfl=0.2"],
          "--solver pysph takes none"),
+        (["run", "hydrostatic_column", "--scheme", "dfsph", "--option", "shifting=true"],
+         "option 'shifting' belongs to the part sph.terms.shifting, which scheme dfsph "
+         "does not use with these options; the part options it reads here: solver_clamp"),
+        (["run", "hydrostatic_column", "--scheme", "muller", "--option",
+          "wall_suction=false"], "option 'wall_suction' belongs to the part "
+                                 "sph.walls.dummy_adami"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(args, needle, capsys):

@@ -7,7 +7,7 @@ tension when sigma = 0, no body force when g = 0.
 
 from __future__ import annotations
 
-from sph.config import make_config
+from sph.config import make_config, unread_options
 from sph.registry import Registry, UnknownName, closest
 
 SCHEMES = Registry("scheme", __name__)
@@ -63,5 +63,7 @@ def make_scheme(name: str, *, dim: int, dx: float, **options):
     """Build scheme ``name`` for a ``dim``-dimensional scene with spacing ``dx``."""
     factory = SCHEMES.get(name)
     cfg = make_config(name, {**factory.defaults, "dim": dim, "dx": dx}, options)
-    return factory(cfg)
+    scheme = factory(cfg)
+    unread_options(name, options, scheme.parts)
+    return scheme
 

@@ -21,6 +21,7 @@ from sph.registry import Registry, part_modules
 TERMS = Registry("term")
 OPTIONS: dict = {}
 FIELDS: dict = {}
+OWNERS: dict = {}  # option: the module that declares it
 
 
 def _register_all() -> None:
@@ -31,6 +32,7 @@ def _register_all() -> None:
                 if key in table and table[key] != value:
                     raise ValueError(f"{own} '{key}' of {module.__name__} is declared twice")
                 table[key] = value
+        OWNERS.update(dict.fromkeys(getattr(module, "OPTIONS", {}), name))
 
 
 _register_all()
