@@ -135,11 +135,21 @@ def part_options() -> dict:
     return out
 
 
+def part_owners() -> dict:
+    """{name: the module that declares it} of the options of :func:`part_options`."""
+    from sph.terms import OWNERS
+
+    out = dict(OWNERS)
+    for registry in registries().values():
+        out.update(registry.owners())
+    return out
+
+
 def unread_options(scheme: str, options: dict, parts: list) -> None:
     """A ``ValueError`` naming the first part option of ``options`` set away from its
     default whose part the built scheme does not use (``parts``: its ``kind:name``
     list), so that an option no part of the scheme reads is refused, not ignored."""
-    from sph.terms import OWNERS, TERMS
+    from sph.terms import TERMS
 
     kinds = {"term": TERMS, **{k: r for k, r in registries().items() if k != "kernel"}}
     used = set()
@@ -147,9 +157,7 @@ def unread_options(scheme: str, options: dict, parts: list) -> None:
         kind, _, name = part.partition(":")
         if kind in kinds:
             used.add(kinds[kind].module_of(name.split(" ")[0]))
-    owners = dict(OWNERS)
-    for registry in registries().values():
-        owners.update(registry.owners())
+    owners = part_owners()
     fields_of = part_options()
     for key, value in options.items():
         if key in owners and owners[key] not in used and value != fields_of[key].default:

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import pytest
 
+from sph.schemes import variant_of
 from validation.plan import sweep_jobs
 from validation.solvers.registry import own
 from validation.suite import execute
@@ -27,7 +28,7 @@ def test_quick_suite_on_the_local_cluster_matches_runs_made_in_process(quick_rep
     work, _ = quick_report
     data = json.loads((work / "reports" / "results.json").read_text())
     picked = [j for j in sweep_jobs(True, solvers=[own()]) if j.gated
-              and j.scheme == "wcsph" and not j.scheme_overrides  # plain wcsph
+              and j.scheme == "wcsph" and variant_of(j.scheme, j.scheme_overrides) == "plain"
               and j.case in ("hydrostatic_column", "poiseuille", "dam_break")]
     assert len(picked) == 3
     monkeypatch.chdir(tmp_path)

@@ -10,6 +10,12 @@ import numpy as np
 from sph.simulation import reached
 
 
+def next_sample(t: float, interval: float) -> float:
+    """The first multiple of ``interval`` after ``t`` (to the same round-off as
+    :func:`sph.simulation.reached` counts a time reached)."""
+    return (np.floor(t / interval + 1e-9) + 1) * interval
+
+
 class Series:
     """Records ``fn(sim)`` (a float or a tuple of floats) every ``interval`` of simulated
     time, including t = 0."""
@@ -24,7 +30,7 @@ class Series:
         if reached(sim.t, self._next):
             self.t.append(sim.t)
             self.values.append(self.fn(sim))
-            self._next = (np.floor(sim.t / self.interval + 1e-9) + 1) * self.interval
+            self._next = next_sample(sim.t, self.interval)
 
     def as_arrays(self):
         return np.array(self.t), np.array(self.values, dtype=float)
@@ -44,7 +50,7 @@ class StopWhen:
             why = self.fn(sim)
             if why:
                 sim.finished = why
-            self._next = (np.floor(sim.t / self.interval + 1e-9) + 1) * self.interval
+            self._next = next_sample(sim.t, self.interval)
 
 
 class AtTimes:
