@@ -18,25 +18,46 @@ pytestmark = pytest.mark.unit
 
 @pytest.mark.parametrize("clamp", (True, False))
 def test_projected_jacobi_step_matches_numpy(rng, clamp):
+    """One-sided, e_i = rho_i - rho0 + dt drho_i; two-sided, e_i less its fluid mean, the
+    mean density no motion of a fluid filling its domain can change."""
     n, nf, rho0, dt = 40, 30, 1000.0, 1e-3
-    rho = rho0 * (1 + 0.01 * rng.standard_normal(n))
+    rho = rho0 * (1.002 + 0.01 * rng.standard_normal(n))
     drho = 10 * rng.standard_normal(n)
     alpha = rng.random(n) * 1e-6
     total = np.where(rng.random(n) < 0.5, rng.random(n), 0.0)
     before = total.copy()
     e = rho[:nf] - rho0 + dt * drho[:nf]
+    mean = 0.0 if clamp else e.mean()
+    got_mean = solver.mean_error(rho, drho, nf, rho0, dt, 1.0, np.empty(n), clamp)
+    assert math.isclose(got_mean, mean, rel_tol=1e-12, abs_tol=0.0)
+    assert clamp or abs(mean) > 1.0  # the fluid's mean density is 0.2% above rho0
+    e = e - mean
     active = (e > 0) | (before[:nf] > 0) | (not clamp)
     want = np.abs(np.where(active, e, 0)).sum() / (nf * rho0)
-    assert math.isclose(solver.residual(rho, drho, total, nf, rho0, dt, 1.0, clamp=clamp),
-                        want, rel_tol=1e-12)
+    got = solver.residual(rho, drho, total, nf, rho0, dt, 1.0, clamp=clamp, mean=mean)
+    assert math.isclose(got, want, rel_tol=1e-12)
     kappa = np.zeros(n)
-    solver.increment(rho, drho, alpha, kappa, total, nf, rho0, dt, 1.0, 0.5, clamp)
+    solver.increment(rho, drho, alpha, kappa, total, nf, rho0, dt, 1.0, 0.5, clamp, mean)
     new = before[:nf] + 0.5 * e * alpha[:nf] / dt**2
     new = np.maximum(new, 0) if clamp else new
     assert clamp or (new < 0).any()  # unclamped, some totals go negative
     np.testing.assert_allclose(total[:nf], new, rtol=1e-13, atol=1e-300)
     np.testing.assert_allclose(kappa[:nf], new - before[:nf], rtol=1e-12, atol=1e-14)
     assert np.array_equal(total[nf:], before[nf:])
+
+
+def test_two_sided_divergence_solve_keeps_the_mean_rate():
+    """The divergence solve (with_rho = 0) of a two-sided fluid leaves the mean of dt
+    drho_i alone too: a uniform rate gives no residual and no stiffness."""
+    nf, rho0, dt = 20, 1.0, 1e-2
+    rho, drho = np.full(nf, 1.3), np.full(nf, 0.5)
+    mean = solver.mean_error(rho, drho, nf, rho0, dt, 0.0, np.empty(nf), False)
+    assert math.isclose(mean, dt * 0.5)
+    total = np.zeros(nf)
+    assert solver.residual(rho, drho, total, nf, rho0, dt, 0.0, clamp=False, mean=mean) < 1e-15
+    kappa = np.ones(nf)
+    solver.increment(rho, drho, np.ones(nf), kappa, total, nf, rho0, dt, 0.0, 0.5, False, mean)
+    assert np.abs(total).max() < 1e-9
 
 
 def _column(**options):
@@ -95,3 +116,15 @@ def test_a_solver_at_its_cap_too_often_ends_the_run_diverged(tmp_path, monkeypat
     assert "ended at their cap of 1 iterations" in result["reason"]
     assert 3 < result["steps"] < 10 and result["metrics"]["unfinished"] > 0
     assert (tmp_path / "snapshots.pvd").exists()  # partial results are kept
+
+
+def test_background_pressure_needs_the_two_sided_solve_and_starts_the_stiffness():
+    """p_b is added to the start's pressure, kappa = (p + p_b) / rho; with a free
+    surface (the one-sided solve) it is refused."""
+    with pytest.raises(ValueError, match="background_pressure needs solver_clamp=false"):
+        _column(background_pressure=1.0)
+    sim, _ = _column(background_pressure=0.5, solver_clamp=False)
+    s, nf, cfg = sim.state, sim.nf, sim.scheme.cfg
+    pb = 0.5 * cfg.rho0 * cfg.U ** 2
+    np.testing.assert_allclose(s.kappa_d[:nf], (s.p[:nf] + pb) / s.rho[:nf], rtol=1e-12)
+    assert pb > 0 and s.kappa_d[:nf].min() > 0

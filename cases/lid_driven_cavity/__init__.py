@@ -22,7 +22,11 @@ same for every particle solver (``sampling.py``); cells bilinearly.
 Walls: each scheme's no-slip walls with the lid's velocity given to the wall particles
 above y = L, corners included (Adami et al. 2012 dummy particles in wcsph, Akinci et al.
 2012 boundary particles in dfsph and Müller's scheme, whose reflecting faces cannot move).
-The box is full, so dfsph holds its density constraint two-sided, as in a periodic box.
+The box is full, so dfsph holds its density constraint two-sided, as in a periodic box,
+at a background pressure of rho0 U^2, above the flow's own range: at zero background the
+vortex's negative pressure paired the particles (the tensile instability; at L/50 the
+mean density rose 17% by t = 1, the closest pairs 0.000 dx apart); with it the mean rose
+0.2% and no pair came closer than 0.52 dx.
 Runtime: about 35 s with wcsph at the default dx = L/50 on one core; the main job's runs of
 the case take about 6 minutes on 2 workers, interFoam's 64 cells 4 of them.
 """
@@ -124,7 +128,7 @@ def setup(p: Params, scheme: str, options: dict | None = None) -> Setup:
     opts = scheme_options(scheme, dict(rho0=p.rho0, nu=p.nu, U=p.U),
                           {"wcsph": dict(viscosity="laminar",
                                          **lattice_smoothing(scheme, p.hdx)),
-                           "dfsph": dict(solver_clamp=False),
+                           "dfsph": dict(solver_clamp=False, background_pressure=1.0),
                            "muller": dict(walls="akinci")})
     parts = with_walls(fluid, scheme, {**opts, **(options or {})}, (0.0, 0.0), (p.L, p.L),
                        p.dx, p.rho0, [(0, -1), (0, 1), (1, -1), (1, 1)])

@@ -13,8 +13,10 @@ Modelled: pressure and laminar viscosity (Morris et al. 1997 in wcsph and dfsph)
 walls, gravity or free surface; nothing in the flow needs artificial viscosity, and the
 delta-SPH diffusion of wcsph acts on the density alone. dfsph holds its density
 constraint two-sided (``solver_clamp`` off): the fluid fills the square, so an expanded
-particle must be pulled back as a compressed one is pushed. The same vortex is the first
-test of PySPH's ``taylor_green`` example and of Adami et al. (2013).
+particle must be pulled back as a compressed one is pushed, at no background pressure
+(with rho0 U^2 the kinetic energy decays 3.0 times the exact rate at L/50, 1.44 times
+without). The same vortex is the first test of PySPH's ``taylor_green`` example and of
+Adami et al. (2013).
 Disorder: the vortex stretches the lattice along its stagnation lines; where the
 pressure is negative (the vortex cores, at zero background pressure) a compressible
 scheme's particles may cluster (the tensile instability). The spread of the nearest-

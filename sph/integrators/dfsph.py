@@ -30,7 +30,13 @@ With ``solver_clamp`` off, the constraint is two-sided: the totals may fall belo
 every particle's error counts, for a fluid that fills its domain (a periodic square,
 a closed box), where an expanded particle must be pulled back as a compressed one is
 pushed: one-sided, such a fluid only ever pushes, and its density drifts until the
-solver hits its cap every step.
+solver hits its cap every step. Two-sided, each error is taken less the fluid's mean
+(:func:`mean_error`): the mean density of a fluid that fills its domain is fixed by the
+domain, and driving it to rho0 raised a uniform stiffness without bound (the Taylor-
+Green vortex at L/25 then lost 80% of its energy by t = 0.1, the solve at its cap from
+the third step). The pressure's level is then free; ``background_pressure`` sets it
+above the flow's own pressure range, where a negative total would pair the particles
+(the tensile instability).
 A solver that ends at ``max_iterations`` above its tolerance counts as unconverged;
 when more than ``unconverged_fraction`` of the steps (after the first 200) are, the run
 ends ``diverged``.
@@ -45,7 +51,9 @@ from sph.updates import drift, kick
 
 OPTIONS = {"solver_clamp": option(True, "dfsph: each total stiffness stays >= 0, so a free "
                                   "surface pulls on nothing (off: a two-sided constraint, "
-                                  "for a fluid that fills its domain)")}
+                                  "for a fluid that fills its domain)"),
+           "background_pressure": option(0.0, "dfsph, two-sided: a uniform pressure added "
+                                         "to the start's, in rho0 U^2", lower=">=0")}
 
 RELAXATION = 0.5  # omega above
 GRACE_STEPS = 200  # steps before the unconverged share is judged: the start from the
@@ -53,39 +61,63 @@ GRACE_STEPS = 200  # steps before the unconverged share is judged: the start fro
 
 
 @njit(cache=True, inline="always")
-def error(rho, drho, i, rho0, dt, with_rho):
-    """e_i = with_rho (rho_i - rho0) + dt drho_i: the predicted density error (with_rho = 1)
-    or the density change over the step (with_rho = 0)."""
-    return with_rho * (rho[i] - rho0) + dt * drho[i]
+def error(rho, drho, i, rho0, dt, with_rho, mean):
+    """e_i = with_rho (rho_i - rho0) + dt drho_i - mean: the predicted density error
+    (with_rho = 1) or the density change over the step (with_rho = 0), less the fluid's
+    mean of it where the solve is two-sided (:func:`mean_error`; else mean = 0)."""
+    return with_rho * (rho[i] - rho0) + dt * drho[i] - mean
 
 
 @njit(cache=True, parallel=True)
-def residual_terms(rho, drho, total, out, nf, rho0, dt, with_rho, clamp):
-    """out_i = |e_i| / rho0, e_i = with_rho (rho_i - rho0) + dt drho_i, where the constraint
-    is active (e_i > 0, or a total stiffness > 0 to give back; everywhere unclamped),
-    else 0."""
+def error_terms(rho, drho, out, nf, rho0, dt, with_rho):
     for i in prange(nf):
-        e = error(rho, drho, i, rho0, dt, with_rho)
-        active = e > 0.0 or total[i] > 0.0 or not clamp
-        out[i] = abs(e) / rho0 if active else 0.0
+        out[i] = error(rho, drho, i, rho0, dt, with_rho, 0.0)
 
 
-def residual(rho, drho, total, nf, rho0, dt, with_rho, scratch=None, clamp=True) -> float:
-    """The mean of :func:`residual_terms` over the fluid. The sum is NumPy's over the
-    array, in the same order on any number of threads, so that the iteration count, and
-    with it the run, does not depend on the thread count."""
-    out = np.empty(nf) if scratch is None else scratch[:nf]
-    residual_terms(rho, drho, total, out, nf, rho0, dt, with_rho, clamp)
+def mean_error(rho, drho, nf, rho0, dt, with_rho, scratch, clamp) -> float:
+    """0 one-sided; two-sided, the fluid's mean error mean_i e_i, which the solve leaves
+    alone. A fluid that fills its domain cannot change its mean density: its volume is
+    the domain's, and the mean of the summation density over an arrangement of it is a
+    quadrature error that no motion removes. Driven to rho0, that mean would raise a
+    uniform stiffness, which moves no particle of a periodic fluid, iteration after
+    iteration without bound (the pressure's null space), and the stiffness would then
+    push wherever the lattice is out of order. The sum is NumPy's, as in
+    :func:`residual`."""
+    if clamp:
+        return 0.0
+    out = scratch[:nf]
+    error_terms(rho, drho, out, nf, rho0, dt, with_rho)
     return float(np.sum(out)) / max(nf, 1)
 
 
 @njit(cache=True, parallel=True)
-def increment(rho, drho, alpha, kappa, total, nf, rho0, dt, with_rho, omega, clamp):
+def residual_terms(rho, drho, total, out, nf, rho0, dt, with_rho, clamp, mean):
+    """out_i = |e_i| / rho0 (:func:`error`) where the constraint is active (e_i > 0, or a
+    total stiffness > 0 to give back; everywhere unclamped), else 0."""
+    for i in prange(nf):
+        e = error(rho, drho, i, rho0, dt, with_rho, mean)
+        active = e > 0.0 or total[i] > 0.0 or not clamp
+        out[i] = abs(e) / rho0 if active else 0.0
+
+
+def residual(rho, drho, total, nf, rho0, dt, with_rho, scratch=None, clamp=True,
+             mean=0.0) -> float:
+    """The mean of :func:`residual_terms` over the fluid. The sum is NumPy's over the
+    array, in the same order on any number of threads, so that the iteration count, and
+    with it the run, does not depend on the thread count."""
+    out = np.empty(nf) if scratch is None else scratch[:nf]
+    residual_terms(rho, drho, total, out, nf, rho0, dt, with_rho, clamp, mean)
+    return float(np.sum(out)) / max(nf, 1)
+
+
+@njit(cache=True, parallel=True)
+def increment(rho, drho, alpha, kappa, total, nf, rho0, dt, with_rho, omega, clamp,
+              mean=0.0):
     """kappa_i = the projected increment max(total_i + omega e_i alpha_i / dt^2, 0) - total_i
     (not projected unclamped), added into total_i."""
     inv = omega / (dt * dt)
     for i in prange(nf):
-        e = error(rho, drho, i, rho0, dt, with_rho)
+        e = error(rho, drho, i, rho0, dt, with_rho, mean)
         new = total[i] + inv * e * alpha[i]
         if clamp:
             new = max(new, 0.0)
@@ -100,7 +132,7 @@ def warm_start(rho, drho, kappa, total, nf, rho0, dt, with_rho, clamp):
     from the last step that the bulk's mean error would never call back. Unclamped,
     every particle keeps its total."""
     for i in prange(nf):
-        e = error(rho, drho, i, rho0, dt, with_rho)
+        e = error(rho, drho, i, rho0, dt, with_rho, 0.0)
         if e <= 0.0 and clamp:
             total[i] = 0.0
         kappa[i] = total[i]
@@ -143,13 +175,15 @@ class DivergenceFree:
         while True:
             if moved:
                 sim.solve("drho")  # the rate of the velocities the last kick left
+            mean = mean_error(s.rho, s.drho, nf, rho0, dt, with_rho, self.scratch,
+                              self.clamp)
             if residual(s.rho, s.drho, total, nf, rho0, dt, with_rho, self.scratch,
-                        self.clamp) <= tol:
+                        self.clamp, mean) <= tol:
                 return it, True
             if it == self.cap:
                 return it, False
             increment(s.rho, s.drho, s.alpha, s.kappa, total, nf, rho0, dt, with_rho,
-                      RELAXATION, self.clamp)
+                      RELAXATION, self.clamp, mean)
             self._apply(sim, dt)
             moved = True
             it += 1

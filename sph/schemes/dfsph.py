@@ -66,10 +66,14 @@ def calibrate_lattice(sim) -> None:
 
 
 def warm_from_pressure(sim) -> None:
-    """Start the density solver from the initial pressure: kappa = p / rho (its positive
-    part where the solver keeps each stiffness >= 0, ``solver_clamp``)."""
-    s, nf = sim.state, sim.nf
-    p = s.p[:nf] if not sim.scheme.cfg.value("solver_clamp") else np.maximum(s.p[:nf], 0.0)
+    """Start the density solver from the initial pressure: kappa = (p + p_b) / rho, p_b the
+    background pressure (``background_pressure`` rho0 U^2) of a two-sided solve; where
+    the solver keeps each stiffness >= 0 (``solver_clamp``), kappa = max(p, 0) / rho."""
+    s, nf, cfg = sim.state, sim.nf, sim.scheme.cfg
+    if cfg.value("solver_clamp"):
+        p = np.maximum(s.p[:nf], 0.0)
+    else:
+        p = s.p[:nf] + cfg.value("background_pressure") * cfg.rho0 * cfg.U ** 2
     s.kappa_d[:nf] = p / s.rho[:nf]
 
 
@@ -81,6 +85,9 @@ def dfsph(cfg):
         raise ValueError(f"cfl must lie in (0, 1] for dfsph, got {cfg.cfl!r}")
     if cfg.density != "summation":
         raise ValueError(f"density must be summation for dfsph, got {cfg.density!r}")
+    if cfg.value("background_pressure") and cfg.value("solver_clamp"):
+        raise ValueError("background_pressure needs solver_clamp=false for dfsph: a free "
+                         "surface stays at zero pressure")
     cfg = replace(cfg, density_kernel=cfg.kernel, pressure_kernel=cfg.kernel,
                   viscosity_kernel=cfg.kernel)
     b = SchemeBuilder(cfg)
