@@ -46,7 +46,8 @@ def _run(*args):
          "--solver pysph takes none"),
         (["run", "hydrostatic_column", "--scheme", "dfsph", "--option", "shifting=true"],
          "option 'shifting' belongs to the part sph.terms.shifting, which scheme dfsph "
-         "does not use with these options; the part options it reads here: solver_clamp"),
+         "does not use with these options; the part options it reads here: "
+         "background_pressure, solver_clamp"),
         (["run", "hydrostatic_column", "--scheme", "muller", "--option",
           "wall_suction=false"], "option 'wall_suction' belongs to the part "
                                  "sph.walls.dummy_adami"),
