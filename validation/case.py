@@ -72,6 +72,8 @@ OPTIONAL = {
     "ORDER": "an integer placing the case in lists (default 100, then by name)",
     "SWEEP": "the dx factors of the particle sweep (default 2, 1, 0.5)",
     "SWEEP_QUICK": "the dx factors of the quick sweep (default 2.5, 2, 1.5)",
+    "PARAMETER_SETS": "{name: validation.case_sets.ParameterSet}: named sets of the "
+                      "parameters, each run as a case of its own, <case>-<set>",
     "EXPECTED_ORDER": "{method or solver: (order, reason)}: the convergence order "
                       "expected on this case where it is not the solver's own",
 }
@@ -259,29 +261,61 @@ def _folders() -> list[str]:
 
 
 @cache
-def case_names() -> tuple:
-    """The names of the case folders, ordered by their ``ORDER`` and then by name."""
-    mods = [get_case(name) for name in _folders()]
-    return tuple(m.NAME for m in sorted(mods, key=lambda m: (getattr(m, "ORDER", 100),
-                                                              m.NAME)))
+def case_names(sets: bool = False) -> tuple:
+    """The names of the case folders, ordered by their ``ORDER`` and then by name; with
+    ``sets``, each followed by its named parameter sets (``<case>-<set>``,
+    :mod:`validation.case_sets`)."""
+    from validation.case_sets import SEP, sets_of
+
+    mods = sorted((get_case(name) for name in _folders()),
+                  key=lambda m: (getattr(m, "ORDER", 100), m.NAME))
+    return tuple(n for m in mods
+                 for n in [m.NAME, *(f"{m.NAME}{SEP}{k}" for k in sets_of(m) if sets)])
 
 
 def get_case(name: str):
-    """The case module ``cases.<name>``, checked against :class:`CaseModule`."""
+    """The case module ``cases.<name>``, checked against :class:`CaseModule`; for
+    ``<case>-<set>``, the module at its named parameter set."""
+    from validation.case_sets import CaseWithSet, sets_of, split
+
+    folder, key = split(name)
     folders = _folders()
-    if name not in folders:
+    if folder not in folders:
         raise InputError(f"unknown case '{name}'{suggest(name, folders)}; "
-                         f"allowed: {', '.join(folders)}")
-    module = importlib.import_module(f"cases.{name}")
+                         f"allowed: {', '.join(case_names(sets=True))}")
+    module = importlib.import_module(f"cases.{folder}")
     check_case(module)
-    return module
+    if key is None:
+        return module
+    sets = sets_of(module)
+    if key not in sets:
+        raise InputError(f"case {folder} has no parameter set '{key}'; allowed: "
+                         f"{', '.join(sets) or 'none'}")
+    return CaseWithSet(module, key, sets[key])
+
+
+def case_dir(name: str) -> Path:
+    """Where case ``name``'s own ledger, verdict and regression files are: its folder, or
+    ``cases/<case>/<set>/`` for a parameter set."""
+    from validation.case_sets import split
+
+    folder, key = split(name)
+    return CASES_DIR / folder / key if key else CASES_DIR / folder
 
 
 def optional_part(case, part: str):
-    """``cases.<case>.<part>`` (``foam``, ``plots``), or None when the case has none."""
-    if not (CASES_DIR / case.NAME / f"{part}.py").exists():
+    """``cases.<case>.<part>`` (``foam``, ``plots``), or None when the case has none; at
+    a parameter set, with the set's gates for that part where it gives them."""
+    from validation.case_sets import SetPart, folder_of, set_of
+
+    folder = folder_of(case)
+    if not (CASES_DIR / folder / f"{part}.py").exists():
         return None
-    return importlib.import_module(f"cases.{case.NAME}.{part}")
+    module = importlib.import_module(f"cases.{folder}.{part}")
+    pset = set_of(case)
+    if pset is not None and part in pset.grid_gates:
+        return SetPart(module, pset.grid_gates[part])
+    return module
 
 
 def solver_part(case, part: str, solver: str):

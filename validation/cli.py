@@ -52,7 +52,7 @@ def cmd_list(schemes: bool) -> int:
 
         print(describe_schemes())
         return 0
-    for name in case_names():
+    for name in case_names(sets=True):
         case = get_case(name)
         print(f"{name}: {case.__doc__.strip().splitlines()[0]}")
         for f in dataclasses.fields(case.Params):

@@ -74,14 +74,16 @@ def bound(flag: str, text):
 
 
 def cases_arg(p):
-    p.add_argument("--case", nargs="+", default=[], choices=case_names(), metavar="CASE",
-                   help=f"only these cases (default: all): {', '.join(case_names())}")
+    names = case_names(sets=True)
+    p.add_argument("--case", nargs="+", default=[], choices=names, metavar="CASE",
+                   help=f"only these cases (default: all): {', '.join(names)}")
 
 
 def case_arg(p):
-    names = case_names()
+    names = case_names(sets=True)
     p.add_argument("case", choices=names, metavar="CASE",
-                   help=f"the case folder under cases/: {', '.join(names)}")
+                   help="the case folder under cases/, or one of its named parameter "
+                        f"sets, <case>-<set>: {', '.join(names)}")
 
 
 def scheme_args(p, many: bool):

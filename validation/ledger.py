@@ -22,7 +22,7 @@ import tomllib
 from dataclasses import dataclass, field
 from functools import cache
 
-from validation.case import CASES_DIR
+from validation.case import CASES_DIR, case_dir
 from validation.params import InputError
 
 FILE = "verdict.toml"
@@ -125,7 +125,7 @@ def parse(data: dict, name: str, ledger: dict | None = None) -> CaseVerdict:
     naming the entry and field that is wrong."""
     known = []
     for k, entry in enumerate((ledger or {}).get("known_failure", [])):
-        where = f"cases/{name}/{LEDGER}: known_failure {k + 1}"
+        where = f"{shown(name, LEDGER)}: known_failure {k + 1}"
         levels = tuple(_level(lv, f"{where}, level {j + 1}")
                        for j, lv in enumerate(entry.get("level", [])))
         known.append(KnownFailure(_need(entry, "method", where), _need(entry, "metric", where),
@@ -138,15 +138,20 @@ def parse(data: dict, name: str, ledger: dict | None = None) -> CaseVerdict:
                        float(floor.get("noise_floor", 0.0)), floor.get("why", ""))
 
 
+def shown(name: str, file: str) -> str:
+    """``cases/<folder>[/<set>]/<file>``, the path of case ``name``'s ``file``."""
+    return str((case_dir(name) / file).relative_to(CASES_DIR.parent))
+
+
 def read_toml(name: str, file: str) -> dict:
     """The parsed ``cases/<name>/<file>``; {} when there is none."""
-    path = CASES_DIR / name / file
+    path = case_dir(name) / file
     if not path.exists():
         return {}
     try:
         return tomllib.loads(path.read_text())
     except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"cases/{name}/{file}: {exc}") from None
+        raise InputError(f"{shown(name, file)}: {exc}") from None
 
 
 @cache
@@ -158,7 +163,7 @@ REGRESSION = "regression.json"  # the regression tier's stored values, beside th
 
 
 def stored(name: str) -> dict | None:
-    path = CASES_DIR / name / REGRESSION
+    path = case_dir(name) / REGRESSION
     return json.loads(path.read_text()) if path.exists() else None
 
 

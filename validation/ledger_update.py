@@ -10,7 +10,7 @@ import json
 import math
 from pathlib import Path
 
-from validation.case import CASES_DIR
+from validation.case import case_dir
 from validation.ledger import LEDGER, bounded_metric, read_toml, same_level
 from validation.params import InputError
 
@@ -87,7 +87,7 @@ def write_ledgers(results: list, spreads: dict, suite: str) -> list:
 
     found, ran = failing(results), _ran(results)
     written = []
-    for name in case_names():
+    for name in case_names(sets=True):
         old = {(e["method"], e["metric"]): e
                for e in read_toml(name, LEDGER).get("known_failure", [])}
         keys = sorted({k[1:] for k in found if k[0] == name} | set(old))
@@ -110,7 +110,7 @@ def write_ledgers(results: list, spreads: dict, suite: str) -> list:
             if levels:
                 entries.append(dict(e, level=sorted(levels, key=lambda lv: (
                     lv.get("suite", "full"), lv["across"]))))
-        path = CASES_DIR / name / LEDGER
+        path = case_dir(name) / LEDGER
         if entries or path.exists():
             path.write_text(render_ledger(entries))
             written.append(path)
@@ -178,8 +178,8 @@ def write_peers(results: list, suite: str = "full") -> list:
     from validation.verdict import across
 
     found, written = failing(results), []
-    for name in case_names():
-        path = CASES_DIR / name / LEDGER
+    for name in case_names(sets=True):
+        path = case_dir(name) / LEDGER
         entries = read_toml(name, LEDGER).get("known_failure", [])
         if not entries:
             continue

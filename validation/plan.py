@@ -9,6 +9,7 @@ one (``validation.verdict``).
 from __future__ import annotations
 
 from validation.case import case_names, get_case
+from validation.case_sets import set_of, split
 from validation.job import Job
 from validation.solvers.registry import all_solvers, own
 
@@ -22,8 +23,15 @@ def sph_job(case: str, scheme: str, dx: float, options: dict | None = None, **kw
 def sweep_jobs(quick: bool, cases=None, solvers=None) -> list:
     """Every case (or those named in ``cases``) in every registered solver (or those in
     ``solvers``) that expresses it, at that solver's sizes."""
-    return [j for name in cases or case_names() for s in solvers or all_solvers()
+    return [j for name in cases or job_cases(quick) for s in solvers or all_solvers()
             for j in s.jobs(name, quick)]
+
+
+def job_cases(quick: bool) -> tuple:
+    """The cases a main job runs: every folder, and each named parameter set in a full
+    job (in a quick one, the sets that ask for it)."""
+    return tuple(n for n in case_names(sets=True)
+                 if split(n)[1] is None or not quick or set_of(get_case(n)).quick)
 
 
 THREAD_CASE, THREAD_COUNTS = "dam_break", (1, 2)

@@ -28,9 +28,10 @@ import math
 import os
 from contextlib import contextmanager
 
-from validation.case import CASES_DIR, case_names
+from validation.case import case_dir
 from validation.ledger import REGRESSION as FILE
 from validation.ledger import stored
+from validation.plan import job_cases
 from validation.result import write_json
 from validation.solvers.registry import of
 
@@ -156,17 +157,17 @@ def update(cases=None) -> int:
 
     jobs = regression_jobs(cases)
     builds = run_builds(jobs)
-    for name in cases or case_names():
+    for name in cases or job_cases(True):
         entries = {run_key(rs[0]): entry(list(rs))
                    for rs in zip(*builds.values(), strict=True) if rs[0]["case"] == name}
-        write_json(CASES_DIR / name / FILE, {
+        write_json(case_dir(name) / FILE, {
             "about": f"metrics of the quick suite's gated SPH runs in the builds "
                      f"{', '.join(BUILDS)}; tolerance = the least of {MARGIN:g} x the "
                      f"spread between builds, {REL_CAP:g} of the value and half the gate's "
                      "margin (validation/regression.py); rewritten by make "
                      "regression-update",
             "code": code_digest(), "runs": entries})
-        print(f"wrote {CASES_DIR / name / FILE}")
+        print(f"wrote {case_dir(name) / FILE}")
     return 0
 
 

@@ -16,6 +16,7 @@ import hashlib
 import json
 from pathlib import Path
 
+from validation.case_sets import split
 from validation.imports import closure, graph, modules
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -55,7 +56,7 @@ def code_digest(case: str | None = None) -> str:
     """Hash of the sources a result of ``case`` depends on (module docstring), or of
     every case's when ``case`` is None (the suite's digest, for the report)."""
     names = sorted(p.name for p in (ROOT / "cases").iterdir() if (p / "__init__.py").exists()) \
-        if case is None else [case]
+        if case is None else [split(case)[0]]  # a parameter set's: its folder's
     h = hashlib.sha1()
     _hash_files(h, (ROOT / "sph").rglob("*.py"))
     _hash_files(h, harness_files(names))

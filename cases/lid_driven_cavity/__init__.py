@@ -1,8 +1,9 @@
 """The lid-driven square cavity (Ghia, Ghia & Shin 1982), run from rest to its steady state.
 
 Physics: a square cavity of side L, filled, closed by no-slip walls; the lid (y = L)
-moves in +x at U from t = 0. Re = U L / nu = 100 by default (``--set Re=1000`` for the
-tables' Re = 1000; Re = 400 is tabulated too). The flow settles into one primary vortex
+moves in +x at U from t = 0. Re = U L / nu = 100 by default; the parameter set ``re1000``
+(run as the case ``lid_driven_cavity-re1000``) is the tables' Re = 1000, and Re = 400
+(``--set Re=400``) is tabulated too. The flow settles into one primary vortex
 below the lid's downstream half and two small eddies in the bottom corners.
 Reference: Ghia et al.'s steady centreline profiles (u along x = L/2, v along y = L/2)
 and their primary vortex's centre, from a 129 x 129 multigrid solution (``ghia.py``).
@@ -42,6 +43,7 @@ import numpy as np
 from sph import Domain
 from sph.particles import WALL, block
 from validation.case import Gate, Metrics, Setup, scheme_options
+from validation.case_sets import ParameterSet
 from validation.geometry import lattice_smoothing, with_walls
 from validation.params import require_positive, require_resolution
 from validation.probes import Series, StopWhen, probe_series
@@ -107,6 +109,16 @@ GATES = [
          "flat near its minimum, so a 1% change in the profiles moves the centre by about "
          "a grid spacing of Ghia's (L/128); 0.02 L is 2.5 of those"),
 ]
+
+
+PARAMETER_SETS = {
+    "re1000": ParameterSet(
+        dict(Re=1000.0, t_end=40.0),
+        "Ghia's Re = 1000, whose boundary layers are about L / sqrt(Re) = 0.03 L thick "
+        "and whose flow settles by about t = 30 L / U (Gerris at 64 cells: steady from "
+        "t = 28); the particle sweep is L/12.5 to L/50, the gate level the finest",
+        sweep=(4.0, 2.0, 1.0)),
+}
 
 
 def sampler(p: Params, sim, walls=None):

@@ -146,11 +146,11 @@ def write_report(results: list, summary: dict, folder: Path, cross: list,
     folder.mkdir(parents=True, exist_ok=True)
     env = _env()
     env.globals["bench_page"] = (folder / "bench.html").exists()
-    env.globals["case_names"] = [n for n in case_names()
+    env.globals["case_names"] = [n for n in case_names(sets=True)
                                  if any(r["case"] == n for r in results)]
     sweep = [r for r in results if r.get("group") == "sweep"]
     pages = []
-    for name in case_names():
+    for name in case_names(sets=True):
         runs = [r for r in sweep if r["case"] == name]
         if runs:
             page = case_page(name, runs, folder)

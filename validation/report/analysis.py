@@ -150,7 +150,7 @@ def time_to_accuracy(sweep: list) -> list:
     reached it, with the method's best error), and the fastest method; ``note`` says why
     the limit is no gate where its reference is not confirmed."""
     out = []
-    for name in case_names():
+    for name in case_names(sets=True):
         runs = [r for r in sweep if r["case"] == name]
         gate = primary_gate(name)
         if not runs or gate is None:
@@ -245,7 +245,7 @@ def variants_table(results: list, folder) -> list:
              and of(r).own]
     for scheme in SCHEMES.names():
         named = SCHEMES.get(scheme).variants
-        cases = [n for n in case_names()
+        cases = [n for n in case_names(sets=True)
                  if any(r["case"] == n and r["scheme"] == scheme for r in sweep)]
         if len(named) < 2 or not cases:
             continue
@@ -310,7 +310,7 @@ def verdict_matrix(sweep: list, folder) -> dict:
     solver_of = {method(r): r["solver"] for r in gated}
     methods = sorted(solver_of, key=lambda m: (order.get(solver_of[m], 99), m))
     rows = []
-    for name in case_names():
+    for name in case_names(sets=True):
         if not any(r["case"] == name for r in gated):
             continue
         cells = []

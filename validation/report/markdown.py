@@ -126,7 +126,7 @@ def markdown(data: dict) -> str:
            "", "## Scheme variants", "",
            variants_block(data), "", "## DFSPH and time to accuracy", "", dfsph_block(data),
            "", "## Cases", ""]
-    for name in case_names():
+    for name in case_names(sets=True):
         runs = [r for r in sweep if r["case"] == name]
         if runs:
             out += _case(name, runs)

@@ -149,7 +149,7 @@ class GridSolver(Solver):
             print(f"error: {self.missing()}")
             return 2
         bad = 0
-        for name in cases or case_names():
+        for name in cases or case_names(sets=True):
             case = get_case(name)
             if not self.expresses(case):
                 continue
