@@ -25,7 +25,8 @@ def test_a_set_is_a_case_at_its_values():
     assert at.Params().dx == base.Params().dx and at.setup is base.setup
     assert at.Params(Re=400.0).Re == 400.0  # --set still reaches every field
     assert dataclasses.is_dataclass(at.Params) and "Re = 1000" in at.__doc__
-    assert at.SWEEP == (4.0, 2.0, 1.0) and at.GATES == base.GATES
+    assert at.SWEEP == (4.0, 2.0, 1.0) and at.GATES is at.SET.gates != base.GATES
+    assert [g.metric for g in at.GATES] == [g.metric for g in base.GATES]
 
 
 def test_sets_are_listed_after_their_folder_and_only_when_asked():
@@ -37,7 +38,8 @@ def test_sets_are_listed_after_their_folder_and_only_when_asked():
 def test_a_set_keeps_its_own_files_beside_its_folder():
     assert case_dir(NAME) == CASES_DIR / FOLDER / KEY
     assert case_dir(FOLDER) == CASES_DIR / FOLDER
-    assert optional_part(get_case(NAME), "foam") is optional_part(get_case(FOLDER), "foam")
+    assert optional_part(get_case(NAME), "plots") is optional_part(get_case(FOLDER), "plots")
+    assert optional_part(get_case(NAME), "foam").GATES == get_case(NAME).SET.grid_gates["foam"]
 
 
 def test_a_set_may_give_the_grid_set_ups_their_own_gates():

@@ -190,8 +190,8 @@ def test_the_ledger_is_rewritten_from_results_keeping_what_was_written_by_hand(
 
     for name in case_names():
         (tmp_path / name).mkdir()
-    monkeypatch.setattr(LG, "CASES_DIR", tmp_path)
-    monkeypatch.setattr(ledger, "CASES_DIR", tmp_path)
+    monkeypatch.setattr(LG, "case_dir", lambda name: tmp_path / name)
+    monkeypatch.setattr(ledger, "case_dir", lambda name: tmp_path / name)
     (tmp_path / "poiseuille" / LG.LEDGER).write_text(LG.render_ledger([{
         "method": "sph-wcsph", "metric": "u_l2_steady", "cause": "walls", "established": "x",
         "level": [{"suite": "quick", "across": 12.0, "status": "ok", "value": 0.05,
@@ -257,8 +257,8 @@ def test_the_ledgers_peer_fields_are_written_from_the_peers_runs(tmp_path, monke
     from validation import ledger_update as LG
 
     (tmp_path / "poiseuille").mkdir()
-    monkeypatch.setattr(LG, "CASES_DIR", tmp_path)
-    monkeypatch.setattr(ledger, "CASES_DIR", tmp_path)
+    monkeypatch.setattr(LG, "case_dir", lambda name: tmp_path / name)
+    monkeypatch.setattr(ledger, "case_dir", lambda name: tmp_path / name)
     level = {"suite": "full", "across": 30.0, "status": "ok", "value": 0.05, "spread": 0.0,
              "spread_from": "y"}
     (tmp_path / "poiseuille" / LG.LEDGER).write_text(LG.render_ledger([{

@@ -22,7 +22,8 @@ import tomllib
 from dataclasses import dataclass, field
 from functools import cache
 
-from validation.case import CASES_DIR, case_dir
+from validation.case import case_dir
+from validation.case_sets import split
 from validation.params import InputError
 
 FILE = "verdict.toml"
@@ -140,7 +141,8 @@ def parse(data: dict, name: str, ledger: dict | None = None) -> CaseVerdict:
 
 def shown(name: str, file: str) -> str:
     """``cases/<folder>[/<set>]/<file>``, the path of case ``name``'s ``file``."""
-    return str((case_dir(name) / file).relative_to(CASES_DIR.parent))
+    folder, key = split(name)
+    return "/".join(["cases", folder, *([key] if key else []), file])
 
 
 def read_toml(name: str, file: str) -> dict:

@@ -29,7 +29,10 @@ vortex's negative pressure paired the particles (the tensile instability; at L/5
 mean density rose 17% by t = 1, the closest pairs 0.000 dx apart); with it the mean rose
 0.2% and no pair came closer than 0.52 dx.
 Runtime: about 35 s with wcsph at the default dx = L/50 on one core; the main job's runs of
-the case take about 6 minutes on 2 workers, interFoam's 64 cells 4 of them.
+the case take about 6 minutes on 2 workers, interFoam's 64 cells 4 of them. At Re = 1000
+(to t = 40 L / U at most): wcsph about 65 s at L/50 on one core (steady at t = 29),
+interFoam's 64 cells 610 s (read from its committed summary in the main job), Gerris's
+level 6 70 s.
 """
 
 from __future__ import annotations
@@ -111,13 +114,29 @@ GATES = [
 ]
 
 
+RE1000_GATES = [
+    Gate("profile_error", 0.02,
+         "Ghia's centreline profiles within 2% of U at every tabulated point, as at "
+         "Re = 100: at Re = 1000 their table lies up to about 1% of U from Botella & "
+         "Peyret's (1998) spectral solution around the minimum of v, so half the budget "
+         "is the table's and half the method's"),
+    GATES[1],
+]
+RE1000_GRID_GATES = [
+    Gate("profile_error", 0.02,
+         "the same 2% of U as SPH, which the table is trusted to only where a grid "
+         "solver's finest mesh meets it; 64 cells put 2 across the boundary layers, "
+         "about L / sqrt(Re) = 0.03 L thick"),
+    Gate("vortex_error", 0.02, "the same 0.02 L as SPH"),
+]
 PARAMETER_SETS = {
     "re1000": ParameterSet(
         dict(Re=1000.0, t_end=40.0),
         "Ghia's Re = 1000, whose boundary layers are about L / sqrt(Re) = 0.03 L thick "
         "and whose flow settles by about t = 30 L / U (Gerris at 64 cells: steady from "
         "t = 28); the particle sweep is L/12.5 to L/50, the gate level the finest",
-        sweep=(4.0, 2.0, 1.0)),
+        gates=RE1000_GATES, sweep=(4.0, 2.0, 1.0),
+        grid_gates={"foam": RE1000_GRID_GATES, "gerris": RE1000_GRID_GATES}),
 }
 
 

@@ -15,9 +15,9 @@ from . import ghia
 
 
 def plots(runs: list, folder) -> list:
-    from cases.lid_driven_cavity import Params
-
-    ref = ghia.centrelines(Params().Re)
+    """The runs' centreline profiles against Ghia's at the runs' Re, named by their case
+    (a parameter set's page has its own)."""
+    name, ref = runs[0]["case"], ghia.centrelines(runs[0]["params"]["Re"])
 
     def table(name, t, coord):
         c, value = ref["u" if name == "u_centre" else "v"]
@@ -25,10 +25,10 @@ def plots(runs: list, folder) -> list:
                          np.concatenate([[0.0], value, [1.0 if name == "u_centre" else 0.0]]))
 
     return [P.profile_plot(runs, ["u_centre"], table, "u / U (x = L/2)", "y / L",
-                           folder / "lid_driven_cavity_u.png", transpose=True,
+                           folder / f"{name}_u.png", transpose=True,
                            vlim=(-0.5, 1.1)),
             P.profile_plot(runs, ["v_centre"], table, "x / L", "v / U (y = L/2)",
-                           folder / "lid_driven_cavity_v.png", vlim=(-0.6, 0.4))]
+                           folder / f"{name}_v.png", vlim=(-0.6, 0.4))]
 
 
 def findings(runs: list) -> list:
