@@ -59,6 +59,9 @@ def _run(root, *args, timeout=600):
 def test_the_guide_case_runs_through_list_run_validate_and_the_report(copy):
     listed = _run(copy, "-m", "validation", "list")
     assert listed.returncode == 0 and "shear_wave:" in listed.stdout, listed.stderr
+    assert "shear_wave-re20:" in listed.stdout and "nu = 0.05" in listed.stdout
+    at_set = _run(copy, "-m", "validation", "run", "shear_wave-re20", "--dry-run")
+    assert at_set.returncode == 0 and "estimate" in at_set.stdout, at_set.stderr
     run = _run(copy, "-m", "validation", "run", "shear_wave", "--quiet")
     assert run.returncode == 0, run.stdout + run.stderr
     assert "gate decay_rate_error <= 0.1: pass" in run.stdout
