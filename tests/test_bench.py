@@ -10,7 +10,9 @@ import pytest
 from scipy.spatial import cKDTree
 
 from validation.bench import ceiling, scene
+from validation.bench.interactive import crossing
 from validation.bench.suite import Size, run_bench
+from validation.report.blocks import interactive_block
 
 
 def _evaluated(dx=0.06):
@@ -89,7 +91,8 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
                 specialisation_steps=5, scene_dx=0.1, startup_schemes=("muller",),
                 fused_coarsen=3.0, cell_order=(2, 2e3), scaling_rounds=2,
                 tile_size=(3, 3e3), blocking_sizes=((2, 2e3), (2, 8e3)),
-                trials=("pair_evaluation",))  # each option's own test: test_loop_options
+                trials=("pair_evaluation",),  # each option's own test: test_loop_options
+                interactive_sizes=(2e3,), interactive_schemes=("wcsph",), interactive_rounds=1)
     data = run_bench(out=tmp_path, size=tiny)
     assert "could not be installed" in capsys.readouterr().out
     on_disk = json.loads((tmp_path / "bench.json").read_text())
@@ -136,6 +139,14 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
             assert row["option"]["status"] == row["base"]["status"] == "ok", (name, case)
     # the symmetric pairs change the sums' order only
     assert tried["pair_evaluation"]["largest_relative_difference"] < 1e-6, tried
+    inter = on_disk["interactive"]["schemes"]["wcsph"]
+    for dim in ("2", "3"):  # one size: every count is below or above it, none made up
+        row = inter[dim]["ladder"][0]
+        assert 0 < row["particles"] < row["all_particles"], row
+        assert set(row["s_per_step"]) == {"1", "2"} and min(row["s_per_step"].values()) > 0
+        assert {e["how"] for t in inter[dim]["budget"].values() for e in t.values()} <= \
+            {"below", "above"}
+    assert "| wcsph 3D |" in interactive_block(on_disk)
     assert list(on_disk["startup"]) == ["muller"] and on_disk["startup"]["muller"]["cold_s"] > 0
     spec = on_disk["specialisation"]
     assert "term:surface_tension_csf" in spec["all_terms_parts"]
@@ -224,3 +235,14 @@ def test_shaped_kernel_matches_numpy():
         assert abs(k - fp) <= 2 * shaped.LANES, (phase, k, fp)
     walls = shaped.rows_of(sim, "walls")
     assert walls is None or np.all(walls >= nf)
+
+
+@pytest.mark.unit
+def test_interactive_count_is_the_power_law_crossing_of_the_measured_sizes():
+    rows = [{"particles": 1000, "s_per_step": {1: 0.01}},
+            {"particles": 10000, "s_per_step": {1: 0.1}},
+            {"particles": 100000, "error": "stopped"}]
+    n, how = crossing(rows, 1, 30)  # time per step ~ N: 1/30 s at 3,333 particles
+    assert how == "interpolated" and abs(n - 3333) <= 1
+    assert crossing(rows, 1, 200) == (1000, "below")  # the smallest size is too slow
+    assert crossing(rows, 1, 5) == (10000, "above")  # the largest that ran is fast enough

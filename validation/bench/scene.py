@@ -57,9 +57,11 @@ def column_counts(dx: float) -> tuple[int, int]:
     return (int(math.floor(WIDTH / dx + 1e-9)) + 1, int(math.floor(HEIGHT / dx + 1e-9)) + 1)
 
 
-def particles(dx: float, dim: int = 2, depth: float = 0.5) -> tuple[Particles, Domain]:
-    """The column and the tank's dummy walls; ``dim = 3`` extrudes the scene ``depth``
-    deep between two side walls (the scaling benchmark's 3D run)."""
+def particles(dx: float, dim: int = 2, depth: float = 0.5,
+              scheme: str = "wcsph") -> tuple[Particles, Domain]:
+    """The column and the tank's walls as ``scheme`` makes them (wcsph: dummy particles);
+    ``dim = 3`` extrudes the scene ``depth`` deep between two side walls (the scaling
+    benchmark's 3D run)."""
     nx, ny = column_counts(dx)
     axes = [(np.arange(nx) + 0.5) * dx, (np.arange(ny) + 0.5) * dx]
     lo, hi = [0.0, 0.0], [TANK, TANK]
@@ -72,7 +74,7 @@ def particles(dx: float, dim: int = 2, depth: float = 0.5) -> tuple[Particles, D
     grid = np.meshgrid(*axes, indexing="ij")
     x = np.stack([g.ravel() for g in grid], axis=1)
     water = Particles(x=x, v=0.0, mass=RHO0 * dx**dim, rho=RHO0)
-    return with_walls(water, "wcsph", None, lo, hi, dx, RHO0, faces), Domain(lo=lo, hi=hi)
+    return with_walls(water, scheme, None, lo, hi, dx, RHO0, faces), Domain(lo=lo, hi=hi)
 
 
 def scheme_options(p: SceneParams, **extra) -> dict:

@@ -19,6 +19,7 @@ from validation.bench import (
     blocking,
     ceiling,
     fused,
+    interactive,
     pysph_side,
     roofline,
     scaling,
@@ -52,6 +53,9 @@ class Size:
     roofline_segments: int = 5  # stretches of the run, each followed by its bound
     blocking_sizes: tuple = (blocking.SMALL, blocking.LARGE)  # record in cache, and not
     trials: tuple = tuple(trials.TRIALS)  # the loop options tried against the default loops
+    interactive_sizes: tuple = interactive.LADDER  # fluid particles of the interactive budget
+    interactive_schemes: tuple = interactive.SCHEMES
+    interactive_rounds: int = interactive.ROUNDS
 
 
 FULL = Size(pysph_dx=(0.03, 0.015), threads=(1, 2), repeats=3, scaling=scaling.SIZES,
@@ -59,6 +63,7 @@ FULL = Size(pysph_dx=(0.03, 0.015), threads=(1, 2), repeats=3, scaling=scaling.S
 QUICK = Size(pysph_dx=(0.03,), threads=(1, 2), repeats=3, scaling=scaling.SIZES_QUICK,
              scaling_steps=5, startup_repeats=1, ceiling_t_end=0.05, scaling_rounds=3,
              roofline_segments=3, blocking_sizes=(blocking.SMALL, (2, 1e5)),
+             interactive_sizes=interactive.LADDER_QUICK, interactive_rounds=1,
              cell_order=scaling.ORDER_SIZE["quick"], tile_size=scaling.TILE_SIZE["quick"])
 
 # name: (limit, why); a name ending in "speedup" is a lower bound, the others upper bounds
@@ -142,6 +147,8 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
                        size.trials)
     costs = variants.run(size.scene_dx, size.threads, size.repeats, log)
     splish = splishsplash_side.side_by_side(size.scene_dx, size.threads, size.repeats, log)
+    budget = interactive.run(size.threads, size.interactive_sizes, size.interactive_schemes,
+                             size.interactive_rounds, log)
     data = {
         "quick": quick,
         "machine": machine(),
@@ -163,6 +170,7 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
         "loop_trials": tried,
         "variants": costs,
         "splishsplash": splish,
+        "interactive": budget,
         "interfoam": interfoam_cost(),
         "targets": {k: {"limit": v, "bound": ">=" if k.endswith("speedup") else "<=",
                         "why": why} for k, (v, why) in TARGETS.items()},

@@ -24,6 +24,7 @@ def _num(v) -> str:
 VARIANTS = ("<!-- measured variants: begin -->", "<!-- measured variants: end -->")
 SPEED = ("<!-- measured speed: begin -->", "<!-- measured speed: end -->")
 DFSPH = ("<!-- measured dfsph: begin -->", "<!-- measured dfsph: end -->")
+INTERACTIVE = ("<!-- measured interactive: begin -->", "<!-- measured interactive: end -->")
 VERDICTS = ("<!-- measured verdicts: begin -->", "<!-- measured verdicts: end -->")
 
 
@@ -66,8 +67,40 @@ def speed_block(bench: dict) -> str:
                   + "; ".join(diffs) + "."]
     lines += _trials_lines(bench.get("loop_trials") or {})
     lines += _variant_cost_lines(bench.get("variants") or {})
+    if bench.get("interactive"):
+        lines += ["", interactive_block(bench)]
     lines += _scaling_lines(bench.get("scaling") or {})
     lines += _blocking_lines(bench.get("record_blocking") or {})
+    return "\n".join(lines)
+
+
+def _count(entry: dict) -> str:
+    n = entry.get("particles")
+    if n is None:
+        return "—"
+    return {"below": f"< {n:,}", "above": f"> {n:,}"}.get(entry.get("how"), f"{n:,}")
+
+
+def interactive_block(bench: dict) -> str:
+    """The largest bench scene (fluid particles) each scheme runs at each rate, in 2D and
+    3D, at each thread count, with the rate measured at that count."""
+    inter = bench["interactive"]
+    m = bench.get("machine", {})
+    cols = [(t, r) for r in inter["rates"] for t in inter["threads"]]
+    lines = [f"Fluid particles that sustain a rate on the bench's dam-break column (from rest, "
+             f"the early collapse), by `make bench`"
+             f"{' (quick)' if bench.get('quick') else ''} on {m.get('cpu', '?')}; in brackets "
+             f"the rate measured at that count:", "",
+             "| scheme | " + " | ".join(f"{r} steps/s, {t} thread(s)" for t, r in cols) + " |",
+             "| --- |" + " --- |" * len(cols)]
+    for scheme, dims in inter["schemes"].items():
+        for dim, d in dims.items():
+            cells = []
+            for t, r in cols:
+                e = d["budget"][str(t)][str(r)]
+                got = e.get("checked_steps_per_s")
+                cells.append(_count(e) + (f" ({got:.0f})" if got else ""))
+            lines.append(f"| {scheme} {dim}D | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
@@ -304,4 +337,6 @@ def write_blocks(data: dict, files, picture: Path | None = None,
         text = replace_block(text, VERDICTS, verdict_block(data, Path(shown).as_posix()))
         if bench is not None:
             text = replace_block(text, SPEED, speed_block(bench))
+            if bench.get("interactive"):
+                text = replace_block(text, INTERACTIVE, interactive_block(bench))
         path.write_text(text)
