@@ -12,7 +12,7 @@ from scipy.spatial import cKDTree
 from validation.bench import ceiling, scene
 from validation.bench.interactive import crossing
 from validation.bench.suite import Size, run_bench
-from validation.report.blocks import interactive_block
+from validation.report.blocks import interactive_block, interactive_summary
 
 
 def _evaluated(dx=0.06):
@@ -147,6 +147,7 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
         assert {e["how"] for t in inter[dim]["budget"].values() for e in t.values()} <= \
             {"below", "above"}
     assert "| wcsph 3D |" in interactive_block(on_disk)
+    assert "| wcsph |" in interactive_summary(on_disk)
     assert list(on_disk["startup"]) == ["muller"] and on_disk["startup"]["muller"]["cold_s"] > 0
     spec = on_disk["specialisation"]
     assert "term:surface_tension_csf" in spec["all_terms_parts"]

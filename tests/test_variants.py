@@ -192,3 +192,28 @@ def test_the_speed_block_comes_from_bench_json(tmp_path):
     assert "3D, 1,014,324 particles: 0.26 s per step in rows of cells, 0.2 s in tiles " \
         "(speed-up 1.3)." in text
     assert "bounded (2D)" in text and "at most 1.5% of the larger step" in text
+
+
+def test_the_interactive_blocks_come_from_bench_json(tmp_path):
+    from validation.report.blocks import INTERACTIVE, SPEED
+    from validation.report.markdown import write_markdown
+
+    budget = {"1": {"30": {"particles": 3000, "how": "below"},
+                    "60": {"particles": 3000, "how": "below"}},
+              "2": {"30": {"particles": 41234, "how": "interpolated",
+                           "checked_steps_per_s": 31.2},
+                    "60": {"particles": 1000000, "how": "above"}}}
+    bench = {"quick": False, "machine": {"cpu": "cpu-x", "cores": 2}, "verdicts": {},
+             "interactive": {"rates": [30, 60], "threads": [1, 2],
+                             "schemes": {"wcsph": {"2": {"budget": budget},
+                                                   "3": {"budget": budget}}}}}
+    (tmp_path / "bench.json").write_text(json.dumps(bench))
+    readme, page = tmp_path / "README.md", tmp_path / "bench.md"
+    readme.write_text(f"a\n{INTERACTIVE[0]}\nold\n{INTERACTIVE[1]}\n")
+    page.write_text(f"{SPEED[0]}\n{SPEED[1]}\n")
+    write_markdown({"runs": [], "summary": {"code": "c", "quick": True}}, tmp_path / "r.md",
+                   [readme, page], tmp_path / "bench.json")
+    text = readme.read_text()  # the most threads: counts as measured, never extrapolated
+    assert "old" not in text and "at 2 threads on cpu-x" in text
+    assert "| wcsph | 41,234 | > 1,000,000 | 41,234 | > 1,000,000 |" in text
+    assert "| wcsph 3D | < 3,000 | 41,234 (31) | < 3,000 | > 1,000,000 |" in page.read_text()

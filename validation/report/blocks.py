@@ -104,6 +104,23 @@ def interactive_block(bench: dict) -> str:
     return "\n".join(lines)
 
 
+def interactive_summary(bench: dict) -> str:
+    """The README's view of the budget: each scheme's counts in 2D and 3D at the most
+    threads."""
+    inter = bench["interactive"]
+    t = str(max(inter["threads"]))
+    cols = [(d, r) for d in ("2", "3") for r in inter["rates"]]
+    lines = [f"Fluid particles of the bench's dam-break column that sustain a rate, at {t} "
+             f"threads on {bench.get('machine', {}).get('cpu', '?')} (`make bench`"
+             f"{', quick' if bench.get('quick') else ''}; per thread count in the docs):", "",
+             "| scheme | " + " | ".join(f"{d}D, {r} steps/s" for d, r in cols) + " |",
+             "| --- |" + " --- |" * len(cols)]
+    for scheme, dims in inter["schemes"].items():
+        lines.append(f"| {scheme} | " + " | ".join(
+            _count(dims[d]["budget"][t][str(r)]) if d in dims else "—" for d, r in cols) + " |")
+    return "\n".join(lines)
+
+
 def _trials_lines(tried: dict) -> list:
     """One row per loop option: its speed-up over the loops without it at each thread
     count, the largest relative change of a gated metric, and whether wcsph has it by
@@ -338,5 +355,5 @@ def write_blocks(data: dict, files, picture: Path | None = None,
         if bench is not None:
             text = replace_block(text, SPEED, speed_block(bench))
             if bench.get("interactive"):
-                text = replace_block(text, INTERACTIVE, interactive_block(bench))
+                text = replace_block(text, INTERACTIVE, interactive_summary(bench))
         path.write_text(text)
