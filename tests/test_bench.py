@@ -240,10 +240,28 @@ def test_shaped_kernel_matches_numpy():
 
 @pytest.mark.unit
 def test_interactive_count_is_the_power_law_crossing_of_the_measured_sizes():
-    rows = [{"particles": 1000, "s_per_step": {1: 0.01}},
-            {"particles": 10000, "s_per_step": {1: 0.1}},
-            {"particles": 100000, "error": "stopped"}]
-    n, how = crossing(rows, 1, 30)  # time per step ~ N: 1/30 s at 3,333 particles
+    points = [(1000, 0.01), (10000, 0.1)]
+    n, how = crossing(points, 30)  # time per step ~ N: 1/30 s at 3,333 particles
     assert how == "interpolated" and abs(n - 3333) <= 1
-    assert crossing(rows, 1, 200) == (1000, "below")  # the smallest size is too slow
-    assert crossing(rows, 1, 5) == (10000, "above")  # the largest that ran is fast enough
+    assert crossing(points, 200) == (1000, "below")  # the smallest size is too slow
+    assert crossing(points, 5) == (10000, "above")  # the largest that ran is fast enough
+
+
+@pytest.mark.unit
+def test_interactive_budget_gives_a_measured_count_that_meets_the_rate(monkeypatch):
+    from validation.bench import interactive
+
+    measured = []
+
+    def fake(scheme, dim, n, threads, rounds):  # a machine whose step costs N^1.2
+        measured.append(int(n))
+        return {"particles": int(n), "s_per_step": {threads[0]: 1e-5 * (n / 1e3) ** 1.2}}
+
+    monkeypatch.setattr(interactive, "time_size", fake)
+    rows = [{"particles": n, "s_per_step": {1: 1e-5 * (n / 1e3) ** 1.2}} for n in (1e4, 1e6)]
+    rows.append({"particles": 1e7, "error": "stopped"})
+    e = interactive.budget_entry("wcsph", 2, rows, 1, 30)
+    assert measured and e["how"] == "measured" and e["particles"] in measured
+    assert e["steps_per_s"] >= 30 and e["next_failing"] > e["particles"]
+    assert abs(e["particles"] / (1e3 * (1 / 30 / 1e-5) ** (1 / 1.2)) - 1) < 0.01
+    assert interactive.budget_entry("wcsph", 2, rows, 1, 1e6)["how"] == "below"

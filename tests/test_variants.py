@@ -200,8 +200,8 @@ def test_the_interactive_blocks_come_from_bench_json(tmp_path):
 
     budget = {"1": {"30": {"particles": 3000, "how": "below"},
                     "60": {"particles": 3000, "how": "below"}},
-              "2": {"30": {"particles": 41234, "how": "interpolated",
-                           "checked_steps_per_s": 31.2},
+              "2": {"30": {"particles": 41234, "how": "measured", "steps_per_s": 31.2,
+                           "next_failing": 45000},
                     "60": {"particles": 1000000, "how": "above"}}}
     bench = {"quick": False, "machine": {"cpu": "cpu-x", "cores": 2}, "verdicts": {},
              "interactive": {"rates": [30, 60], "threads": [1, 2],

@@ -16,11 +16,15 @@ scheme's cost per step changes as the flow does (dfsph's rate varies tenfold ove
 first 0.06 s of the collapse at 3e4 particles); the thread counts take turns,
 ``ROUNDS`` runs each, and a size's time per step is the median of its runs. The ladder
 stops after the first size whose fastest rate is below half the slowest target rate.
-The largest count that sustains a rate R is where the time per step crosses 1/R,
-interpolated as a power law between the two sizes that bracket it; that count is then
-built and timed the same way (the check), and its measured rate is given beside it. A
-count below the ladder's first size, or above its last, is reported as such, not
-extrapolated. The collapse has only begun in these steps, so an implicit scheme's
+The largest count that sustains a rate R is found from
+measurements: the time per step's crossing of 1/R, a power law between the two sizes
+that bracket it, is measured, and the crossing is taken again with that point, up to
+``REFINE`` times; the count given is the largest measured one whose median rate meets
+R, with that rate and the next measured count, which does not. A count below the
+ladder's first size, or above its last, is reported as such, never extrapolated. Runs
+of 3e5 particles repeat within about 25% on this shared 2-core VM, so a count carries
+that spread.
+The collapse has only begun in these steps, so an implicit scheme's
 iterations are those of the early flow.
 """
 
@@ -38,8 +42,9 @@ LADDER = (3e3, 1e4, 3e4, 1e5, 3e5, 1e6)
 LADDER_QUICK = (3e3, 1e4)
 SCHEMES = ("wcsph", "muller", "dfsph")
 WARM = 10
-WINDOW_S = 0.5
+WINDOW_S = 1.0
 ROUNDS = 3
+REFINE = 2  # crossings measured and taken again
 
 
 def fluid_dx(n: float, dim: int) -> float:
@@ -115,19 +120,44 @@ def time_size(scheme: str, dim: int, n: float, threads: tuple, rounds: int = ROU
             "s_per_step": {t: median(v) for t, v in runs.items()}, "runs_s_per_step": runs}
 
 
-def crossing(rows: list, threads: int, rate: float) -> tuple:
-    """(count, how): the particle count at which the time per step reaches 1 / rate,
-    a power law between the bracketing sizes of ``rows`` (ordered by size)."""
-    ok = [r for r in rows if "error" not in r]
+def crossing(points: list, rate: float) -> tuple:
+    """(count, how): the particle count at which the time per step reaches 1 / rate, a
+    power law between the two of ``points`` ((particles, seconds per step), ordered by
+    size) that bracket it; "below" or "above" them where none do."""
     target = 1.0 / rate
-    times = [r["s_per_step"][threads] for r in ok]
-    if not ok or times[0] > target:
-        return (ok[0]["particles"] if ok else None), "below"
-    for a, b, ta, tb in zip(ok, ok[1:], times, times[1:], strict=False):
+    if not points or points[0][1] > target:
+        return (points[0][0] if points else None), "below"
+    for (na, ta), (nb, tb) in zip(points, points[1:], strict=False):
         if ta <= target < tb:
-            slope = math.log(tb / ta) / math.log(b["particles"] / a["particles"])
-            return int(a["particles"] * (target / ta) ** (1.0 / slope)), "interpolated"
-    return ok[-1]["particles"], "above"
+            slope = math.log(tb / ta) / math.log(nb / na)
+            return int(na * (target / ta) ** (1.0 / slope)), "interpolated"
+    return points[-1][0], "above"
+
+
+def budget_entry(scheme: str, dim: int, rows: list, threads: int, rate: float,
+                 refine: int = REFINE, rounds: int = ROUNDS) -> dict:
+    """The largest measured count that sustains ``rate`` at ``threads``: the crossing of
+    the ladder's times, measured there, and the crossing taken again with that point,
+    ``refine`` times; the count given is a measured one, with its rate."""
+    points = sorted((r["particles"], r["s_per_step"][threads]) for r in rows
+                    if "error" not in r)
+    how = crossing(points, rate)[1]
+    for _ in range(refine if how == "interpolated" else 0):
+        count, how = crossing(points, rate)
+        if how != "interpolated" or count in (n for n, _ in points):
+            break
+        row = time_size(scheme, dim, count, (threads,), rounds)
+        if "error" in row:
+            break
+        points = sorted(points + [(row["particles"], row["s_per_step"][threads])])
+    meets = [(n, t) for n, t in points if t <= 1.0 / rate]
+    if not meets:
+        return {"particles": points[0][0] if points else None, "how": "below"}
+    n, t = meets[-1]
+    above = [m for m, _ in points if m > n]
+    return {"particles": n, "steps_per_s": 1.0 / t,
+            "how": "measured" if above else "above",
+            "next_failing": above[0] if above else None}
 
 
 def ladder(scheme: str, dim: int, sizes: tuple, threads: tuple, rounds: int = ROUNDS,
@@ -149,7 +179,7 @@ def ladder(scheme: str, dim: int, sizes: tuple, threads: tuple, rounds: int = RO
 
 
 def run(threads: tuple, sizes: tuple = LADDER, schemes: tuple = SCHEMES,
-        rounds: int = ROUNDS, log=print) -> dict:
+        rounds: int = ROUNDS, refine: int = REFINE, log=print) -> dict:
     """{"schemes": {scheme: {dim: {"ladder": rows, "budget": {"threads": {"rate":
     entry}}}}}} over the ``sizes`` ladder (the budget's keys strings, as in bench.json)."""
     out = {}
@@ -160,16 +190,10 @@ def run(threads: tuple, sizes: tuple = LADDER, schemes: tuple = SCHEMES,
             for t in threads:
                 budget[str(t)] = {}
                 for rate in RATES:
-                    count, how = crossing(rows, t, rate)
-                    entry = {"particles": count, "how": how}
-                    if how == "interpolated":
-                        check = time_size(scheme, dim, count, (t,), rounds=1)
-                        entry["checked_particles"] = check["particles"]
-                        entry["checked_steps_per_s"] = (
-                            1.0 / check["s_per_step"][t] if "error" not in check else None)
-                    budget[str(t)][str(rate)] = entry
+                    e = budget_entry(scheme, dim, rows, t, rate, refine, rounds)
+                    budget[str(t)][str(rate)] = e
                     log(f"bench: interactive {scheme} {dim}D, {t} thread(s), {rate} steps/s: "
-                        f"{how} {count}")
+                        f"{e['how']} {e['particles']}")
             out.setdefault(scheme, {})[dim] = {"ladder": rows, "budget": budget}
     return {"rates": list(RATES), "threads": list(threads), "schemes": out,
             "spread": _spread(out)}

@@ -89,8 +89,8 @@ def interactive_block(bench: dict) -> str:
     cols = [(t, r) for r in inter["rates"] for t in inter["threads"]]
     lines = [f"Fluid particles that sustain a rate on the bench's dam-break column (from rest, "
              f"the early collapse), by `make bench`"
-             f"{' (quick)' if bench.get('quick') else ''} on {m.get('cpu', '?')}; in brackets "
-             f"the rate measured at that count:", "",
+             f"{' (quick)' if bench.get('quick') else ''} on {m.get('cpu', '?')}, each count a "
+             f"measured one, in brackets its rate in steps per second:", "",
              "| scheme | " + " | ".join(f"{r} steps/s, {t} thread(s)" for t, r in cols) + " |",
              "| --- |" + " --- |" * len(cols)]
     for scheme, dims in inter["schemes"].items():
@@ -98,7 +98,7 @@ def interactive_block(bench: dict) -> str:
             cells = []
             for t, r in cols:
                 e = d["budget"][str(t)][str(r)]
-                got = e.get("checked_steps_per_s")
+                got = e.get("steps_per_s")
                 cells.append(_count(e) + (f" ({got:.0f})" if got else ""))
             lines.append(f"| {scheme} {dim}D | " + " | ".join(cells) + " |")
     return "\n".join(lines)
