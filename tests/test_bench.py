@@ -265,3 +265,29 @@ def test_interactive_budget_gives_a_measured_count_that_meets_the_rate(monkeypat
     assert e["steps_per_s"] >= 30 and e["next_failing"] > e["particles"]
     assert abs(e["particles"] / (1e3 * (1 / 30 / 1e-5) ** (1 / 1.2)) - 1) < 0.01
     assert interactive.budget_entry("wcsph", 2, rows, 1, 1e6)["how"] == "below"
+
+
+@pytest.mark.smoke
+def test_one_part_reruns_into_the_last_bench_json(tmp_path, monkeypatch):
+    from validation.bench import page
+    from validation.bench.suite import rerun_part
+    from validation.params import InputError
+    from validation.provenance import cpu_model
+
+    tiny = Size(pysph_dx=(0.1,), threads=(1,), repeats=1, scaling=(), scaling_steps=1,
+                startup_repeats=1, ceiling_t_end=0.01, interactive_sizes=(2e3,),
+                interactive_schemes=("muller",), interactive_rounds=1)
+    with pytest.raises(InputError, match="no .*bench.json to replace it in"):
+        rerun_part("interactive", out=tmp_path, size=tiny)
+    (tmp_path / "bench.json").write_text(json.dumps({"machine": {"cpu": "another"}}))
+    with pytest.raises(InputError, match="was measured on another"):
+        rerun_part("interactive", out=tmp_path, size=tiny)
+    kept = {"machine": {"cpu": cpu_model()}, "scaling": {"exponent": 1.0}}
+    (tmp_path / "bench.json").write_text(json.dumps(kept))
+    pages = []
+    monkeypatch.setattr(page, "write_page", lambda data, out: pages.append(data))
+    rerun_part("interactive", out=tmp_path, size=tiny)
+    data = json.loads((tmp_path / "bench.json").read_text())
+    assert pages == [data]  # the page is written again from what was stored
+    assert data["scaling"] == {"exponent": 1.0} and data["interactive"]["rerun_alone"]
+    assert data["interactive"]["schemes"]["muller"]["2"]["ladder"][0]["particles"] > 0

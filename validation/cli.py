@@ -187,12 +187,13 @@ def cmd_report(folder: Path = Path("reports"), markdown: str | None = None,
     return 0
 
 
-def cmd_bench(quick: bool, folder: Path = Path("reports")) -> int:
-    """``make bench``; afterwards the report's pages are rewritten (if there is a
-    results.json) so that they link to the benchmark page."""
-    from validation.bench.suite import run_bench
+def cmd_bench(quick: bool, folder: Path = Path("reports"), only: str | None = None) -> int:
+    """``make bench`` (``only``: one part into the last bench.json); afterwards the
+    report's pages are rewritten (if there is a results.json) so that they link to the
+    benchmark page."""
+    from validation.bench.suite import rerun_part, run_bench
 
-    data = run_bench(quick=quick, out=folder)
+    data = rerun_part(only, quick, folder) if only else run_bench(quick=quick, out=folder)
     print(f"wrote {folder / 'bench.json'} and {folder / 'bench.html'}")
     for name, v in data["verdicts"].items():
         value = f"{v['value']:.4g}" if isinstance(v["value"], float) else str(v["value"])
@@ -231,7 +232,7 @@ def _dispatch(args, argv) -> int:
                          workers=count("--workers", args.workers, 0),
                          threads=count("--threads", args.threads, 1))
     if args.command == "bench":
-        return cmd_bench(args.quick)
+        return cmd_bench(args.quick, only=args.only)
     refs = [s for s in registry.all_solvers() if s.refs_command == args.command]
     if refs:
         return refs[0].regenerate(cases=args.case or None)

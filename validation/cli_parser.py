@@ -184,6 +184,9 @@ def parser() -> argparse.ArgumentParser:
     bench = sub.add_parser("bench", help="speed: PySPH side by side, ceiling, scaling, "
                            "start-up, specialisation; writes reports/bench.json and .html")
     bench.add_argument("--quick", action="store_true", help="the small version (minutes)")
+    bench.add_argument("--only", choices=("interactive",), help="run this part alone and "
+                       "replace it in the last reports/bench.json (the machine must be the "
+                       "one that wrote it)")
     reg = sub.add_parser("regression-update", help="rerun the regression runs and rewrite "
                          "cases/<case>/regression.json")
     cases_arg(reg)

@@ -183,6 +183,31 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
     return data
 
 
+def rerun_part(part: str, quick: bool = False, out: Path = Path("reports"), log=print,
+               size: Size | None = None) -> dict:
+    """Run one part of the bench alone (``interactive``) and replace it in the last
+    ``bench.json`` of this machine; the other parts stay as they were measured."""
+    from validation.params import InputError
+
+    path = out / "bench.json"
+    if not path.exists():
+        raise InputError(f"--only {part}: no {path} to replace it in; run make bench first")
+    data = json.loads(path.read_text())
+    if data.get("machine", {}).get("cpu") != cpu_model():
+        raise InputError(f"--only {part}: {path} was measured on "
+                         f"{data.get('machine', {}).get('cpu')}, not on {cpu_model()}")
+    size = size or (QUICK if quick else FULL)
+    data["interactive"] = json.loads(json.dumps(interactive.run(
+        size.threads, size.interactive_sizes, size.interactive_schemes,
+        size.interactive_rounds, log=log)))
+    data["interactive"]["rerun_alone"] = True
+    write_json(path, data)
+    from validation.bench.page import write_page
+
+    write_page(data, out)
+    return data
+
+
 def verdicts(d: dict) -> dict:
     """Each target, met or not, with the measured figure."""
     out = {}
