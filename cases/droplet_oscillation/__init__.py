@@ -23,6 +23,14 @@ runs the drop in a surrounding fluid on the rings that continue the drop's
 Modelled: pressure, laminar viscosity, surface tension; no gravity, no walls, and no
 density diffusion for wcsph: with Molteni's term the finest drops of the sweep diverge
 within two periods, whatever its coefficient (the mechanism is not established).
+Müller's scheme runs the drop with three choices of graphics practice, each needed
+(measured at R/20; without any one of them it is compressed past the health bound
+within 0.5 time units): CSF for the surface force (the colour field's eq. 19 pulls the
+rim by 10.5 sigma / R at R/20, growing as 1 / h), continuity density (the summation
+density's deficit reaches a support of 3 dx into the drop, 15% of R at R/20, where the
+pressure then falls short of the Laplace jump) and the summed pressure pair (the
+paper's mean (p_i + p_j) / 2 gives half the pressure gradient, so the Laplace jump would
+need twice the pressure; :mod:`sph.terms.mean_pressure`).
 The drop has no hydrostatic gradient and its flow Mach number is about 0.02.
 Runtime: about 5 s with wcsph at the default dx = R/20 on 2 cores (both drops).
 """
@@ -102,6 +110,14 @@ GATES = [
 ]
 
 
+# Müller's method, graphics-grade: the period is what a viewer sees of a drop
+GATES.append(Gate(
+    "period_error", 0.10,
+    "period within 10% of Rayleigh and Lamb's, graphics-grade: Müller's k = (3 U)^2 lets "
+    "the density vary by about (U / c)^2 = 11%, ten times wcsph's, whose engineering "
+    "gate is 5%", schemes=("muller",)))
+MULLER = dict(surface_tension="csf", density="continuity", pressure_pair="sum")  # see above
+
 WALL_RINGS = 3  # wall rings around a surrounding phase: a kernel support of 2.6 dx
 
 
@@ -135,7 +151,8 @@ def semi_axis(sim):
 def _opts(p: Params, scheme: str):
     common = dict(rho0=p.rho0, nu=p.nu, sigma=p.sigma, U=math.sqrt(p.sigma / (p.rho0 * p.R)),
                   walls="none")
-    return scheme_options(scheme, common, {"wcsph": {"diffusion": "none"}})  # see above
+    return scheme_options(scheme, common, {"wcsph": {"diffusion": "none"},  # see above
+                                           "muller": MULLER})
 
 
 def _domain(p: Params) -> Domain:

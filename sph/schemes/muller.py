@@ -26,6 +26,7 @@ from sph.builder import SchemeBuilder
 from sph.eos import EOS
 from sph.schemes import add_scheme
 from sph.terms import TERMS
+from sph.terms.mean_pressure import PAIR_SCALE
 from sph.walls import WALLS
 
 MULLER_DEFAULTS = dict(kernel="poly6", density_kernel="poly6", pressure_kernel="spiky",
@@ -61,6 +62,7 @@ def muller(cfg):
     EOS.get(cfg.eos)(b)
     WALLS.get(cfg.walls)(b)
     parts.surface_tension(b, h)
+    b.consts["pair_scale"] = PAIR_SCALE[cfg.value("pressure_pair")]
     b.add_term("forces", TERMS.get("mean_pressure")(cfg))
     viscous = parts.viscosity(b)
     parts.gravity(b)
