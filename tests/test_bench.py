@@ -291,3 +291,18 @@ def test_one_part_reruns_into_the_last_bench_json(tmp_path, monkeypatch):
     assert pages == [data]  # the page is written again from what was stored
     assert data["scaling"] == {"exponent": 1.0} and data["interactive"]["rerun_alone"]
     assert data["interactive"]["schemes"]["muller"]["2"]["ladder"][0]["particles"] > 0
+
+
+@pytest.mark.unit
+def test_interactive_budget_stops_at_a_scene_it_has_measured(monkeypatch):
+    from validation.bench import interactive
+
+    def fake(scheme, dim, n, threads, rounds):  # the scenes come in steps of 1e4 particles
+        m = int(round(n / 1e4) * 1e4)
+        return {"particles": m, "s_per_step": {threads[0]: 1e-3 * m / 1e4}}
+
+    monkeypatch.setattr(interactive, "time_size", fake)
+    rows = [{"particles": n, "s_per_step": {1: 1e-3 * n / 1e4}} for n in (1e4, 1e6)]
+    e = interactive.budget_entry("wcsph", 2, rows, 1, 30)
+    assert e["how"] == "measured" and e["steps_per_s"] >= 30
+    assert e["particles"] == 330000 and e["next_failing"] == 1e6  # no scene lies between

@@ -128,7 +128,7 @@ def crossing(points: list, rate: float) -> tuple:
     if not points or points[0][1] > target:
         return (points[0][0] if points else None), "below"
     for (na, ta), (nb, tb) in zip(points, points[1:], strict=False):
-        if ta <= target < tb:
+        if ta <= target < tb and nb > na:
             slope = math.log(tb / ta) / math.log(nb / na)
             return int(na * (target / ta) ** (1.0 / slope)), "interpolated"
     return points[-1][0], "above"
@@ -147,8 +147,8 @@ def budget_entry(scheme: str, dim: int, rows: list, threads: int, rate: float,
         if how != "interpolated" or count in (n for n, _ in points):
             break
         row = time_size(scheme, dim, count, (threads,), rounds)
-        if "error" in row:
-            break
+        if "error" in row or row["particles"] in (n for n, _ in points):
+            break  # a scene of a size measured already: the bracket is one scene wide
         points = sorted(points + [(row["particles"], row["s_per_step"][threads])])
     meets = [(n, t) for n, t in points if t <= 1.0 / rate]
     if not meets:
