@@ -36,5 +36,7 @@ def test_csf_pulls_the_rim_with_the_laplace_pressure():
 
 
 def test_the_colour_field_force_pulls_the_rim_as_one_over_the_support():
-    coarse, fine = (rim_pull(dx, {"eos": "clamped"}) for dx in (0.1, 0.05))
+    paper = {"eos": "clamped", "surface_tension": "colour", "density": "summation",
+             "pressure_pair": "mean"}  # the paper's scheme, not the drop's choices
+    coarse, fine = (rim_pull(dx, paper) for dx in (0.1, 0.05))
     assert coarse > 3.0 and fine / coarse == pytest.approx(2.0, rel=0.15)

@@ -66,14 +66,14 @@ def simulation(scheme: str, dim: int, n: float):
     """The bench scene with ``scheme`` at about ``n`` fluid particles."""
     from sph import Simulation
     from sph.schemes import make_scheme
-    from validation.bench import scene
+    from validation.bench import scene, variants
 
     dx = fluid_dx(n, dim)
     parts, domain = scene.particles(dx, dim, scheme=scheme)
     p = scene.SceneParams(dx=dx)
     gravity = (0.0, -p.g, 0.0)[:dim]
-    opts = (scene.scheme_options(p, gravity=gravity) if scheme == "wcsph" else
-            dict(rho0=p.rho0, gravity=gravity, nu=0.0, U=math.sqrt(2 * p.g * scene.HEIGHT)))
+    own = dict(rho0=p.rho0, gravity=gravity, nu=0.0, U=math.sqrt(2 * p.g * scene.HEIGHT))
+    opts = {variants.SCHEME: scene.scheme_options(p, gravity=gravity)}.get(scheme, own)
     return Simulation(parts, make_scheme(scheme, dim=dim, dx=dx, **opts), domain)
 
 
