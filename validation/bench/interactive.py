@@ -47,19 +47,16 @@ ROUNDS = 3
 REFINE = 2  # crossings measured and taken again
 
 
+def _fluid_count(scene, dx: float, dim: int) -> int:
+    nx, ny = scene.column_counts(dx)
+    return nx * ny * (round(0.5 / dx) if dim == 3 else 1)
+
+
 def fluid_dx(n: float, dim: int) -> float:
     """The spacing that puts about ``n`` fluid particles in the scene's column."""
-    from validation.bench import scene
+    from validation.bench.scaling import dx_for
 
-    lo, hi = 1e-4, 0.5
-    for _ in range(40):
-        mid = math.sqrt(lo * hi)
-        nx, ny = scene.column_counts(mid)
-        if nx * ny * (round(0.5 / mid) if dim == 3 else 1) > n:
-            lo = mid
-        else:
-            hi = mid
-    return hi
+    return dx_for(n, dim, _fluid_count, hi=0.5)
 
 
 def simulation(scheme: str, dim: int, n: float):

@@ -44,14 +44,16 @@ TILE_SIZE = {"full": (3, 1e6), "quick": (3, 1e5)}
 ROUNDS = 5  # windows per size, the sizes of one dimension taking turns
 
 
-def dx_for(n: float, dim: int) -> float:
-    """The spacing that puts about ``n`` particles (column plus walls) in the scene."""
+def dx_for(n: float, dim: int, count=None, hi: float = 0.2) -> float:
+    """The spacing that puts about ``n`` particles in the scene, counted by
+    ``count(scene, dx, dim)`` (by default the column plus its walls)."""
     from validation.bench import scene
 
-    lo, hi = 1e-4, 0.2
+    count = count or _count
+    lo = 1e-4
     for _ in range(40):
         mid = math.sqrt(lo * hi)
-        if _count(scene, mid, dim) > n:
+        if count(scene, mid, dim) > n:
             lo = mid
         else:
             hi = mid
