@@ -63,6 +63,7 @@ class Health:
     wall_tolerance: float = 0.5  # in dx: how far past a wall face a fluid particle may be
     # (any fluid particle past a face is flagged: ``Simulation.past_wall``)
     every: int = 10
+    min_step_ratio: float = 1e-4  # bound on dt over the first dt (``_step_collapse``)
     max_steps: int = 0  # a step budget; 0 means none (status "over_budget" when hit)
 
     @classmethod
@@ -147,6 +148,7 @@ class Simulation:
         self.t = 0.0
         self.dt = 0.0
         self.step_count = 0
+        self._first_dt = 0.0  # the first step's length, for the health bound on the step
         self.timings: dict[str, float] = {}  # wall seconds by phase, see :meth:`phase_times`
         self._walls = self._walled_faces()
         self.past_wall: dict = {}  # the first and the deepest fluid particle past a face
@@ -311,6 +313,17 @@ class Simulation:
             return "over_budget", f"step budget {h.max_steps} spent"
         return "", ""
 
+    def _step_collapse(self, dt: float, limiter: str) -> str:
+        """Why the run ends when the step falls below ``health.min_step_ratio`` of the
+        first step's, a particle run away (no main-job run goes below 1.3e-3); else ''."""
+        if self._first_dt <= 0.0 or dt >= self.health.min_step_ratio * self._first_dt:
+            self._first_dt = self._first_dt or dt
+            return ""
+        ratio = self.health.min_step_ratio
+        return (f"the time step ({limiter} limit) fell to {dt:.3g} s, below {ratio:g} of the "
+                f"first step's {self._first_dt:.3g} s: a particle's speed or acceleration "
+                "ran away")
+
     def _advance(self, dt: float, limiter: str, callbacks, writer, pending) -> None:
         """One step of ``dt``, then the probes and the snapshots that fall due."""
         t0 = time.perf_counter()
@@ -362,6 +375,10 @@ class Simulation:
                 self.reorder()
                 self._add_time("reorder", t0)
             dt, limiter, limits = self.choose_dt(vmax, amax)
+            collapse = self._step_collapse(dt, limiter)
+            if collapse:
+                status, reason = "diverged", collapse
+                break
             dt = (even_step(dt, t_end - self.t) if self.even_steps
                   else min(dt, t_end - self.t))
             for name, lim in limits.items():

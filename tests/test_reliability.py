@@ -169,6 +169,22 @@ def test_the_kinetic_energy_bound_is_configurable_and_ends_the_run(tmp_path):
     assert result["health"]["max_kinetic_energy"] == 1e-3
 
 
+def test_a_step_that_collapses_ends_the_run_diverged_with_its_time():
+    """A particle whose speed runs away shortens every later step without end: once the
+    step the limits set falls below min_step_ratio of the first, the run is diverged."""
+    from validation.runner import build_simulation
+
+    case = get_case("dam_break")
+    params = build_params(case.Params, {"dx": case.Params().dx * 2})
+    sim, _ = build_simulation(case, "wcsph", params)
+    steps = iter([1e-4, 5e-5, 5e-9] + [1e-4] * 10)
+    sim.choose_dt = lambda vmax, amax: (next(steps), "cfl", {})
+    res = sim.run(1e-3)
+    assert res.status == "diverged" and res.steps == 2
+    assert res.reason.startswith("the time step (cfl limit) fell to 5e-09 s, below 0.0001")
+    assert math.isclose(res.t, 1.5e-4)
+
+
 @pytest.mark.parametrize("arg,words", [("max_energy=1", "unknown health bound 'max_energy'"),
                                        ("max_compression=-1", "must be >= 0"),
                                        ("every=often", "must be an integer >= 0")])
