@@ -26,15 +26,19 @@ def _spec(name, cells=10, **overrides):
 @pytest.mark.unit
 @pytest.mark.parametrize("name", [n for n in case_names()
                                   if optional_part(get_case(n), "foam")])
-def test_every_case_generates_a_2d_case_folder(name):
+def test_every_case_generates_a_case_folder(name):
     _, spec = _spec(name)
     files = render_case(spec)
     for required in ("system/controlDict", "system/fvSchemes", "system/fvSolution",
                      "system/blockMeshDict", "constant/transportProperties", "constant/g",
                      "0/U", "0/p_rgh", "0/alpha.water", "Allrun"):
         assert required in files
-    assert "frontAndBack" in files["system/blockMeshDict"]
-    assert f"({spec.cells[0]} {spec.cells[1]} 1)" in files["system/blockMeshDict"]
+    if "mesh" in spec.context:  # a 3D block mesh of the case's own: no empty faces
+        assert "frontAndBack" not in files["system/blockMeshDict"]
+        assert "empty" not in files["0/U"] and "hex" in files["system/blockMeshDict"]
+    else:  # one cell thick, its front and back faces empty
+        assert "frontAndBack" in files["system/blockMeshDict"]
+        assert f"({spec.cells[0]} {spec.cells[1]} 1)" in files["system/blockMeshDict"]
     assert "bin/tools/RunFunctions" not in files["Allrun"] and "interFoam" in files["Allrun"]
 
 

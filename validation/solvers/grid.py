@@ -63,10 +63,17 @@ class GridSolver(Solver):
 
     def post_key(self, case) -> str:
         """Hash of the code that reads a finished run (the case's part, the readers, the
-        metrics): when it changes, a reused run is read again, not rerun."""
+        metrics, the case's own modules and tables, which score the series): when it
+        changes, a reused run is read again, not rerun."""
+        from validation.case_sets import split
+        from validation.reuse import case_files
+
         h = hashlib.sha1()
         for mod in (self.module(case).__name__, *self.readers, "validation.metrics"):
             h.update(Path(importlib.util.find_spec(mod).origin).read_bytes())
+        for path in sorted(case_files(split(case.NAME)[0])):  # its metrics' own code
+            if path.suffix in (".py", ".csv"):
+                h.update(path.read_bytes())
         return h.hexdigest()[:16]
 
     def input_key(self, case, params, size) -> str:

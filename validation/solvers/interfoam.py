@@ -169,7 +169,7 @@ class InterFoam(GridSolver):
     def sizes(self, case, quick: bool) -> tuple:
         meshes = tuple(self.module(case).CELLS)
         if quick:
-            meshes = tuple(max(4, round(c * QUICK)) for c in sorted(meshes)[:2])
+            meshes = tuple(sorted({max(4, round(c * QUICK)) for c in sorted(meshes)[:2]}))
         return meshes, max(meshes)
 
     def default_size(self, case):
