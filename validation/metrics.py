@@ -29,6 +29,18 @@ def compare_series(t_sim, y_sim, t_ref, y_ref, t_min: float = -math.inf):
     return np.abs(np.interp(t_ref[keep], t_sim, y_sim) - y_ref[keep]) / np.abs(y_ref[keep])
 
 
+def first_crossing(t, y, level: float) -> float:
+    """The first time ``y`` reaches ``level`` (linear between samples); NaN if never."""
+    t, y = np.asarray(t, float), np.asarray(y, float)
+    above = np.nonzero(y >= level)[0]
+    if not above.size:
+        return math.nan
+    k = int(above[0])
+    if k == 0:
+        return float(t[0])
+    return float(t[k - 1] + (level - y[k - 1]) / (y[k] - y[k - 1]) * (t[k] - t[k - 1]))
+
+
 def window_slope(t, y, lo: float, hi: float) -> float:
     """Least-squares slope dy/dt of the samples with lo <= t <= hi; NaN with fewer than
     three of them."""

@@ -48,6 +48,7 @@ import numpy as np
 from validation.case import Gate, Metrics, Setup, scheme_options
 from validation.foam.read import grid_series
 from validation.geometry import water_column
+from validation.metrics import first_crossing
 from validation.params import require_non_negative, require_positive, require_resolution
 from validation.probes import Series, probe_series, sensor_pressure
 from validation.references import load_table
@@ -143,17 +144,6 @@ def setup(p: Params, scheme: str, options: dict | None = None) -> Setup:
     return Setup(particles=parts, domain=domain, scheme_options=opts, probes=[probe],
                  notes={"sensor": (p.tank_length, p.sensor_z, p.sensor_d),
                         "time_scale": "t* = t sqrt(g / H)"})
-
-
-def first_crossing(t, y, level: float) -> float:
-    """The first time ``y`` reaches ``level`` (linear between samples); NaN if never."""
-    above = np.nonzero(y >= level)[0]
-    if not above.size:
-        return math.nan
-    k = int(above[0])
-    if k == 0:
-        return float(t[0])
-    return float(t[k - 1] + (level - y[k - 1]) / (y[k] - y[k - 1]) * (t[k] - t[k - 1]))
 
 
 def peak_band(p: Params) -> tuple:

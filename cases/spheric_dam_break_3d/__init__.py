@@ -47,6 +47,7 @@ from sph import Domain
 from sph.particles import Particles
 from validation.case import Gate, Metrics, Setup, scheme_options
 from validation.geometry import support_layers, wall_particles
+from validation.metrics import first_crossing
 from validation.params import require_positive, require_resolution
 from validation.probes import probe_series
 from validation.references import load_table
@@ -152,17 +153,6 @@ def reference() -> dict:
     t = np.asarray(table["t_s"], float)
     return {**{g: (t, np.asarray(table[scene.COLUMNS[g]], float)) for g in GAUGE_NAMES},
             **{s: (t, np.asarray(table[f"{s}_Pa"], float)) for s in SENSOR_NAMES}}
-
-
-def first_crossing(t, y, level: float) -> float:
-    """The first time ``y`` reaches ``level`` (linear between samples); NaN if never."""
-    above = np.nonzero(np.asarray(y) >= level)[0]
-    if not above.size:
-        return math.nan
-    k = int(above[0])
-    if k == 0:
-        return float(t[0])
-    return float(t[k - 1] + (level - y[k - 1]) / (y[k] - y[k - 1]) * (t[k] - t[k - 1]))
 
 
 def window_error(t, y, t_ref, y_ref, window) -> float:
