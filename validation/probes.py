@@ -141,9 +141,9 @@ FRACTION_HDX = 1.3  # its smoothing length in particle spacings
 
 
 @functools.cache
-def kernel_values(name: str = FRACTION_KERNEL):
-    """values(r, h, norm): W(r) of the kernel ``name`` at each of an array of distances
-    (2D), for the measurements made on particles."""
+def kernel_values(name: str = FRACTION_KERNEL, dim: int = 2):
+    """values(r, h, norm): W(r) of the kernel ``name`` in ``dim`` dimensions at each of
+    an array of distances, for the measurements made on particles."""
     from numba import njit
 
     from sph.kernels import get_kernel
@@ -154,7 +154,7 @@ def kernel_values(name: str = FRACTION_KERNEL):
     def values(r, h, norm):
         out = np.empty_like(r)
         for k in range(r.size):
-            out[k] = w(r[k], h, norm, 2)
+            out[k] = w(r[k], h, norm, dim)
         return out
 
     return values

@@ -19,30 +19,9 @@ probes (:data:`validation.probes.FRACTION_KERNEL`), in its three-dimensional for
 
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 
-from validation.probes import FRACTION_HDX, FRACTION_KERNEL, shepard_pressures
-
-
-@functools.cache
-def kernel_values_3d(name: str = FRACTION_KERNEL):
-    """values(r, h, norm): W(r) of kernel ``name`` in 3D at each of an array of distances."""
-    from numba import njit
-
-    from sph.kernels import get_kernel
-
-    w = get_kernel(name).impl.w
-
-    @njit
-    def values(r, h, norm):
-        out = np.empty_like(r)
-        for k in range(r.size):
-            out[k] = w(r[k], h, norm, 3)
-        return out
-
-    return values
+from validation.probes import FRACTION_HDX, FRACTION_KERNEL, kernel_values, shepard_pressures
 
 
 def water_fraction(x, volume, points, dx: float) -> np.ndarray:
@@ -60,7 +39,7 @@ def water_fraction(x, volume, points, dx: float) -> np.ndarray:
     images = np.vstack([x, x * [1.0, 1.0, -1.0]])
     pairs = cKDTree(points).sparse_distance_matrix(cKDTree(images), reach,
                                                    output_type="coo_matrix")
-    w = kernel_values_3d()(pairs.data, h, kernel.norm(3, h))
+    w = kernel_values(dim=3)(pairs.data, h, kernel.norm(3, h))
     return np.bincount(pairs.row, w * np.tile(volume, 2)[pairs.col], len(points))
 
 
