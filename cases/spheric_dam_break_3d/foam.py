@@ -9,6 +9,8 @@ gauge's wet length, as the particles' probe reads it.
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 from validation.foam.read import series as read_series
@@ -42,19 +44,17 @@ def blocks(p, h: float) -> dict:
     counts = [[max(1, round((a[m + 1] - a[m]) / h)) for m in range(len(a) - 1)] for a in lines]
     box = (1, 1, 0)
     out = {"vertices": verts, "blocks": [], "walls": [], "atmosphere": [], "box": []}
-    for k in range(n[2] - 1):
-        for j in range(n[1] - 1):
-            for i in range(n[0] - 1):
-                if (i, j, k) == box:
-                    continue
-                ids = [index(i + a, j + b, k + c) for a, b, c in CORNERS]
-                out["blocks"].append((ids, (counts[0][i], counts[1][j], counts[2][k])))
-                for (axis, side), face in HEX_FACES.items():
-                    at = [i, j, k]
-                    at[axis] += side
-                    patch = _patch(at, n, axis, side, box)
-                    if patch:
-                        out[patch].append(tuple(ids[f] for f in face))
+    for k, j, i in itertools.product(*(range(m - 1) for m in reversed(n))):
+        if (i, j, k) == box:
+            continue
+        ids = [index(i + a, j + b, k + c) for a, b, c in CORNERS]
+        out["blocks"].append((ids, (counts[0][i], counts[1][j], counts[2][k])))
+        for (axis, side), face in HEX_FACES.items():
+            at = [i, j, k]
+            at[axis] += side
+            patch = _patch(at, n, axis, side, box)
+            if patch:
+                out[patch].append(tuple(ids[f] for f in face))
     z = lines[2]
     out["dz"] = [(b - a) / c for a, b, c in zip(z[:-1], z[1:], counts[2], strict=True)]
     out["z_lines"], out["counts"] = lines[2], counts
@@ -92,18 +92,16 @@ def foam_spec(p, cells: int) -> FoamSpec:
     sensors = [(c[0] + 0.5 * hx, c[1], c[2]) if axis == 0 else (c[0], c[1], c[2] + 0.5 * hz)
                for c, axis in scene.sensors().values()]
     gauges = [(x, scene.GAUGE_Y, z) for x in scene.GAUGES.values() for z in zs]
-    n_cells = sum(int(np.prod(c)) for _, c in mesh["blocks"])
     return FoamSpec(
-        case="spheric_dam_break_3d", lo=(0.0, 0.0), hi=(scene.TANK[0], scene.TANK[2]),
-        cells=(round(scene.TANK[0] / h), max(1, round(n_cells / round(scene.TANK[0] / h)))),
-        patches=dict(left="slip", right="slip", bottom="slip", top="atmosphere"),
-        water=Phase(rho=p.rho0, nu=WATER_NU), air=AIR, sigma=0.0, g=(0.0, -p.g),
+        case="spheric_dam_break_3d", lo=(0.0, 0.0, 0.0), hi=scene.TANK,
+        cells=tuple(sum(c) for c in mesh["counts"]),
+        cell_count=sum(int(np.prod(c)) for _, c in mesh["blocks"]),
+        patches=dict(walls="slip", box="slip", atmosphere="atmosphere"),
+        water=Phase(rho=p.rho0, nu=WATER_NU), air=AIR, sigma=0.0, g=(0.0, 0.0, -p.g),
         t_end=p.t_end, write_interval=p.t_end / 40, max_co=0.5, max_dt=1.0 / p.sample_hz,
         init="setFields", templates=(("setFieldsDict.j2", "system/setFieldsDict"),),
         context=dict(mesh=mesh, water=(scene.WATER[0], (*scene.WATER[1][:2], p.depth)),
-                     g3=(0.0, 0.0, -p.g), sensors=sensors, gauges=gauges, gauge_dz=dz,
-                     patches3d=(("walls", "slip"), ("box", "slip"),
-                                ("atmosphere", "atmosphere"))))
+                     sensors=sensors, gauges=gauges, gauge_dz=dz))
 
 
 def foam_series(p, spec: FoamSpec, case_dir) -> dict:

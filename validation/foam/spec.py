@@ -24,9 +24,12 @@ WATER_NU = 1e-6  # kinematic viscosity of water at 20 C, m^2/s
 
 @dataclass
 class FoamSpec:
-    """A 2D interFoam case on a uniform mesh of ``cells`` = (nx, ny) over [lo, hi].
+    """A 2D interFoam case on a uniform mesh of ``cells`` = (nx, ny) over [lo, hi]; a
+    case with its own block mesh (a 3D tank, a block cut out) gives the cells along each
+    axis and, in ``cell_count``, how many there are.
 
-    ``patches`` maps each side of the rectangle to a role: ``wall`` (no slip),
+    ``patches`` maps each side of the rectangle (or each patch of a case's own 3D mesh) to
+    a role: ``wall`` (no slip),
     ``atmosphere`` (open, total pressure 0) or ``cyclic`` (periodic with the opposite side).
     ``init`` says how alpha.water is set: ``uniform`` (``alpha0`` everywhere),
     ``setFields`` (the case's ``setFieldsDict`` template) or ``script`` (the case's
@@ -52,11 +55,16 @@ class FoamSpec:
     templates: tuple = ()
     context: dict = field(default_factory=dict)
     foam_api: str = ""
+    cell_count: int = 0  # the mesh's cells where they are not the product of ``cells``
 
     def __post_init__(self):
-        for side, role in self.patches.items():
-            if side not in SIDES or role not in ROLES:
+        for side, role in self.patches.items():  # a 3D mesh of a case's own names its own
+            if (self.dim == 2 and side not in SIDES) or role not in ROLES:
                 raise ValueError(f"patch {side}: {role}; sides {SIDES}, roles {ROLES}")
+
+    @property
+    def dim(self) -> int:
+        return len(self.cells)
 
     @property
     def spacing(self) -> float:
@@ -68,7 +76,7 @@ class FoamSpec:
 
     @property
     def n_cells(self) -> int:
-        return int(self.cells[0] * self.cells[1])
+        return self.cell_count or int(math.prod(self.cells))
 
     @property
     def dt0(self) -> float:
