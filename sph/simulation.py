@@ -316,10 +316,10 @@ class Simulation:
     def _step_collapse(self, dt: float, limiter: str) -> str:
         """Why the run ends when the step falls below ``health.min_step_ratio`` of the
         first step's, a particle run away (no main-job run goes below 1.3e-3); else ''."""
-        if self._first_dt <= 0.0 or dt >= self.health.min_step_ratio * self._first_dt:
-            self._first_dt = self._first_dt or dt
-            return ""
+        self._first_dt = self._first_dt or dt
         ratio = self.health.min_step_ratio
+        if dt >= ratio * self._first_dt:
+            return ""
         return (f"the time step ({limiter} limit) fell to {dt:.3g} s, below {ratio:g} of the "
                 f"first step's {self._first_dt:.3g} s: a particle's speed or acceleration "
                 "ran away")

@@ -12,8 +12,7 @@ from validation.params import InputError, suggest
 from validation.solvers import registry
 
 HEALTH = ("max_compression, max_kinetic_energy, escape_margin, wall_tolerance, every, "
-          "min_step_ratio, "
-          "max_steps")
+          "min_step_ratio, max_steps")
 
 
 class Parser(argparse.ArgumentParser):
