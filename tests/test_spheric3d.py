@@ -2,6 +2,7 @@
 tank's wall rows half a spacing and more beyond each face at any spacing, the interFoam
 block mesh with the box cut out, and the series measures its metrics read."""
 
+import importlib
 import math
 
 import numpy as np
@@ -14,7 +15,7 @@ CASE = "spheric_dam_break_3d"
 
 
 def _scene():
-    return get_case(CASE), __import__(f"cases.{CASE}.scene", fromlist=["scene"])
+    return get_case(CASE), importlib.import_module(f"cases.{CASE}.scene")
 
 
 @pytest.mark.parametrize("dx", [0.1, 0.075, 0.05, 0.033])
@@ -45,7 +46,7 @@ def test_every_wall_row_stands_half_a_spacing_and_more_beyond_its_face(dx):
 
 def test_the_block_mesh_leaves_the_box_out_and_names_its_faces():
     case, _ = _scene()
-    foam = __import__(f"cases.{CASE}.foam", fromlist=["foam"])
+    foam = importlib.import_module(f"cases.{CASE}.foam")
     mesh = foam.blocks(case.Params(), 0.55 / 6)
     assert len(mesh["blocks"]) == 4 * 3 * 3 - 1
     assert len(mesh["box"]) == 5  # four sides and the top; the floor is under it

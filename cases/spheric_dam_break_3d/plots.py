@@ -40,18 +40,19 @@ def _frames(run: dict):
 
 
 def _chosen(runs: list) -> list:
-    """The finest run of each of this suite's plain schemes that wrote snapshots up to
-    the later photograph's time."""
-    best = {}
-    for r in runs:
-        if r.get("solver") != "sph" or r.get("variant", "plain") not in ("plain", None):
-            continue
-        frames = _frames(r)
-        if not frames or frames[-1][0] < PHOTOGRAPHS[-1] - 0.05:
-            continue
-        if r["scheme"] not in best or r["params"]["dx"] < best[r["scheme"]]["params"]["dx"]:
-            best[r["scheme"]] = r
-    return [best[k] for k in sorted(best)]
+    """The finest run of each of this suite's plain schemes (one that finished where there
+    is one) whose snapshots reach the later photograph's time."""
+    from validation.report.analysis import by_method
+    from validation.report.snapshots import finest_run
+    from validation.solvers.registry import of
+
+    def reaches(run):
+        frames = _frames(run)
+        return bool(frames) and frames[-1][0] >= PHOTOGRAPHS[-1] - 0.05
+
+    chosen = [finest_run(runs, m, reaches) for m, rs in by_method(runs).items()
+              if of(rs[0]).own and "+" not in m]
+    return [r for r in chosen if r is not None]
 
 
 def snapshots_3d(runs: list, folder: Path) -> str | None:
@@ -91,25 +92,23 @@ def snapshots_3d(runs: list, folder: Path) -> str | None:
     path = folder / "spheric_dam_break_3d_snapshots.png"
     plotter.screenshot(str(path))
     plotter.close()
-    return str(path)
+    return path.name
 
 
 def findings(runs: list) -> list:
-    """The impact time and the reservoir gauge's error of each method's finest run."""
-    finest = {}
-    for r in runs:
-        if r.get("status") == "ok":
-            method = (r["solver"], r["scheme"], r.get("variant") or "plain")
-            size = r.get("cells_across") or -r["params"].get("dx", 0.0)
-            if method not in finest or size > finest[method][0]:
-                finest[method] = (size, r)
+    """The impact time and the reservoir gauge's error of each method's finest finished
+    run."""
+    from validation.report.analysis import by_method
+
     out = []
-    for (solver, scheme, variant), (_, r) in sorted(finest.items()):
-        m = r["metrics"]
-        h4, imp = m.get("h4_error", math.nan), m.get("p1_impact_time_error", math.nan)
-        name = solver if solver != "sph" else f"sph {scheme}" + (
-            "" if variant == "plain" else f"+{variant}")
-        out.append(f"{name}: H4 off the experiment by {100 * h4:.2g}% of the depth on "
-                   f"average over the first 2 s, the impact at P1 {100 * imp:.2g}% off its "
-                   "measured time.")
+    for m, rs in by_method(runs).items():
+        done = [r for r in rs if r.get("status") == "ok"]
+        if not done:
+            continue
+        metrics = done[-1]["metrics"]
+        h4 = metrics.get("h4_error", math.nan)
+        imp = metrics.get("p1_impact_time_error", math.nan)
+        out.append(f"{m}: H4 off the experiment by {100 * h4:.2g}% of the depth on average "
+                   f"over the first 2 s, the impact at P1 {100 * imp:.2g}% off its measured "
+                   "time.")
     return out

@@ -42,7 +42,7 @@ def _sph_snapshot(run: dict, t: float):
     return t_hit, mesh.points[fluid, :2], mesh.point_data["pressure"][fluid]
 
 
-def _finest(runs: list, method: str, usable):
+def finest_run(runs: list, method: str, usable):
     """The finest finished run of ``method``; one that diverged stands in when none
     finished (its snapshots stop at the failure, and the title says so)."""
     rs = [r for r in by_method(runs).get(method, []) if usable(r)]
@@ -73,7 +73,7 @@ def snapshot_figure(name: str, runs: list, folder: Path) -> dict | None:
     if not getattr(get_case(name), "FREE_SURFACE", False):
         return None
     groups = by_method(runs)
-    sph = [(m, _finest(runs, m, _has_snapshots)) for m, rs in groups.items()
+    sph = [(m, finest_run(runs, m, _has_snapshots)) for m, rs in groups.items()
            if of(rs[0]).own and "+" not in m]
     sph = [(m, r) for m, r in sph if r is not None]
     if not sph:
@@ -81,7 +81,7 @@ def snapshot_figure(name: str, runs: list, folder: Path) -> dict | None:
     case = get_case(name)  # a grid solver that draws interfaces and has a set-up here
     grid = next((s for s in grid_solvers() if hasattr(s, "interface") and s.expresses(case)),
                 None)
-    foam = grid and _finest(runs, grid.method({}), _has_case)
+    foam = grid and finest_run(runs, grid.method({}), _has_case)
     note = "" if foam or grid is None else (
         f"no {grid.label} case folder in these results (a committed summary holds no "
         "fields), so its interface is not drawn")
