@@ -30,9 +30,9 @@ scheme here alike.
 Levels: the SPH sweep is dx = 0.1, 0.075 and 0.05 m (5.5 to 11 particles over the depth),
 interFoam's 6, 8 and 12 cells over the depth (its impact time errs 16%, 6.3% and 3.0%
 at 4, 8 and 12 cells). Gerris is not set up for this scene.
-Runtime: about 40 s with wcsph at the default dx = 0.05 m (11 particles over the depth,
-27,000 particles with the walls) to the first wall penetration, 7,100 steps to t_end, on
-2 cores; interFoam 7 minutes at 12 cells over the depth (34,000 cells) on one.
+Runtime: about 30 s with wcsph at the default dx = 0.1 m (5.5 particles over the depth,
+6,900 particles with the walls, 3,600 steps) on 2 cores; dx = 0.05 m is 27,000 particles
+and 7,100 steps; interFoam takes 7 minutes at 12 cells over the depth on one core.
 """
 
 from __future__ import annotations
@@ -59,8 +59,8 @@ ORDER = 60  # after the two-dimensional dam breaks in lists
 TABLE = Path(__file__).resolve().with_name("spheric_test2_kleefsman_2005.csv")
 REFERENCES = (TABLE,)
 SCALE = "depth"  # resolutions are counted over the water's depth
-SWEEP = (2.0, 1.5, 1.0)  # dx = 0.1, 0.075, 0.05 m (gated)
-SWEEP_QUICK = (2.0,)  # one coarse level, dx = 0.1 m
+SWEEP = (1.0, 0.75, 0.5)  # dx = 0.1 (gated), 0.075, 0.05 m
+SWEEP_QUICK = (1.0,)  # one coarse level, dx = 0.1 m
 PRIMARY = "h4_error"
 TANK_TOP = 1.5  # m: the SPH tank's walls (see above)
 # wcsph's choices, as for the two-dimensional dam break: Monaghan's artificial viscosity,
@@ -117,7 +117,7 @@ class Params:
     depth: float = 0.55
     rho0: float = 1000.0
     g: float = 9.81
-    dx: float = 0.05
+    dx: float = 0.1
     alpha: float = 0.02
     sensor_d: float = 0.009  # assumed (see above)
     sample_hz: float = 1000.0  # the experiment's rate
@@ -130,7 +130,7 @@ class Params:
 
 def setup(p: Params, scheme: str, options: dict | None = None) -> Setup:
     lo, hi = (0.0, 0.0, 0.0), (*scene.TANK[:2], TANK_TOP)
-    (wlo, whi) = scene.WATER
+    wlo, whi = scene.WATER
     water = scene.filled(wlo, (*whi[:2], p.depth), p.dx, p.rho0)
     opts = scheme_options(scheme, dict(rho0=p.rho0, gravity=(0.0, 0.0, -p.g),
                                        U=math.sqrt(2 * p.g * p.depth), nu=0.0),
