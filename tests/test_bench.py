@@ -55,6 +55,18 @@ def test_ceiling_loops_match_the_step_passes():
 
 
 @pytest.mark.unit
+def test_3d_pair_count_matches_brute_force():
+    """Fluid-all and wall-fluid pairs of a 3D set, by the tree against every pair."""
+    rng = np.random.default_rng(3)
+    x, nf, rc = rng.random((300, 3)), 200, 0.2
+    d = np.sqrt(((x[:, None, :] - x[None, :, :]) ** 2).sum(-1))
+    near = (d < rc) & ~np.eye(len(x), dtype=bool)
+    fluid = int(near[:nf].sum())
+    wall = int(near[nf:, :nf].sum())
+    assert ceiling.tree_pair_counts(x, nf, rc) == (fluid, wall)
+
+
+@pytest.mark.unit
 def test_pair_count_matches_kdtree():
     sim = _evaluated()
     x, nf = sim.state.x, sim.nf
@@ -86,7 +98,8 @@ def _no_pysph(monkeypatch, tmp_path):
 @pytest.mark.smoke
 def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     _no_pysph(monkeypatch, tmp_path)
-    tiny = Size(pysph_dx=(0.1,), threads=(1, 2), repeats=1, scaling=((2, 2e3), (2, 8e3)),
+    tiny = Size(pysph_dx=(0.1,), threads=(1, 2), repeats=1,
+                scaling=((2, 2e3), (2, 8e3), (3, 1e3), (3, 3e3)), roofline_3d=(1e3, 0.002),
                 scaling_steps=2, startup_repeats=1, ceiling_t_end=0.01,
                 specialisation_steps=5, scene_dx=0.1, startup_schemes=("muller",),
                 fused_coarsen=3.0, cell_order=(2, 2e3), scaling_rounds=2,
@@ -111,16 +124,28 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
             roof["pair_loop_flops_per_s"][t]["forces"]
         assert roof["step_multiple_peak"][t] > 0
     assert "roofline_multiple" in data["verdicts"]
+    roof3 = on_disk["roofline_3d"]  # the extruded scene, counted with 3D vectors and pairs
+    assert roof3["dim"] == 3 and 0 < roof3["fluid_particles"] < roof3["particles"]
+    assert roof3["counts"]["forces"]["bytes_per_particle"] > roof["counts"]["forces"][
+        "bytes_per_particle"]
+    assert all(m > 1 for m in roof3["step_multiple"].values())
+    assert all(roof3["phases"][t]["density"]["flops"] > 0 for t in ("1", "2"))
+    assert "roofline_multiple_3d" in data["verdicts"]
+    three = data["verdicts"]["scaling_exponent_3d"]  # over the 3D sizes of fluid particles
+    assert three["fluid_from"] < three["fluid_to"] and np.isfinite(three["value"])
     row = on_disk["pysph"][0]
     assert row["pysph_s"] is None and row["speedup"] is None and row["ours_s"] > 0
     assert np.isfinite(row["ours_front_err"])
     assert set(on_disk["ceiling"]["phases"]) >= {"neighbours", "density", "forces", "walls"}
-    assert len(on_disk["scaling"]["runs"]) == 2 and on_disk["scaling"]["exponent"] is not None
+    assert len(on_disk["scaling"]["runs"]) == 4 and on_disk["scaling"]["exponent"] is not None
     assert on_disk["scaling"]["exponent_fluid"] is not None
     for r in on_disk["scaling"]["runs"]:  # the sizes took turns, a window each per round
         assert len(r["runs_s_per_step"]) == 2 and 0 < r["fluid_particles"] < r["particles"], r
         assert r["peak_rss_bytes"] > r["base_rss_bytes"] > 0, r
-    assert [d["dim"] for d in on_disk["scaling"]["per_decade"]] == [2]
+    assert [d["dim"] for d in on_disk["scaling"]["per_decade"]] == [2, 3]
+    fluid = [r["fluid_particles"] for r in on_disk["scaling"]["runs"] if r["dim"] == 3]
+    assert [abs(n / want - 1) < 0.3
+            for n, want in zip(fluid, (1e3, 3e3), strict=True)] == [True, True]
     assert np.isfinite(on_disk["scaling"]["per_decade"][0]["exponent_fluid"])
     order = on_disk["scaling"]["cell_order"]
     assert order["unordered_s_per_step"] > 0 and order["ordered_s_per_step"] > 0, order
@@ -230,10 +255,11 @@ def test_shaped_kernel_matches_numpy():
         want[ii] = sum(lane.sum() for lane in lanes)
     np.testing.assert_allclose(out, want, rtol=1e-9, atol=1e-9 * np.abs(want).max())
     assert len(rows) == nf and np.all(np.diff(rows) == 1)
-    for phase, v in shaped.VALUES.items():
-        fp = roofline.COUNTS[phase][2]
-        k = shaped.kernel_flops(v, shaped.chain_length(v, fp))
-        assert abs(k - fp) <= 2 * shaped.LANES, (phase, k, fp)
+    for dim in (2, 3):
+        for phase, v in shaped.gathered(dim).items():
+            fp = roofline.counts(dim)[phase][2]
+            k = shaped.kernel_flops(v, shaped.chain_length(v, fp, dim), dim)
+            assert abs(k - fp) <= 2 * shaped.LANES, (dim, phase, k, fp)
     walls = shaped.rows_of(sim, "walls")
     assert walls is None or np.all(walls >= nf)
 

@@ -198,14 +198,31 @@ def count_pairs(x, start, order, cc, nc, lo, hi, rc2, fluid_sources):
 
 
 def pair_counts(sim) -> tuple[int, int]:
-    """(fluid-all pairs, wall-fluid pairs) of ``sim``'s current state."""
+    """(fluid-all pairs, wall-fluid pairs) of ``sim``'s current state: ordered pairs
+    within the cut-off with a fluid target, and those with a wall target and a fluid
+    source; by the cells in 2D, by a k-d tree in 3D."""
     s, c, nf = sim.state, sim.cells, sim.nf
     n = len(s.x)
+    if s.x.shape[1] != 2:
+        return tree_pair_counts(s.x, nf, sim.scheme.cutoff)
     rc2 = sim.scheme.cutoff**2
     c.build(s.x)
     fluid = count_pairs(s.x, c.start, c.order, c.cc, c.nc, 0, nf, rc2, n)
     wall = count_pairs(s.x, c.start, c.order, c.cc, c.nc, nf, n, rc2, nf)
     return int(fluid), int(wall)
+
+
+def tree_pair_counts(x: np.ndarray, nf: int, cutoff: float) -> tuple[int, int]:
+    """:func:`pair_counts` of the particles ``x`` (the first ``nf`` fluid) by a k-d tree:
+    each unordered pair closer than ``cutoff`` counts once per fluid end, and once more
+    when exactly one end is a wall."""
+    from scipy.spatial import cKDTree
+
+    pairs = cKDTree(x).query_pairs(np.nextafter(cutoff, 0.0), output_type="ndarray")
+    fluid_ends = pairs < nf
+    fluid = int(fluid_ends.sum())
+    wall = int(np.sum(fluid_ends[:, 0] != fluid_ends[:, 1]))
+    return fluid, wall
 
 
 def pairs_per_step(sim) -> int:

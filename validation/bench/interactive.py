@@ -37,6 +37,8 @@ from statistics import median
 import numba
 import numpy as np
 
+from validation.bench import scaling
+
 RATES = (30, 60)  # steps per second: a frame rate of film and of a fast display
 LADDER = (3e3, 1e4, 3e4, 1e5, 3e5, 1e6)
 LADDER_QUICK = (3e3, 1e4)
@@ -47,25 +49,13 @@ ROUNDS = 3
 REFINE = 2  # crossings measured and taken again
 
 
-def _fluid_count(scene, dx: float, dim: int) -> int:
-    nx, ny = scene.column_counts(dx)
-    return nx * ny * (round(0.5 / dx) if dim == 3 else 1)
-
-
-def fluid_dx(n: float, dim: int) -> float:
-    """The spacing that puts about ``n`` fluid particles in the scene's column."""
-    from validation.bench.scaling import dx_for
-
-    return dx_for(n, dim, _fluid_count, hi=0.5)
-
-
 def simulation(scheme: str, dim: int, n: float):
     """The bench scene with ``scheme`` at about ``n`` fluid particles."""
     from sph import Simulation
     from sph.schemes import make_scheme
     from validation.bench import scene, variants
 
-    dx = fluid_dx(n, dim)
+    dx = scaling.fluid_dx(n, dim)
     parts, domain = scene.particles(dx, dim, scheme=scheme)
     p = scene.SceneParams(dx=dx)
     gravity = (0.0, -p.g, 0.0)[:dim]

@@ -1,5 +1,6 @@
-"""Cost against particle count: the 2D dam-break scene and its 3D extrusion at about
-1e4, 1e5 and 1e6 particles, each a fixed number of steps per window.
+"""Cost against particle count: the 2D dam-break scene at about 1e4, 1e5 and 1e6
+particles and its 3D extrusion at about 1e4, 1e5 and 1e6 fluid particles (:func:`size_dx`),
+each a fixed number of steps per window.
 
 Each size runs in its own process, so its memory is its own: the baseline is the resident
 size after the compiled passes are loaded (on a tiny scene), when the peak is reset
@@ -20,8 +21,9 @@ Cell order: the 2D 1e6 set is shuffled at random, as a long run that mixes the f
 leaves it, and run as it lies (``reorder_every=0``), kept in order of cell rows
 (``reorder_tile=0``) and kept in order of tiles of 16 x 16 cells (the default), each
 reordered every 25 steps, so that a block of consecutive targets reads one block of
-neighbour data; and the 3D 1e6 scene, where a band of cell rows five cells thick is
-five planes of the domain, in rows and in tiles. The forms take turns in the same way.
+neighbour data; and the 3D scene of 1e6 fluid particles, where a band of cell rows five
+cells thick is five planes of the domain, in rows and in tiles. The forms take turns in
+the same way.
 """
 
 from __future__ import annotations
@@ -58,6 +60,24 @@ def dx_for(n: float, dim: int, count=None, hi: float = 0.2) -> float:
         else:
             hi = mid
     return hi
+
+
+def fluid_count(scene, dx: float, dim: int) -> int:
+    """The fluid particles of the scene's column at ``dx``."""
+    nx, ny = scene.column_counts(dx)
+    return nx * ny * (round(0.5 / dx) if dim == 3 else 1)
+
+
+def fluid_dx(n: float, dim: int) -> float:
+    """The spacing that puts about ``n`` fluid particles in the scene's column."""
+    return dx_for(n, dim, fluid_count, hi=0.5)
+
+
+def size_dx(dim: int, n: float) -> float:
+    """The spacing of a size of the scaling runs: a 2D size counts every particle, a 3D
+    size the fluid particles (the 3D tank's side walls outnumber the water up to 2e6
+    particles, and a wall particle away from the water costs only its cell)."""
+    return fluid_dx(n, dim) if dim == 3 else dx_for(n, dim)
 
 
 def _count(scene, dx, dim):
@@ -171,7 +191,7 @@ def serve(dim: int, n: float, steps: int, shuffle: bool = False,
     small.run(1e-3)
     reset = _reset_peak()
     base = _rss_bytes()
-    sim = scene.simulation(dx_for(n, dim), dim, shuffle=shuffle, **(options or {}))
+    sim = scene.simulation(size_dx(dim, n), dim, shuffle=shuffle, **(options or {}))
     sim.health.max_steps = 2
     sim.run(1.0)  # the first steps, outside the timing (first touch of new memory)
     print(json.dumps({"dim": dim, "particles": sim.state.x.shape[0],
@@ -274,6 +294,7 @@ def run(sizes, steps: int, log=print, order_size: tuple = ORDER_SIZE["full"],
         ok = [r for r in rows if r["dim"] == dim and "error" not in r]
         for a, b in zip(ok, ok[1:], strict=False):
             decades.append({"dim": dim, "from": a["particles"], "to": b["particles"],
+                            "fluid_from": a["fluid_particles"], "fluid_to": b["fluid_particles"],
                             "exponent": _slope([a, b]),
                             "exponent_fluid": _slope([a, b], "fluid_particles")})
     return {"runs": rows, "exponent": exponent, "exponent_fluid": fluid,

@@ -4,7 +4,7 @@ A pair loop cannot run faster than the machine can load, for every recorded pair
 neighbour's values the loop needs, and do the loop's count of floating-point operations.
 A kernel of the phase's shape does exactly that and nothing else: over the scene's own
 neighbour record (the same targets, the same pairs, the same order), each pair gathers
-``VALUES[phase]`` numbers of the neighbour, forms x_ij and r^2, and spends the rest of the
+``gathered(dim)[phase]`` numbers of the neighbour, forms x_ij and r^2, and spends the rest of the
 phase's flops per pair in chains of multiply-adds on four independent accumulators, in
 double precision. Its rate F = flops / time is the ceiling of that phase in the roofline
 (Williams, Waterman & Patterson 2009): a pair loop of few flops per gathered number is
@@ -26,22 +26,28 @@ import numpy as np
 from numba import njit, prange
 
 LANES = 4
-# the numbers of the neighbour each pair loop reads: density x_j (2), v_j (2), m_j;
-# walls x_j (2), v_j (2), p_j, rho_j; forces x_j (2), v_j or vt_j (2), m_j, rho_j, p_j
-VALUES = {"density": 5, "walls": 6, "forces": 7}
 
 
-def chain_length(values: int, flops_per_pair: int) -> int:
+def gathered(dim: int) -> dict:
+    """The numbers of the neighbour each pair loop reads: density x_j, v_j, m_j; walls x_j,
+    v_j, p_j, rho_j; forces x_j, v_j or vt_j, m_j, rho_j, p_j."""
+    return {"density": 2 * dim + 1, "walls": 2 * dim + 2, "forces": 2 * dim + 3}
+
+
+VALUES = gathered(2)
+
+
+def chain_length(values: int, flops_per_pair: int, dim: int = 2) -> int:
     """Multiply-adds per accumulator so that the kernel does about ``flops_per_pair``:
-    5 for x_ij and r^2, values - 2 adds of the other numbers, 2 per multiply-add and the
-    sums of the accumulators."""
-    rest = flops_per_pair - 5 - (values - 2) - LANES
+    3 dim - 1 for x_ij and r^2, values - dim adds of the other numbers, 2 per multiply-add
+    and the sums of the accumulators."""
+    rest = flops_per_pair - (3 * dim - 1) - (values - dim) - LANES
     return max(1, round(rest / (2 * LANES)))
 
 
-def kernel_flops(values: int, chain: int) -> int:
+def kernel_flops(values: int, chain: int, dim: int = 2) -> int:
     """The flops per pair the kernel of ``values`` and ``chain`` does."""
-    return 5 + (values - 2) + 2 * LANES * chain + LANES
+    return 3 * dim - 1 + (values - dim) + 2 * LANES * chain + LANES
 
 
 @njit(cache=True, inline="always")
@@ -56,10 +62,10 @@ def chains(a0, a1, a2, a3, b0, b1, b2, b3, n):
 
 
 @cache
-def make_kernel(values: int, chain: int):
+def make_kernel(values: int, chain: int, dim: int = 2):
     """A parallel loop over ``rows`` of the record: for each pair, x_ij, r^2 from the
-    first two columns of the packed rows ``P``, the sum of its other ``values - 2``
-    columns, then ``chain`` multiply-adds on each of four accumulators."""
+    first ``dim`` columns of the packed rows ``P``, the sum of its other columns, then
+    ``chain`` multiply-adds on each of four accumulators."""
 
     @njit(parallel=True, fastmath=True)
     def kernel(P, nbr, cnt, rows, out):
@@ -71,8 +77,11 @@ def make_kernel(values: int, chain: int):
                 d0 = P[i, 0] - P[j, 0]
                 d1 = P[i, 1] - P[j, 1]
                 r2 = d0 * d0 + d1 * d1
+                for a in range(2, dim):
+                    da = P[i, a] - P[j, a]
+                    r2 += da * da
                 g = 0.0
-                for c in range(2, values):
+                for c in range(dim, values):
                     g += P[j, c]
                 total += chains(r2, d0, d1, g, g, r2, d0, d1, chain)
             out[ii] = total
@@ -82,8 +91,9 @@ def make_kernel(values: int, chain: int):
 
 def packed(state, values: int) -> np.ndarray:
     """One row per particle: x, then v, m, rho, p as far as ``values`` columns go."""
-    cols = [state.x[:, 0], state.x[:, 1], state.v[:, 0], state.v[:, 1], state.m,
-            state.rho, state.p]
+    dim = state.x.shape[1]
+    cols = ([state.x[:, a] for a in range(dim)] + [state.v[:, a] for a in range(dim)]
+            + [state.m, state.rho, state.p])
     return np.ascontiguousarray(np.stack(cols[:values], axis=1))
 
 
@@ -99,21 +109,20 @@ def rows_of(sim, phase: str):
 
 
 def rates(sim, counts: dict, threads: int, repeats: int = 5) -> dict:
-    """{phase: attainable flops per second} of each pair loop of ``VALUES`` on the record
+    """{phase: attainable flops per second} of each pair loop of :func:`gathered` on the record
     of ``sim``'s last evaluation, at ``threads`` threads: the flops per pair of the kernel
     shaped to the phase (``counts[phase][2]`` flops per pair) times the record's pairs
     over the kernel's median time."""
-    if sim.state.x.shape[1] != 2:
-        raise ValueError("the shaped kernels are written for a 2D scene")
+    dim = sim.state.x.shape[1]
     numba.set_num_threads(threads)
     c = sim.cells
     out = {}
-    for phase, values in VALUES.items():
+    for phase, values in gathered(dim).items():
         rows = rows_of(sim, phase)
         if rows is None or len(rows) == 0:
             continue
-        chain = chain_length(values, counts[phase][2])
-        kernel = make_kernel(values, chain)
+        chain = chain_length(values, counts[phase][2], dim)
+        kernel = make_kernel(values, chain, dim)
         P = packed(sim.state, values)
         res = np.empty(len(rows))
         kernel(P, c.nbr, c.cnt, rows, res)
@@ -124,5 +133,5 @@ def rates(sim, counts: dict, threads: int, repeats: int = 5) -> dict:
                 kernel(P, c.nbr, c.cnt, rows, res)
             times.append((time.perf_counter() - t0) / 10)
         pairs = int(c.cnt[rows].sum())
-        out[phase] = kernel_flops(values, chain) * pairs / float(np.median(times))
+        out[phase] = kernel_flops(values, chain, dim) * pairs / float(np.median(times))
     return out

@@ -51,6 +51,7 @@ class Size:
     tile_size: tuple = scaling.TILE_SIZE["full"]  # (dim, particles) of rows against tiles
     scaling_rounds: int = scaling.ROUNDS  # windows per size, the sizes taking turns
     roofline_segments: int = 5  # stretches of the run, each followed by its bound
+    roofline_3d: tuple = (1e5, 0.02)  # fluid particles and end time of the 3D roofline
     blocking_sizes: tuple = (blocking.SMALL, blocking.LARGE)  # record in cache, and not
     trials: tuple = tuple(trials.TRIALS)  # the loop options tried against the default loops
     interactive_sizes: tuple = interactive.LADDER  # fluid particles of the interactive budget
@@ -62,7 +63,8 @@ FULL = Size(pysph_dx=(0.03, 0.015), threads=(1, 2), repeats=3, scaling=scaling.S
             scaling_steps=20, startup_repeats=3, ceiling_t_end=0.25)
 QUICK = Size(pysph_dx=(0.03,), threads=(1, 2), repeats=3, scaling=scaling.SIZES_QUICK,
              scaling_steps=5, startup_repeats=1, ceiling_t_end=0.05, scaling_rounds=3,
-             roofline_segments=3, blocking_sizes=(blocking.SMALL, (2, 1e5)),
+             roofline_segments=3, roofline_3d=(1e4, 0.01),
+             blocking_sizes=(blocking.SMALL, (2, 1e5)),
              interactive_sizes=interactive.LADDER_QUICK, interactive_rounds=1,
              cell_order=scaling.ORDER_SIZE["quick"], tile_size=scaling.TILE_SIZE["quick"])
 
@@ -77,7 +79,11 @@ TARGETS = {
                                "gathering the same neighbour data"),
     "splishsplash_speedup": (1.0, "dfsph at least as fast as SPlisHSPlasH's DFSPH on the "
                                   "same scene at 2 threads, with a front error no worse"),
+    "roofline_multiple_3d": (3.0, "the 3D step within 3x of its roofline bound at the most "
+                                  "threads, on the 3D scene of 1e5 fluid particles"),
     "scaling_exponent": (1.05, "cost grows no faster than N^1.05"),
+    "scaling_exponent_3d": (1.1, "in 3D, the cost per step grows no faster than N^1.1 over "
+                                 "the last decade of fluid particles N (1e5 to 1e6)"),
     "warm_s": (3.0, "a warm start under 3 s"),
     "cold_s": (30.0, "a cold compile under 30 s"),
 }
@@ -137,6 +143,9 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
     top = max(ceil, key=lambda c: c["threads"])
     roof = roofline.run(size.scene_dx, size.threads, size.ceiling_t_end,
                         size.roofline_segments, size.repeats, log)
+    fluid_3d, t_end_3d = size.roofline_3d
+    roof_3d = roofline.run(scaling.fluid_dx(fluid_3d, 3), size.threads, t_end_3d,
+                           size.roofline_segments, size.repeats, log, dim=3)
     spec = specialisation.run(size.scene_dx, size.specialisation_steps, size.repeats,
                               max(size.threads))
     log(f"bench: all terms / scene terms per step = {spec['ratio']:.2f}")
@@ -160,6 +169,7 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
         "ceiling": {k: top[k] for k in ("pairs_per_s_ceiling", "pairs_per_s_step", "ratio",
                                         "phases", "threads")} | {"by_threads": ceil},
         "roofline": roof,
+        "roofline_3d": roof_3d,
         "scaling": scaling.run(size.scaling, size.scaling_steps, log, size.cell_order,
                                size.scaling_rounds, size.tile_size),
         "record_blocking": blocking.run(max(size.threads), sizes=size.blocking_sizes, log=log),
@@ -227,13 +237,21 @@ def verdicts(d: dict) -> dict:
         and top["speedup"] >= TARGETS["splishsplash_speedup"][0]}
     out["ceiling_ratio"] = {"value": d["ceiling"]["ratio"],
                             "met": d["ceiling"]["ratio"] <= TARGETS["ceiling_ratio"][0]}
-    roof = d["roofline"]["step_multiple"]
-    most = max(roof, key=int)
-    out["roofline_multiple"] = {"value": roof[most], "threads": int(most),
-                                "met": roof[most] <= TARGETS["roofline_multiple"][0]}
+    for key, name in (("roofline", "roofline_multiple"), ("roofline_3d", "roofline_multiple_3d")):
+        if key in d:
+            roof = d[key]["step_multiple"]
+            most = max(roof, key=int)
+            out[name] = {"value": roof[most], "threads": int(most),
+                         "met": roof[most] <= TARGETS[name][0]}
     exp = d["scaling"]["exponent"]
     out["scaling_exponent"] = {"value": exp,
                                "met": exp is not None and exp <= TARGETS["scaling_exponent"][0]}
+    last = [r for r in d["scaling"].get("per_decade", []) if r["dim"] == 3][-1:]
+    if last:
+        exp = last[0]["exponent_fluid"]
+        out["scaling_exponent_3d"] = {
+            "value": exp, "fluid_from": last[0]["fluid_from"], "fluid_to": last[0]["fluid_to"],
+            "met": exp <= TARGETS["scaling_exponent_3d"][0]}
     big = [r for r in d["scaling"]["runs"] if r["dim"] == 2 and r["particles"] >= 5e5]
     if big:
         out["no_oom_1e6"] = {"value": big[0].get("peak_rss_bytes"), "met": "error" not in big[0]}

@@ -43,17 +43,7 @@ def speed_block(bench: dict) -> str:
         if v.get("front_no_worse") is False:
             met += ", front error worse"
         lines.append(f"| {name} | {_num(v.get('value'))} | {limit} | {met} |")
-    roof = bench.get("roofline")
-    if roof:
-        lines += ["", "| threads | bandwidth (GB/s) | peak flop rate (GFLOP/s) | pair loops' "
-                  "flop rates (GFLOP/s) | step / roofline bound | step / bound with the peak "
-                  "rate |", "| --- | --- | --- | --- | --- | --- |"]
-        for t, mult in roof["step_multiple"].items():
-            loops = ", ".join(f"{k} {_num(v / 1e9)}"
-                              for k, v in roof.get("pair_loop_flops_per_s", {}).get(t, {}).items())
-            lines.append(f"| {t} | {_num(roof['bandwidth_bytes_per_s'][t] / 1e9)} | "
-                         f"{_num(roof['flops_per_s'][t] / 1e9)} | {loops or '—'} | {_num(mult)} | "
-                         f"{_num(roof.get('step_multiple_peak', {}).get(t))} |")
+    lines += _roofline_lines(bench)
     fusion = bench.get("fused_pass")
     if fusion:
         lines += ["", "| fused pass, threads | two passes (s per step) | fused (s per step) | "
@@ -72,6 +62,29 @@ def speed_block(bench: dict) -> str:
     lines += _scaling_lines(bench.get("scaling") or {})
     lines += _blocking_lines(bench.get("record_blocking") or {})
     return "\n".join(lines)
+
+
+def _roofline_lines(bench: dict) -> list:
+    """The roofline's bandwidth, flop rates and step multiple at each thread count, on the
+    2D scene and on the 3D one."""
+    parts = [(k, bench[k]) for k in ("roofline", "roofline_3d") if bench.get(k)]
+    if not parts:
+        return []
+    lines = ["", "| scene | threads | bandwidth (GB/s) | peak flop rate (GFLOP/s) | pair loops' "
+             "flop rates (GFLOP/s) | step / roofline bound | step / bound with the peak rate |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
+    for _, roof in parts:
+        dim = roof.get("dim", 2)
+        where = f"{dim}D, dx = {roof['dx']:.4g}" if "dx" in roof else f"{dim}D"
+        if roof.get("fluid_particles"):
+            where += f", {roof['fluid_particles']:,} fluid of {roof['particles']:,}"
+        for t, mult in roof["step_multiple"].items():
+            loops = ", ".join(f"{k} {_num(v / 1e9)}"
+                              for k, v in roof.get("pair_loop_flops_per_s", {}).get(t, {}).items())
+            lines.append(f"| {where} | {t} | {_num(roof['bandwidth_bytes_per_s'][t] / 1e9)} | "
+                         f"{_num(roof['flops_per_s'][t] / 1e9)} | {loops or '—'} | {_num(mult)} | "
+                         f"{_num(roof.get('step_multiple_peak', {}).get(t))} |")
+    return lines
 
 
 def _count(entry: dict) -> str:
@@ -165,10 +178,16 @@ def _scaling_lines(scaling: dict) -> list:
                      f"particles (the sizes take turns, {scaling.get('rounds', 1)} windows "
                      f"each, median).")
     for row in scaling.get("per_decade", []):
-        fluid = (f" ({_num(row['exponent_fluid'])} against the fluid particles)"
-                 if "exponent_fluid" in row else "")
+        fluid = (f" ({_num(row['exponent_fluid'])} against the fluid particles"
+                 + (f", {row['fluid_from']:,} to {row['fluid_to']:,}" if "fluid_to" in row
+                    else "") + ")" if "exponent_fluid" in row else "")
         lines.append(f"{row['dim']}D, {int(row['from']):,} to {int(row['to']):,} particles: "
                      f"exponent {_num(row['exponent'])}{fluid}.")
+    runs = [r for r in scaling.get("runs", []) if "error" not in r and r.get("fluid_particles")]
+    if runs:
+        lines.append("Cost per fluid particle-step: " + "; ".join(
+            f"{r['dim']}D {_num(r['s_per_step'] / r['fluid_particles'] * 1e9)} ns at "
+            f"{r['fluid_particles']:,} fluid ({r['particles']:,} in all)" for r in runs) + ".")
     order = scaling.get("cell_order")
     if order and "error" not in order:
         lines.append(f"{order['dim']}D, {order['particles']:,} particles in a shuffled order: "
