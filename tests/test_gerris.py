@@ -83,19 +83,22 @@ def test_each_gerris_set_up_renders_with_its_probe_points_inside_its_boxes(name)
     part = GERRIS.module(case)
     level = min(part.LEVELS)
     files = dict(render(case, part, build_params(case.Params, {}), level))
-    nx, ny = getattr(part, "BOXES", (1, 1))
+    boxes = getattr(part, "BOXES", (1, 1))
     sims = [text for n, text in files.items() if n.endswith(".gfs")]
     for gfs in sims:
         header = next(line for line in gfs.splitlines() if "GfsSimulation" in line)
-        boxes = sum(line.startswith("GfsBox") for line in gfs.splitlines())
-        assert int(header.split()[0]) == boxes == nx * ny
+        count = sum(line.startswith("GfsBox") for line in gfs.splitlines())
+        assert int(header.split()[0]) == count == np.prod(boxes)
     side = float(sims[0].split("L = ")[1].split()[0])
     for n, text in files.items():
         if n.endswith(".points"):
-            xy = np.loadtxt(text.splitlines(), ndmin=2)[:, :2]
-            assert len(xy) > 0 and any(n.removesuffix(".points") in gfs for gfs in sims)
-            assert (xy[:, 0] > -side / 2).all() and (xy[:, 0] < (nx - 0.5) * side).all()
-            assert (xy[:, 1] > -side / 2).all() and (xy[:, 1] < (ny - 0.5) * side).all()
+            xyz = np.loadtxt(text.splitlines(), ndmin=2)
+            assert len(xyz) > 0 and any(n.removesuffix(".points") in gfs for gfs in sims)
+            for axis, along in enumerate(boxes):
+                assert (xyz[:, axis] > -side / 2).all(), (n, axis)
+                assert (xyz[:, axis] < (along - 0.5) * side).all(), (n, axis)
+            if len(boxes) == 2:  # a 2D set-up's points lie in the plane z = 0
+                assert (xyz[:, 2] == 0).all(), n
 
 
 def test_an_output_location_file_is_read_as_one_table_per_time(tmp_path):

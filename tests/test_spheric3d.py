@@ -63,3 +63,31 @@ def test_the_return_wave_and_the_window_error_read_a_series_as_defined():
     assert math.isnan(case.return_time(t[:2000], h[:2000]))  # ends before the window does
     assert math.isclose(case.window_error(t, h + 0.01, t, h, (0.0, 2.0)), 0.01)
     assert math.isnan(case.window_error(t[:100], h[:100], t, h, (0.0, 2.0)))
+
+
+def test_gerris_reads_a_gauge_as_its_wet_length_and_a_sensor_as_its_pressure(tmp_path):
+    """From ``OutputLocation`` tables as gerris3D writes them: a gauge whose lowest k of
+    2^level cells are full reads k / 2^level m, a half-full cell half of one; a sensor
+    reads its point's P."""
+    gerris = importlib.import_module("cases.spheric_dam_break_3d.gerris")
+    case = get_case("spheric_dam_break_3d")
+    p, level = case.Params(), 3
+    probes = gerris.probe_points(p, level)
+    n = 2**level
+    assert len(probes["gauges"]) == 4 * n and len(probes["sensors"]) == 8
+    header = "# 1:t 2:x 3:y 4:z 5:P 6:T\n"
+    wet = {0: 2.5, 1: 0.0, 2: 3.0, 3: 5.0}  # cells of water up each gauge
+    rows = []
+    for t in (0.0, 0.005):
+        for g, full in wet.items():
+            for k in range(n):
+                x, y, z = probes["gauges"][g * n + k]
+                rows.append(f"{t} {x} {y} {z} 0 {np.clip(full - k, 0.0, 1.0)}")
+    (tmp_path / "gauges").write_text(header + "\n".join(rows) + "\n")
+    rows = [f"{t} 0 0 0 {100.0 * (k + 1) + t} 0" for t in (0.0, 0.005) for k in range(8)]
+    (tmp_path / "sensors").write_text(header + "\n".join(rows) + "\n")
+    series = gerris.gerris_series(p, tmp_path)
+    for g, full in zip(("H1", "H2", "H3", "H4"), wet.values(), strict=True):
+        assert series[g]["y"] == pytest.approx([full / n] * 2), g
+    assert series["P1"]["y"] == [100.0, 100.005] and series["P8"]["y"][0] == 800.0
+    assert series["H4"]["t"] == [0.0, 0.005]

@@ -166,7 +166,7 @@ def ladder(scheme: str, dim: int, sizes: tuple, threads: tuple, rounds: int = RO
 
 
 def run(threads: tuple, sizes: tuple = LADDER, schemes: tuple = SCHEMES,
-        rounds: int = ROUNDS, refine: int = REFINE, log=print) -> dict:
+        rounds: int = ROUNDS, *, refine: int = REFINE, log=print) -> dict:
     """{"schemes": {scheme: {dim: {"ladder": rows, "budget": {"threads": {"rate":
     entry}}}}}} over the ``sizes`` ladder (the budget's keys strings, as in bench.json)."""
     out = {}

@@ -157,7 +157,7 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
     costs = variants.run(size.scene_dx, size.threads, size.repeats, log)
     splish = splishsplash_side.side_by_side(size.scene_dx, size.threads, size.repeats, log)
     budget = interactive.run(size.threads, size.interactive_sizes, size.interactive_schemes,
-                             size.interactive_rounds, log)
+                             size.interactive_rounds, log=log)
     data = {
         "quick": quick,
         "machine": machine(),

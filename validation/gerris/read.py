@@ -14,7 +14,8 @@ SUM_LINE = re.compile(r"time:\s*(\S+)\s+sum:\s*(\S+)")
 
 def points(name: str, xy) -> tuple:
     """An entry of ``gerris_files``: the list of points ``name`` that an
-    ``OutputLocation`` probe reads (Gerris's coordinates, one "x y 0" per line)."""
+    ``OutputLocation`` probe reads (Gerris's coordinates, one "x y z" per line, z = 0 for
+    points given as (x, y))."""
     return str(Path(__file__).with_name("points.j2")), name, {"points": list(xy)}
 
 

@@ -3,9 +3,10 @@ balanced-force surface tension) and writes the same ``result.json`` as the other
 with the refinement ``level`` and the cells across the case's length scale.
 
 The simulation files are rendered from the case's own templates (``cases/<case>/gerris/``)
-and its ``Params`` into ``DIR/case/``; ``gerris2D <file>.gfs`` in that folder reruns each
-by hand. Gerris's own ``OutputScalarSum`` files are the probes; fields are
-written as VTK and read with pyvista. A missing tool, a crash or a divergence gives
+and its ``Params`` into ``DIR/case/``; ``gerris2D <file>.gfs`` (``gerris3D`` where the
+set-up's boxes span three axes) in that folder reruns each by hand. Gerris's own
+``OutputScalarSum`` and ``OutputLocation`` files are the probes; fields are written as
+VTK and read with pyvista. A missing tool, a crash or a divergence gives
 ``status: failed`` with the log's last lines in ``reason``.
 """
 
@@ -62,10 +63,22 @@ def input_key(files: list, version: str) -> str:
     return h.hexdigest()[:16]
 
 
+def dim(part) -> int:
+    """The dimension of a case part's Gerris domain: the number of axes its ``BOXES``
+    counts boxes along (two where it sets none)."""
+    return len(getattr(part, "BOXES", (1, 1)))
+
+
+def tool(part) -> str:
+    """The Gerris program of a case part: ``gerris2D`` or ``gerris3D``."""
+    return f"gerris{dim(part)}D"
+
+
 def _execute(part, params, files: list, case_dir: Path, timeout):
     """Run the rendered files in turn; returns (status, reason, metrics, series, wall)."""
-    if shutil.which(TOOL) is None:
-        return ("failed", f"Gerris not found on PATH: {TOOL} (install with: apt-get "
+    program = tool(part)
+    if shutil.which(program) is None:
+        return ("failed", f"Gerris not found on PATH: {program} (install with: apt-get "
                 "install -y gerris)", {}, {}, 0.0)
     case_dir.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
@@ -75,12 +88,12 @@ def _execute(part, params, files: list, case_dir: Path, timeout):
         log = case_dir / f"log.{Path(name).stem}"
         try:
             with log.open("w") as fh:
-                rc = subprocess.run([TOOL, name], cwd=case_dir, stdout=fh,
+                rc = subprocess.run([program, name], cwd=case_dir, stdout=fh,
                                     stderr=subprocess.STDOUT, timeout=timeout).returncode
         except subprocess.TimeoutExpired:
             rc = "timeout"
         if rc:
-            return "failed", f"{TOOL} {name} exited with {rc}; last lines of {log.name}:\n" \
+            return "failed", f"{program} {name} exited with {rc}; last lines of {log.name}:\n" \
                 f"{tail(log)}", {}, {}, time.perf_counter() - start
     wall = time.perf_counter() - start
     try:
@@ -116,7 +129,8 @@ def run_gerris(case, params, level: int, out_dir: Path, argv=None, timeout=None,
     return result
 
 
-GERRIS_PER_LEVEL = 11.0  # cost ratio of one more level: 4x the cells, dt ~ h^1.5 (capillary)
+# cost ratio of one more level in 2D: 4x the cells, dt ~ h^1.5 (capillary); twice that in 3D
+GERRIS_PER_LEVEL = 11.0
 SECONDS_PER_CELL_STEP = 4.0e-6  # rough, without a committed run to scale from
 
 
@@ -168,13 +182,15 @@ class Gerris(GridSolver):
         return dict(result, metrics=metrics, metric_notes=notes, series=series)
 
     def cells(self, case, level: int) -> int:
-        """The cells of a run at ``level``: 4^level in each of the case's boxes."""
-        return math.prod(getattr(self.module(case), "BOXES", (1,))) * 4**level
+        """The cells of a run at ``level``: 2^(level dim) in each of the case's boxes."""
+        part = self.module(case)
+        return math.prod(getattr(part, "BOXES", (1,))) * (2 ** dim(part))**level
 
     def estimate(self, case, params, job) -> dict:
-        """Its 4^level cells, and seconds scaled from the committed run of the same case
-        nearest in level (measured: each level costs about 11 times the one below);
-        without one, a rough rate per cell and 100 steps per level."""
+        """Its 2^(level dim) cells a box, and seconds scaled from the committed run of the
+        same case nearest in level (measured in 2D: each level costs about 11 times the
+        one below; in 3D twice that); without one, a rough rate per cell and 100 steps
+        per level."""
         from validation.preflight import BASE_MEMORY, BYTES_PER_CELL, START_S
 
         level = int(job.size)
@@ -182,7 +198,8 @@ class Gerris(GridSolver):
         refs = [r for r in self.committed_runs() if r["case"] == case.NAME and r.get("wall_s")]
         if refs:
             ref = min(refs, key=lambda r: abs(r["level"] - level))
-            wall = ref["wall_s"] * GERRIS_PER_LEVEL ** (level - ref["level"]) * \
+            per_level = GERRIS_PER_LEVEL * 2 ** (dim(self.module(case)) - 2)
+            wall = ref["wall_s"] * per_level ** (level - ref["level"]) * \
                 params.t_end / ref["params"]["t_end"]
             source = "committed Gerris runs"
         else:
