@@ -29,11 +29,12 @@ until 0.9 s, after the surge has passed it and hit the box, in interFoam and in 
 scheme here alike.
 Levels: the SPH sweep is dx = 0.1, 0.075 and 0.05 m (5.5 to 11 particles over the depth),
 interFoam's 6, 8 and 12 cells over the depth (its impact time errs 16%, 6.3% and 3.0%
-at 4, 8 and 12 cells), Gerris's levels 3, 4 and 5 (4.4, 8.8 and 17.6 cells over the
-depth, ``gerris.py``).
+at 4, 8 and 12 cells), Gerris's levels 3 and 4 (4.4 and 8.8 cells over the depth; level
+5 would take about two hours, see ``gerris.py``).
 Runtime: about 30 s with wcsph at the default dx = 0.1 m (5.5 particles over the depth,
 6,900 particles with the walls, 3,600 steps) on 2 cores; dx = 0.05 m is 27,000 particles
-and 7,100 steps; interFoam takes 7 minutes at 12 cells over the depth on one core.
+and 7,100 steps; interFoam takes 7 minutes at 12 cells over the depth on one core,
+Gerris 6 minutes at level 4.
 """
 
 from __future__ import annotations

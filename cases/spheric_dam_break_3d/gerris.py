@@ -8,9 +8,16 @@ and the water fraction T at every cell centre up each gauge's vertical line, who
 times the cell height is the gauge's wet length; every 5 ms, not at the experiment's
 1 kHz: Gerris steps onto each output time, and at 1 ms its step is held there (measured
 at level 5: 3.5 s a step over the first 0.1 s, three hours to the end), while the flow's
-own step at that level is about 5 ms. The impact time is read to within 2.5 ms, an
+own step at that level is 2.5 to 5 ms. The impact time is read to within 2.5 ms, an
 eighth of its gate (20 ms); the peak at P1, which lasts about 10 ms, is not gated. The
 metrics and gates are those of every solver of the case.
+
+Levels 3 and 4 run (24 s and 375 s on one core of the 2-core AMD EPYC, 640 and 910
+steps to 3.2 s). Level 5 (17.6 cells over the depth, 131,000 cells less the solids) is
+beyond any budget of this suite: its first 100 steps, to t = 0.345 s, took 4.6 s each;
+at level 4 the whole run took 1.4 times the steps of level 3 and its mean step 1.3 times
+its first 100's, which puts level 5 at about 1,300 steps of 6 s, two hours on one core,
+against the 80 minutes of ``make validate FULL=1`` for every run of the suite.
 """
 
 from __future__ import annotations
@@ -18,7 +25,7 @@ from __future__ import annotations
 from validation.foam.spec import AIR, WATER_NU
 from validation.gerris.read import location, points
 
-LEVELS = (3, 4, 5)  # 2^level cells per metre: 4.4, 8.8 and 17.6 over the depth
+LEVELS = (3, 4)  # 2^level cells per metre: 4.4 and 8.8 over the depth (level 5: above)
 SAMPLE_S = 0.005  # s between the probes' outputs (see above)
 BOXES = (4, 1, 1)  # boxes along x, y and z, each 1 m a side: a 3D domain, gerris3D
 
