@@ -100,6 +100,7 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     _no_pysph(monkeypatch, tmp_path)
     tiny = Size(pysph_dx=(0.1,), threads=(1, 2), repeats=1,
                 scaling=((2, 2e3), (2, 8e3), (3, 1e3), (3, 3e3)), roofline_3d=(1e3, 0.002),
+                roofline_segments=2,
                 scaling_steps=2, startup_repeats=1, ceiling_t_end=0.01,
                 specialisation_steps=5, scene_dx=0.1, startup_schemes=("muller",),
                 fused_coarsen=3.0, cell_order=(2, 2e3), scaling_rounds=2,

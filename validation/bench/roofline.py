@@ -113,12 +113,7 @@ def chain_kernel(dim: int):
             total = 0.0
             for k in range(cnt[i]):
                 j = nbr[i, k]
-                d0 = x[i, 0] - x[j, 0]
-                d1 = x[i, 1] - x[j, 1]
-                r2 = d0 * d0 + d1 * d1
-                for a in range(2, dim):
-                    da = x[i, a] - x[j, a]
-                    r2 += da * da
+                d0, d1, r2 = shaped.separation(x, i, j, dim)
                 total += shaped.chains(v[j, 0], v[j, 1], r2, d0, r2, d0, d1, r2, CHAIN)
             out[i] = total
 

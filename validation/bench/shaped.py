@@ -61,6 +61,19 @@ def chains(a0, a1, a2, a3, b0, b1, b2, b3, n):
     return a0 + a1 + a2 + a3
 
 
+@njit(cache=True, inline="always")
+def separation(P, i, j, dim):
+    """(x_ij along the first two axes, r^2 over ``dim`` axes) of rows i and j of ``P``,
+    whose first ``dim`` columns are the position."""
+    d0 = P[i, 0] - P[j, 0]
+    d1 = P[i, 1] - P[j, 1]
+    r2 = d0 * d0 + d1 * d1
+    for a in range(2, dim):
+        da = P[i, a] - P[j, a]
+        r2 += da * da
+    return d0, d1, r2
+
+
 @cache
 def make_kernel(values: int, chain: int, dim: int = 2):
     """A parallel loop over ``rows`` of the record: for each pair, x_ij, r^2 from the
@@ -74,12 +87,7 @@ def make_kernel(values: int, chain: int, dim: int = 2):
             total = 0.0
             for k in range(cnt[i]):
                 j = nbr[i, k]
-                d0 = P[i, 0] - P[j, 0]
-                d1 = P[i, 1] - P[j, 1]
-                r2 = d0 * d0 + d1 * d1
-                for a in range(2, dim):
-                    da = P[i, a] - P[j, a]
-                    r2 += da * da
+                d0, d1, r2 = separation(P, i, j, dim)
                 g = 0.0
                 for c in range(dim, values):
                     g += P[j, c]
