@@ -81,8 +81,7 @@ def size_dx(dim: int, n: float) -> float:
 
 
 def _count(scene, dx, dim):
-    nx, ny = scene.column_counts(dx)
-    fluid = nx * ny * (round(0.5 / dx) if dim == 3 else 1)
+    fluid = fluid_count(scene, dx, dim)
     layers = 3
     if dim == 2:
         walls = layers * (2 * 4.0 / dx + 4.0 / dx)
