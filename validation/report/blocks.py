@@ -67,13 +67,13 @@ def speed_block(bench: dict) -> str:
 def _roofline_lines(bench: dict) -> list:
     """The roofline's bandwidth, flop rates and step multiple at each thread count, on the
     2D scene and on the 3D one."""
-    parts = [(k, bench[k]) for k in ("roofline", "roofline_3d") if bench.get(k)]
-    if not parts:
+    roofs = [bench[k] for k in ("roofline", "roofline_3d") if bench.get(k)]
+    if not roofs:
         return []
     lines = ["", "| scene | threads | bandwidth (GB/s) | peak flop rate (GFLOP/s) | pair loops' "
              "flop rates (GFLOP/s) | step / roofline bound | step / bound with the peak rate |",
              "| --- | --- | --- | --- | --- | --- | --- |"]
-    for _, roof in parts:
+    for roof in roofs:
         dim = roof.get("dim", 2)
         where = f"{dim}D, dx = {roof['dx']:.4g}" if "dx" in roof else f"{dim}D"
         if roof.get("fluid_particles"):
