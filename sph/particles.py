@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -80,9 +81,12 @@ def lattice(lo, hi, dx: float) -> np.ndarray:
     """Cell-centred square (cubic) lattice filling the box [lo, hi] with spacing ``dx``."""
     lo, hi = np.asarray(lo, float), np.asarray(hi, float)
     counts = np.maximum(np.rint((hi - lo) / dx).astype(int), 0)
+    out = np.empty((math.prod(int(c) for c in counts), len(lo)))  # asked for first: a
+    # lattice too large for memory fails here, before its axes are filled
     axes = [lo[d] + dx * (np.arange(counts[d]) + 0.5) for d in range(len(lo))]
-    grid = np.meshgrid(*axes, indexing="ij")
-    return np.stack([g.ravel() for g in grid], axis=1)
+    for d, g in enumerate(np.meshgrid(*axes, indexing="ij", copy=False)):
+        out[:, d] = g.ravel()
+    return out
 
 
 def disc_rings(radius: float, dx: float, beyond: int = 0) -> tuple[np.ndarray, np.ndarray]:

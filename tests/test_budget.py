@@ -5,7 +5,7 @@ resolution; ``FULL=1`` runs everything."""
 
 import pytest
 
-from validation.budget import RUN_BUDGET_S, main_job
+from validation.budget import QUICK_RUN_BUDGET_S, RUN_BUDGET_S, main_job
 from validation.case import get_case
 from validation.params import build_params
 from validation.plan import sweep_jobs
@@ -39,3 +39,19 @@ def test_the_main_job_reads_the_dear_grid_runs_from_the_committed_summaries(
              and not solver(j.solver).own]
     assert peers and all(j.gated for j in peers)
     assert any("interFoam v1912" in n and "FULL=1" in n for n in notes)
+
+
+def test_the_quick_job_reads_its_dear_grid_runs_from_the_committed_summaries(
+        tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    jobs = sweep_jobs(True, ["spheric_dam_break_3d", "poiseuille"])
+    keep, stand_ins, notes = main_job(jobs, quick=True)
+    grid = [j for j in jobs if solver(j.solver).family == "grid"]
+    dear = [j for j in grid if _estimate(j) > QUICK_RUN_BUDGET_S]
+    assert {(j.case, j.solver) for j in dear} == {("spheric_dam_break_3d", "interfoam"),
+                                                 ("spheric_dam_break_3d", "gerris")}
+    assert all(j in keep for j in grid if j not in dear)  # the cheap meshes run here
+    assert len(stand_ins) == len(dear) and all(r["gated"] for r in stand_ins)
+    assert sorted(r[solver(r["solver"]).result_size] for r in stand_ins) == \
+        sorted(j.size for j in dear)
+    assert any(f"budget of {QUICK_RUN_BUDGET_S:g} s" in n for n in notes)

@@ -8,6 +8,7 @@ import math
 import numpy as np
 
 from sph.simulation import reached
+from validation.probe_loops import FRACTION_HDX, FRACTION_KERNEL, shepard_at
 
 
 def next_sample(t: float, interval: float) -> float:
@@ -99,16 +100,11 @@ def shepard_pressure(sim, point, radius):
 
 
 def shepard_pressures(sim, points, radius):
-    """:func:`shepard_pressure` at each row of ``points`` (0 where no fluid is in range)."""
+    """:func:`shepard_pressure` at each row of ``points`` (0 where no fluid is in range;
+    :func:`validation.probe_loops.shepard_at`)."""
     s, nf = sim.state, sim.nf
-    x = s.x[:nf]
-    lo, hi = points.min(axis=0) - radius, points.max(axis=0) + radius
-    near = np.all((x >= lo) & (x <= hi), axis=1)
-    d = np.linalg.norm(x[near][None, :, :] - points[:, None, :], axis=2)
-    w = np.clip(1 - (d / radius) ** 2, 0, None)
-    total = w.sum(axis=1)
-    values = (w * s.p[:nf][near][None, :]).sum(axis=1)
-    return np.where(total > 0, values / np.where(total > 0, total, 1.0), 0.0)
+    return shepard_at(np.ascontiguousarray(s.x[:nf]), np.ascontiguousarray(s.p[:nf]),
+                      np.ascontiguousarray(points, dtype=float), float(radius))
 
 
 def sensor_pressure(sim, face_x: float, centre: float, diameter: float, radius: float,
@@ -134,10 +130,6 @@ def probe_series(probes) -> dict:
             t, y = probe.as_arrays()
             out[probe.name] = {"t": np.asarray(t).tolist(), "y": np.asarray(y).tolist()}
     return out
-
-
-FRACTION_KERNEL = "wendland_c2"  # the kernel of the water fraction, for every particle solver
-FRACTION_HDX = 1.3  # its smoothing length in particle spacings
 
 
 @functools.cache

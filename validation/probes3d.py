@@ -14,48 +14,30 @@ do, made the same way of every particle solver.
   (:func:`validation.probes.shepard_pressures`).
 
 The water fraction's kernel is Wendland C2 at h = 1.3 dx, as in the two-dimensional
-probes (:data:`validation.probes.FRACTION_KERNEL`), in its three-dimensional form.
+probes (:data:`validation.probe_loops.FRACTION_KERNEL`), in its three-dimensional form.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from validation.probes import FRACTION_HDX, FRACTION_KERNEL, kernel_values, shepard_pressures
-
-
-def water_fraction(x, volume, points, dx: float) -> np.ndarray:
-    """c at each row of ``points`` (n, 3) from particles at ``x`` (m, 3) with volumes
-    ``volume``, and their images in the floor z = 0."""
-    from scipy.spatial import cKDTree
-
-    from sph.kernels import get_kernel
-
-    kernel = get_kernel(FRACTION_KERNEL)
-    h = FRACTION_HDX * dx
-    reach = kernel.support * h
-    if not len(x):
-        return np.zeros(len(points))
-    images = np.vstack([x, x * [1.0, 1.0, -1.0]])
-    pairs = cKDTree(points).sparse_distance_matrix(cKDTree(images), reach,
-                                                   output_type="coo_matrix")
-    w = kernel_values(dim=3)(pairs.data, h, kernel.norm(3, h))
-    return np.bincount(pairs.row, w * np.tile(volume, 2)[pairs.col], len(points))
+from validation.probe_loops import FRACTION_HDX, FRACTION_KERNEL, line_fraction
+from validation.probes import shepard_pressures
 
 
 def column_height(sim, at, dx: float, top: float, step: float = 0.25) -> float:
     """The wet length of a vertical line at ``at`` = (x, y) from the floor to ``top``:
-    the integral of min(c, 1) over z, sampled every ``step`` dx (midpoint rule)."""
+    the integral of min(c, 1) over z, sampled every ``step`` dx (midpoint rule); c as
+    above, summed in one pass (:func:`validation.probe_loops.line_fraction`)."""
     from sph.kernels import get_kernel
 
     s, nf = sim.state, sim.nf
-    x = s.x[:nf]
-    reach = get_kernel(FRACTION_KERNEL).support * FRACTION_HDX * dx
-    near = (np.abs(x[:, 0] - at[0]) < reach) & (np.abs(x[:, 1] - at[1]) < reach)
+    kernel = get_kernel(FRACTION_KERNEL)
+    h = FRACTION_HDX * dx
     dz = step * dx
     z = (np.arange(int(np.ceil(top / dz))) + 0.5) * dz
-    points = np.column_stack([np.full_like(z, at[0]), np.full_like(z, at[1]), z])
-    c = water_fraction(x[near], (s.m[:nf] / s.rho[:nf])[near], points, dx)
+    c = line_fraction(np.ascontiguousarray(s.x[:nf]), s.m[:nf] / s.rho[:nf],
+                      float(at[0]), float(at[1]), z, h, kernel.norm(3, h), kernel.support * h)
     return float(np.minimum(c, 1.0).sum() * dz)
 
 

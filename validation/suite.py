@@ -196,7 +196,7 @@ def validate(quick: bool = False, report_dir: Path | None = None, workers: int =
         jobs = [replace(j, threads=threads) if j.threads == 1 else j for j in jobs]
     stand_ins, notes = [], []
     if not full:
-        jobs, stand_ins, notes = main_job(jobs)
+        jobs, stand_ins, notes = main_job(jobs, quick)
         for note in notes:
             print(f"note: {note}")
     jobs, estimates, skipped = preflight(jobs, max_wall, max_memory, dry_run)

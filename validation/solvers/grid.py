@@ -150,8 +150,10 @@ class GridSolver(Solver):
 
     def regenerate(self, cases=None) -> int:
         """Run every case with a set-up for this solver (or those in ``cases``) at its
-        sizes, reusing unchanged finished runs, and write its summary. 0 when every run
-        finished, 1 otherwise (the summary is still written), 2 without the tool."""
+        sizes and its quick job's (which that job may read from the summary,
+        :mod:`validation.budget`), reusing unchanged finished runs, and write its summary.
+        0 when every run finished, 1 otherwise (the summary is still written), 2 without
+        the tool."""
         if self.missing():
             print(f"error: {self.missing()}")
             return 2
@@ -162,7 +164,7 @@ class GridSolver(Solver):
                 continue
             params = build_params(case.Params, {})
             runs = []
-            for size in self.sizes(case, False)[0]:
+            for size in sorted({*self.sizes(case, False)[0], *self.sizes(case, True)[0]}):
                 out = self.folder(name, self.name, size)
                 r = self.reused(case, params, size, out) or self.run_one(case, params, size,
                                                                          out)

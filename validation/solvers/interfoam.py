@@ -232,8 +232,9 @@ class InterFoam(GridSolver):
     def estimate(self, case, params, job) -> dict:
         """Its mesh, and steps and seconds per cell-step scaled from the committed run of
         the same case nearest in mesh (the step follows the Courant number, so steps grow
-        with the cells across); without one, t_end over the largest step the set-up
-        allows, and a rough rate."""
+        with the cells across, and never take fewer than the set-up's largest step
+        allows, as where the probes' sampling caps it); without one, t_end over that
+        largest step, and a rough rate."""
         from validation.preflight import BASE_MEMORY, BYTES_PER_CELL, START_S
 
         cells = int(job.size)
@@ -242,8 +243,8 @@ class InterFoam(GridSolver):
                 and r.get("steps") and r.get("cells") and r.get("wall_s")]
         if refs:
             ref = min(refs, key=lambda r: abs(r["cells_across"] - cells))
-            steps = math.ceil(ref["steps"] * cells / ref["cells_across"] * params.t_end
-                              / ref["params"]["t_end"])
+            steps = max(math.ceil(ref["steps"] * cells / ref["cells_across"] * params.t_end
+                                  / ref["params"]["t_end"]), math.ceil(spec.t_end / spec.max_dt))
             rate = ref["wall_s"] / (ref["cells"] * ref["steps"])
             source = "committed interFoam runs"
         else:
