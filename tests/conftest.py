@@ -25,13 +25,14 @@ def fake_peers(folder):
     return launcher
 
 
-QUICK_TIMEOUT = 900  # seconds: validate --quick takes about 4 minutes here
+QUICK_TIMEOUT = 1200  # seconds: validate --quick takes about 8 minutes on one core here
 _QUICK: dict = {}
 
 
 def _launch_quick() -> None:
     """``validate --quick`` started in a fresh folder with the fake peer codes, its output
-    in files there (a pipe would fill and stop it while the other tests run)."""
+    in files there (a pipe would fill and stop it while the other tests run). It runs on
+    one worker, one core, while the tests run on the other."""
     import subprocess
     import sys
     import tempfile
@@ -42,16 +43,19 @@ def _launch_quick() -> None:
     work = Path(tempfile.mkdtemp(prefix="sph-validate-"))
     env = dict(os.environ, PYTHONPATH=str(root), SPH_SUITE_PEERS=str(fake_peers(work)))
     with open(work / "stdout.txt", "w") as out, open(work / "stderr.txt", "w") as err:
-        proc = subprocess.Popen([sys.executable, "-m", "validation", "validate", "--quick"],
-                                cwd=work, env=env, stdout=out, stderr=err)
+        proc = subprocess.Popen([sys.executable, "-m", "validation", "validate", "--quick",
+                                 "--workers", "1"], cwd=work, env=env, stdout=out, stderr=err)
     _QUICK.update(work=work, proc=proc, started=time.monotonic())
 
 
 @pytest.hookimpl(trylast=True)
 def pytest_collection_modifyitems(config, items):
-    """Start the quick suite once the tests are selected, when one of them needs it: it
-    runs beside the tests that come before its first user."""
-    if any("quick_report" in getattr(item, "fixturenames", ()) for item in items):
+    """Start the quick suite once the tests are selected, when one of them needs it, and
+    move its users to the end (each file's order kept), so that it runs beside all the
+    others."""
+    users = [item for item in items if "quick_report" in getattr(item, "fixturenames", ())]
+    if users:
+        items[:] = [item for item in items if item not in users] + users
         _launch_quick()
 
 

@@ -24,7 +24,7 @@ bound of zero and so adds to the multiple).
 from __future__ import annotations
 
 import time
-from functools import cache, lru_cache
+from functools import lru_cache
 
 import numba
 import numpy as np
@@ -101,23 +101,13 @@ def flops_per_pair(dim: int) -> int:
     return 3 * dim - 1 + 2 * CHAIN * LANES
 
 
-@cache
 def chain_kernel(dim: int):
     """For every recorded pair: x_ij, r^2 in ``dim`` dimensions, then ``LANES`` chains of
     ``CHAIN`` multiply-adds seeded by the pair's data; ``out`` keeps the sums so nothing
-    is optimised away."""
+    is optimised away (:data:`generated.PEAK`)."""
+    from validation.bench import generated
 
-    @njit(parallel=True, fastmath=True)
-    def pair_chain(x, v, nbr, cnt, nf, out):
-        for i in prange(nf):
-            total = 0.0
-            for k in range(cnt[i]):
-                j = nbr[i, k]
-                d0, d1, r2 = shaped.separation(x, i, j, dim)
-                total += shaped.chains(v[j, 0], v[j, 1], r2, d0, r2, d0, d1, r2, CHAIN)
-            out[i] = total
-
-    return pair_chain
+    return generated.kernel(generated.PEAK, dim=dim, chain=CHAIN)
 
 
 def flop_rate(sim, threads: int, repeats: int = 5) -> float:

@@ -19,11 +19,10 @@ of the time of gathering them from the step's separate arrays (x, v, m).
 from __future__ import annotations
 
 import time
-from functools import cache
 
 import numba
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 LANES = 4
 
@@ -74,27 +73,13 @@ def separation(P, i, j, dim):
     return d0, d1, r2
 
 
-@cache
 def make_kernel(values: int, chain: int, dim: int = 2):
     """A parallel loop over ``rows`` of the record: for each pair, x_ij, r^2 from the
     first ``dim`` columns of the packed rows ``P``, the sum of its other columns, then
-    ``chain`` multiply-adds on each of four accumulators."""
+    ``chain`` multiply-adds on each of four accumulators (:data:`generated.SHAPED`)."""
+    from validation.bench import generated
 
-    @njit(parallel=True, fastmath=True)
-    def kernel(P, nbr, cnt, rows, out):
-        for ii in prange(rows.shape[0]):
-            i = rows[ii]
-            total = 0.0
-            for k in range(cnt[i]):
-                j = nbr[i, k]
-                d0, d1, r2 = separation(P, i, j, dim)
-                g = 0.0
-                for c in range(dim, values):
-                    g += P[j, c]
-                total += chains(r2, d0, d1, g, g, r2, d0, d1, chain)
-            out[ii] = total
-
-    return kernel
+    return generated.kernel(generated.SHAPED, values=values, chain=chain, dim=dim)
 
 
 def packed(state, values: int) -> np.ndarray:
