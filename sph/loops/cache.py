@@ -50,6 +50,15 @@ def compile_pass(p: Pass, dim: int, mode: str = "scan", periodic=None):
     digest, modname = _names(p, src)
     if digest in _LOADED:
         return _LOADED[digest]
+    run = load_source(modname, src).run
+    _LOADED[digest] = run
+    return run
+
+
+def load_source(modname: str, src: str):
+    """The module ``modname`` made from the source ``src``, written to the cache folder
+    (atomically, only when it differs) and imported from there, so that Numba's
+    ``cache=True`` keeps its compiled functions beside it for a later process."""
     path = cache_dir() / f"{modname}.py"
     if not path.exists() or path.read_text() != src:
         tmp = path.with_suffix(f".{os.getpid()}.tmp")
@@ -59,5 +68,4 @@ def compile_pass(p: Pass, dim: int, mode: str = "scan", periodic=None):
     module = importlib.util.module_from_spec(spec)
     sys.modules[modname] = module
     spec.loader.exec_module(module)
-    _LOADED[digest] = module.run
-    return module.run
+    return module

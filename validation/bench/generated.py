@@ -1,7 +1,7 @@
 """The bench's compiled kernels with their constants written into the source (the
 dimension, the numbers a pair gathers, the length of its chains), so that Numba compiles
 each shape as the step's own loops are compiled, with its loops' bounds known. Each
-source is written once to the suite's cache folder (:func:`sph.loops.cache.cache_dir`),
+source is written once to the suite's cache folder (:func:`sph.loops.cache.load_source`),
 named by its digest, and compiled with Numba's cache, so that a later process loads it
 from disk instead of compiling it again.
 """
@@ -9,12 +9,9 @@ from disk instead of compiling it again.
 from __future__ import annotations
 
 import hashlib
-import importlib.util
-import os
-import sys
 from functools import cache
 
-from sph.loops.cache import cache_dir
+from sph.loops.cache import load_source
 
 SHAPED = '''
 from numba import njit, prange
@@ -59,13 +56,4 @@ def kernel(template: str, **constants):
     filled in, from the cache folder (written there on first use)."""
     src = template.format(**constants)
     name = "sph_bench_" + hashlib.sha1(src.encode()).hexdigest()[:16]
-    path = cache_dir() / f"{name}.py"
-    if not path.exists() or path.read_text() != src:
-        tmp = path.with_suffix(f".{os.getpid()}.tmp")
-        tmp.write_text(src)
-        os.replace(tmp, path)
-    spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
-    spec.loader.exec_module(module)
-    return module.kernel
+    return load_source(name, src).kernel
