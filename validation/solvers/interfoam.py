@@ -241,14 +241,15 @@ class InterFoam(GridSolver):
         spec = self.module(case).foam_spec(params, cells)
         refs = [r for r in self.committed_runs() if r["case"] == case.NAME
                 and r.get("steps") and r.get("cells") and r.get("wall_s")]
+        fewest = math.ceil(spec.t_end / (spec.max_dt or spec.t_end / 100))
         if refs:
             ref = min(refs, key=lambda r: abs(r["cells_across"] - cells))
             steps = max(math.ceil(ref["steps"] * cells / ref["cells_across"] * params.t_end
-                                  / ref["params"]["t_end"]), math.ceil(spec.t_end / spec.max_dt))
+                                  / ref["params"]["t_end"]), fewest)
             rate = ref["wall_s"] / (ref["cells"] * ref["steps"])
             source = "committed interFoam runs"
         else:
-            steps = math.ceil(spec.t_end / (spec.max_dt or spec.t_end / 100))
+            steps = fewest
             rate, source = SECONDS_PER_CELL_STEP, "built-in defaults (rough)"
         return {"solver": self.name, "cells": spec.n_cells, "steps": steps,
                 "memory_bytes": BASE_MEMORY + spec.n_cells * BYTES_PER_CELL,
