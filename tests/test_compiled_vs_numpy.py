@@ -20,14 +20,15 @@ pytestmark = pytest.mark.unit
 def reference_adami(st, c, nf, dim, free_slip=False, suction=True):
     """Wall pressure, density and velocity of Adami et al. (2012), eqs. (22)-(23); the
     free-slip velocity keeps the fluid's tangential and the wall's normal component;
-    without suction the pressure is clamped at zero."""
+    without suction the fluid's pressures and the wall's are clamped at zero."""
     x, v, rho, p = st.x, st.v, st.rho, st.p
     xij, r, mask = pairs(x, c["cutoff"])
     w, _ = wendland_c2(r, c["h"], dim)
     W = np.where(mask[nf:, :nf], w[nf:, :nf], 0.0)
     g = np.array([c["gx"], c["gy"], c["gz"]][:dim])
     sumw = W.sum(1)
-    sump = (W * p[None, :nf]).sum(1)
+    pf = p[:nf] if suction else np.maximum(p[:nf], 0.0)
+    sump = (W * pf[None, :]).sum(1)
     sumrx = ((W * rho[None, :nf])[..., None] * xij[nf:, :nf]).sum(1)
     pw = np.where(sumw > 0, (sump + sumrx @ g) / np.where(sumw > 0, sumw, 1), 0.0)
     pw = pw if suction else np.maximum(pw, 0.0)

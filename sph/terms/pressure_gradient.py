@@ -8,6 +8,12 @@ disordered or a particle nears a wall's particles it pushes particles apart, so 
 fluid that fills closed walls holds no negative pressure (Morris, Fox & Zhu 1997, who
 take p = c^2 rho; Adami, Hu & Adams 2013 for the cavity). A free surface has no such
 level: there p_b would push the surface particles out.
+
+With the walls' ``wall_suction`` off (a wall that pushes the fluid and never pulls it),
+a fluid particle's own tension does not act across a pair with a wall particle: there
+p_i enters as max(p_i, 0). Otherwise a thin layer along a wall whose continuity density
+has fallen below rho0 (p_i < 0) is drawn into the wall by its own pressure, with nothing
+to hold it out against gravity.
 """
 
 from numba import njit
@@ -22,9 +28,12 @@ OPTIONS = {"pressure_background": option(0.0, "wcsph: a uniform pressure added t
 
 
 @njit(cache=True, inline="always")
-def pair(i, j, r, xv, w, f, lap, s, p_back):
+def pair(i, j, r, xv, w, f, lap, s, p_back, wall_suction):
     ri, rj = s.rho[i], s.rho[j]
-    return (-s.m[j] * ((s.p[i] + p_back) / (ri * ri) + (s.p[j] + p_back) / (rj * rj)) * f,)
+    pi = s.p[i]
+    if wall_suction == 0.0 and s.kind[j] != 0 and pi < 0.0:
+        pi = 0.0  # a fluid in tension is not drawn into a wall that never pulls
+    return (-s.m[j] * ((pi + p_back) / (ri * ri) + (s.p[j] + p_back) / (rj * rj)) * f,)
 
 
 @TERMS.add("pressure_gradient")

@@ -15,7 +15,9 @@ g . x_wf < 0 makes p_w negative on the wall particles above the water: the wall 
 pulls the fluid near it and holds a particle at its face against gravity. With
 ``wall_suction`` off, p_w = max(p_w, 0), the clamp PySPH applies to its Adami walls
 (``ClampWallPressure``): a wall under a free surface at zero pressure pushes the fluid
-and never pulls it.
+and never pulls it. The extrapolation then also takes the fluid's pressures as
+max(p_f, 0), so that a fluid layer in tension beside a wall does not lower the wall's
+pressure under that of the fluid in compression around it.
 """
 
 from numba import njit
@@ -25,13 +27,15 @@ from sph.loops.model import SCALAR, TIMES_VJ, TIMES_XIJ, Finisher, Term
 from sph.walls import WALLS
 
 OPTIONS = {"wall_suction": option(True, "adami walls: the extrapolated wall pressure may be "
-                                  "negative (off: p_w = max(p_w, 0), a wall that pushes the "
-                                  "fluid and never pulls it)")}
+                                  "negative (off: p_w = max(p_w, 0) from max(p_f, 0), and "
+                                  "the fluid's own tension does not act across a pair with "
+                                  "the wall: a wall that pushes the fluid and never pulls)")}
 
 
 @njit(cache=True, inline="always")
-def pair(i, j, r, xv, w, f, lap, s):
-    return (w, s.p[j] * w, s.rho[j] * w, w)
+def pair(i, j, r, xv, w, f, lap, s, wall_suction):
+    pj = s.p[j] if wall_suction != 0.0 else max(s.p[j], 0.0)
+    return (w, pj * w, s.rho[j] * w, w)
 
 
 @njit(cache=True, inline="always")
