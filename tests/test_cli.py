@@ -47,7 +47,7 @@ def _run(*args):
         (["run", "hydrostatic_column", "--scheme", "dfsph", "--option", "shifting=true"],
          "option 'shifting' belongs to the part sph.terms.shifting, which scheme dfsph "
          "does not use with these options; the part options it reads here: "
-         "background_pressure, solver_clamp"),
+         "background_pressure, divergence_deficiency, solver_clamp"),
         (["run", "hydrostatic_column", "--scheme", "muller", "--option",
           "wall_suction=false"], "option 'wall_suction' belongs to the part "
                                  "sph.walls.dummy_adami"),

@@ -26,18 +26,19 @@ def test_projected_jacobi_step_matches_numpy(rng, clamp):
     alpha = rng.random(n) * 1e-6
     total = np.where(rng.random(n) < 0.5, rng.random(n), 0.0)
     before = total.copy()
+    full = np.where(rng.random(n) < 0.7, 1.0, 0.0)  # the density solve ignores it
     e = rho[:nf] - rho0 + dt * drho[:nf]
     mean = 0.0 if clamp else e.mean()
-    got_mean = solver.mean_error(rho, drho, nf, rho0, dt, 1.0, np.empty(n), clamp)
+    got_mean = solver.mean_error(rho, drho, full, nf, rho0, dt, 1.0, np.empty(n), clamp)
     assert math.isclose(got_mean, mean, rel_tol=1e-12, abs_tol=0.0)
     assert clamp or abs(mean) > 1.0  # the fluid's mean density is 0.2% above rho0
     e = e - mean
     active = (e > 0) | (before[:nf] > 0) | (not clamp)
     want = np.abs(np.where(active, e, 0)).sum() / (nf * rho0)
-    got = solver.residual(rho, drho, total, nf, rho0, dt, 1.0, clamp=clamp, mean=mean)
+    got = solver.residual(rho, drho, full, total, nf, rho0, dt, 1.0, clamp=clamp, mean=mean)
     assert math.isclose(got, want, rel_tol=1e-12)
     kappa = np.zeros(n)
-    solver.increment(rho, drho, alpha, kappa, total, nf, rho0, dt, 1.0, 0.5, clamp, mean)
+    solver.increment(rho, drho, full, alpha, kappa, total, nf, rho0, dt, 1.0, 0.5, clamp, mean)
     new = before[:nf] + 0.5 * e * alpha[:nf] / dt**2
     new = np.maximum(new, 0) if clamp else new
     assert clamp or (new < 0).any()  # unclamped, some totals go negative
@@ -50,14 +51,35 @@ def test_two_sided_divergence_solve_keeps_the_mean_rate():
     """The divergence solve (with_rho = 0) of a two-sided fluid leaves the mean of dt
     drho_i alone too: a uniform rate gives no residual and no stiffness."""
     nf, rho0, dt = 20, 1.0, 1e-2
-    rho, drho = np.full(nf, 1.3), np.full(nf, 0.5)
-    mean = solver.mean_error(rho, drho, nf, rho0, dt, 0.0, np.empty(nf), False)
+    rho, drho, full = np.full(nf, 1.3), np.full(nf, 0.5), np.ones(nf)
+    mean = solver.mean_error(rho, drho, full, nf, rho0, dt, 0.0, np.empty(nf), False)
     assert math.isclose(mean, dt * 0.5)
     total = np.zeros(nf)
-    assert solver.residual(rho, drho, total, nf, rho0, dt, 0.0, clamp=False, mean=mean) < 1e-15
+    got = solver.residual(rho, drho, full, total, nf, rho0, dt, 0.0, clamp=False, mean=mean)
+    assert got < 1e-15
     kappa = np.ones(nf)
-    solver.increment(rho, drho, np.ones(nf), kappa, total, nf, rho0, dt, 0.0, 0.5, False, mean)
+    solver.increment(rho, drho, full, np.ones(nf), kappa, total, nf, rho0, dt, 0.0, 0.5, False,
+                     mean)
     assert np.abs(total).max() < 1e-9
+
+
+def test_a_deficient_particle_takes_no_part_in_the_divergence_solve(rng):
+    """With fewer neighbours than SPlisHSPlasH's count (full_i = 0), e_i = 0 in the
+    divergence solve (with_rho = 0): no residual, no stiffness, its total cleared by the
+    warm start; the density solve (with_rho = 1) is unchanged."""
+    n, rho0, dt = 30, 1000.0, 1e-3
+    rho, drho = np.full(n, rho0), 50.0 + 10 * rng.random(n)  # every particle compresses
+    full = np.where(np.arange(n) % 3 == 0, 0.0, 1.0)
+    total, kappa = np.ones(n), np.zeros(n)
+    solver.warm_start(rho, drho, full, kappa, total, n, rho0, dt, 0.0, True)
+    assert np.array_equal(total == 0.0, full == 0.0)
+    solver.increment(rho, drho, full, np.ones(n), kappa, total, n, rho0, dt, 0.0, 0.5, True)
+    assert np.all(total[full == 0.0] == 0.0) and np.all(total[full == 1.0] > 1.0)
+    want = (dt * drho[full == 1.0]).sum() / (n * rho0)
+    got = solver.residual(rho, drho, full, np.zeros(n), n, rho0, dt, 0.0)
+    assert math.isclose(got, want, rel_tol=1e-12)
+    dense = solver.residual(rho, drho, full, np.zeros(n), n, rho0, dt, 1.0)
+    assert math.isclose(dense, (dt * drho).sum() / (n * rho0), rel_tol=1e-12)
 
 
 def _column(**options):

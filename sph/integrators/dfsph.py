@@ -37,6 +37,13 @@ Green vortex at L/25 then lost 80% of its energy by t = 0.1, the solve at its ca
 the third step). The pressure's level is then free; ``background_pressure`` sets it
 above the flow's own pressure range, where a negative total would pair the particles
 (the tensile instability).
+The divergence solve leaves out a particle with fewer neighbours than 20 in 3D (7 in 2D)
+within the support of 2 dx (its e_i = 0), the rule of SPlisHSPlasH's TimeStepDFSPH
+(``divergence_deficiency``; one-sided solves only, since a two-sided one fills its
+domain): the free surface's layer and a splash hold fewer, and their alpha_i comes from a
+sparse sum of gradients. Without the rule one splash particle's speed ran away in SPHERIC
+Test 2 at dx = 0.075 and 0.05 m (the step fell to 1e-4 of the first); with it both runs
+reach 3.2 s.
 A solver that ends at ``max_iterations`` above its tolerance counts as unconverged;
 when more than ``unconverged_fraction`` of the steps after the first 200 are (judged
 from step 400 on), the run ends ``diverged``; the start from the set-up state is not
@@ -53,6 +60,11 @@ from sph.updates import drift, kick
 OPTIONS = {"solver_clamp": option(True, "dfsph: each total stiffness stays >= 0, so a free "
                                   "surface pulls on nothing (off: a two-sided constraint, "
                                   "for a fluid that fills its domain)"),
+           "divergence_deficiency": option(True, "dfsph: a particle with fewer neighbours "
+                                           "than 20 in 3D (7 in 2D) takes no part in the "
+                                           "divergence solve, as in SPlisHSPlasH, where "
+                                           "the solve is one-sided (off: every particle "
+                                           "does)"),
            "background_pressure": option(0.0, "dfsph, two-sided: a uniform pressure added "
                                          "to the start's, in rho0 U^2", lower=">=0")}
 
@@ -63,20 +75,24 @@ GRACE_STEPS = 200  # steps not judged for the unconverged share: the start from 
 
 
 @njit(cache=True, inline="always")
-def error(rho, drho, i, rho0, dt, with_rho, mean):
+def error(rho, drho, full, i, rho0, dt, with_rho, mean):
     """e_i = with_rho (rho_i - rho0) + dt drho_i - mean: the predicted density error
     (with_rho = 1) or the density change over the step (with_rho = 0), less the fluid's
-    mean of it where the solve is two-sided (:func:`mean_error`; else mean = 0)."""
+    mean of it where the solve is two-sided (:func:`mean_error`; else mean = 0). The
+    divergence solve takes e_i = 0 at a particle with too few neighbours (full_i = 0,
+    :mod:`sph.terms.dfsph_factor`)."""
+    if with_rho == 0.0 and full[i] == 0.0:
+        return 0.0
     return with_rho * (rho[i] - rho0) + dt * drho[i] - mean
 
 
 @njit(cache=True, parallel=True)
-def error_terms(rho, drho, out, nf, rho0, dt, with_rho):
+def error_terms(rho, drho, full, out, nf, rho0, dt, with_rho):
     for i in prange(nf):
-        out[i] = error(rho, drho, i, rho0, dt, with_rho, 0.0)
+        out[i] = error(rho, drho, full, i, rho0, dt, with_rho, 0.0)
 
 
-def mean_error(rho, drho, nf, rho0, dt, with_rho, scratch, clamp) -> float:
+def mean_error(rho, drho, full, nf, rho0, dt, with_rho, scratch, clamp) -> float:
     """0 one-sided; two-sided, the fluid's mean error mean_i e_i, which the solve leaves
     alone. A fluid that fills its domain cannot change its mean density: its volume is
     the domain's, and the mean of the summation density over an arrangement of it is a
@@ -88,38 +104,38 @@ def mean_error(rho, drho, nf, rho0, dt, with_rho, scratch, clamp) -> float:
     if clamp:
         return 0.0
     out = scratch[:nf]
-    error_terms(rho, drho, out, nf, rho0, dt, with_rho)
+    error_terms(rho, drho, full, out, nf, rho0, dt, with_rho)
     return float(np.sum(out)) / max(nf, 1)
 
 
 @njit(cache=True, parallel=True)
-def residual_terms(rho, drho, total, out, nf, rho0, dt, with_rho, clamp, mean):
+def residual_terms(rho, drho, full, total, out, nf, rho0, dt, with_rho, clamp, mean):
     """out_i = |e_i| / rho0 (:func:`error`) where the constraint is active (e_i > 0, or a
     total stiffness > 0 to give back; everywhere unclamped), else 0."""
     for i in prange(nf):
-        e = error(rho, drho, i, rho0, dt, with_rho, mean)
+        e = error(rho, drho, full, i, rho0, dt, with_rho, mean)
         active = e > 0.0 or total[i] > 0.0 or not clamp
         out[i] = abs(e) / rho0 if active else 0.0
 
 
-def residual(rho, drho, total, nf, rho0, dt, with_rho, scratch=None, clamp=True,
+def residual(rho, drho, full, total, nf, rho0, dt, with_rho, scratch=None, clamp=True,
              mean=0.0) -> float:
     """The mean of :func:`residual_terms` over the fluid. The sum is NumPy's over the
     array, in the same order on any number of threads, so that the iteration count, and
     with it the run, does not depend on the thread count."""
     out = np.empty(nf) if scratch is None else scratch[:nf]
-    residual_terms(rho, drho, total, out, nf, rho0, dt, with_rho, clamp, mean)
+    residual_terms(rho, drho, full, total, out, nf, rho0, dt, with_rho, clamp, mean)
     return float(np.sum(out)) / max(nf, 1)
 
 
 @njit(cache=True, parallel=True)
-def increment(rho, drho, alpha, kappa, total, nf, rho0, dt, with_rho, omega, clamp,
+def increment(rho, drho, full, alpha, kappa, total, nf, rho0, dt, with_rho, omega, clamp,
               mean=0.0):
     """kappa_i = the projected increment max(total_i + omega e_i alpha_i / dt^2, 0) - total_i
     (not projected unclamped), added into total_i."""
     inv = omega / (dt * dt)
     for i in prange(nf):
-        e = error(rho, drho, i, rho0, dt, with_rho, mean)
+        e = error(rho, drho, full, i, rho0, dt, with_rho, mean)
         new = total[i] + inv * e * alpha[i]
         if clamp:
             new = max(new, 0.0)
@@ -128,13 +144,13 @@ def increment(rho, drho, alpha, kappa, total, nf, rho0, dt, with_rho, omega, cla
 
 
 @njit(cache=True, parallel=True)
-def warm_start(rho, drho, kappa, total, nf, rho0, dt, with_rho, clamp):
+def warm_start(rho, drho, full, kappa, total, nf, rho0, dt, with_rho, clamp):
     """kappa_i = total_i where particle i is predicted to compress (e_i > 0), else 0 (and
     its total with it): a particle that moves apart, or is alone, keeps no stiffness
     from the last step that the bulk's mean error would never call back. Unclamped,
     every particle keeps its total."""
     for i in prange(nf):
-        e = error(rho, drho, i, rho0, dt, with_rho, 0.0)
+        e = error(rho, drho, full, i, rho0, dt, with_rho, 0.0)
         if e <= 0.0 and clamp:
             total[i] = 0.0
         kappa[i] = total[i]
@@ -170,7 +186,7 @@ class DivergenceFree:
         if self.scratch.shape[0] < nf:
             self.scratch = np.empty(nf)
         sim.solve("drho")
-        warm_start(s.rho, s.drho, s.kappa, total, nf, rho0, dt, with_rho, self.clamp)
+        warm_start(s.rho, s.drho, s.dfsph_full, s.kappa, total, nf, rho0, dt, with_rho, self.clamp)
         moved = bool(np.any(total[:nf] != 0.0))
         if moved:
             self._apply(sim, dt)
@@ -178,14 +194,14 @@ class DivergenceFree:
         while True:
             if moved:
                 sim.solve("drho")  # the rate of the velocities the last kick left
-            mean = mean_error(s.rho, s.drho, nf, rho0, dt, with_rho, self.scratch,
+            mean = mean_error(s.rho, s.drho, s.dfsph_full, nf, rho0, dt, with_rho, self.scratch,
                               self.clamp)
-            if residual(s.rho, s.drho, total, nf, rho0, dt, with_rho, self.scratch,
+            if residual(s.rho, s.drho, s.dfsph_full, total, nf, rho0, dt, with_rho, self.scratch,
                         self.clamp, mean) <= tol:
                 return it, True
             if it == self.cap:
                 return it, False
-            increment(s.rho, s.drho, s.alpha, s.kappa, total, nf, rho0, dt, with_rho,
+            increment(s.rho, s.drho, s.dfsph_full, s.alpha, s.kappa, total, nf, rho0, dt, with_rho,
                       RELAXATION, self.clamp, mean)
             self._apply(sim, dt)
             moved = True

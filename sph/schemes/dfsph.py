@@ -13,7 +13,9 @@ particle hydrodynamics", SCA; 2017, IEEE TVCG 23(3)), built from registered part
 * a divergence-free and a constant-density solver, each a Jacobi iteration to its
   tolerance (``density_tolerance``, default 0.01% of rho0 as in SPlisHSPlasH;
   ``divergence_tolerance``, 0.1%) over two solver passes, D rho / Dt (``continuity``) and
-  the stiffness's acceleration (``dfsph_pressure``); see :mod:`sph.integrators.dfsph`;
+  the stiffness's acceleration (``dfsph_pressure``), the divergence solve without the
+  particles of fewer than 20 neighbours in 3D (7 in 2D), as SPlisHSPlasH's; see
+  :mod:`sph.integrators.dfsph`;
 * Morris laminar viscosity, or artificial viscosity, chosen per case; CSF surface tension
   where sigma > 0; gravity;
 * an adaptive step dt = cfl h / max(v_max, U) with cfl in (0, 1] (0.4 by default, on the
@@ -48,6 +50,7 @@ DFSPH_DEFAULTS = dict(kernel="cubic_spline", hdx=1.0, density="summation",
                       viscosity="laminar", walls="akinci", surface_tension="csf",
                       normal_threshold=0.3, integrator="dfsph", cfl=0.4,
                       wall_volume="lattice")
+DEFICIENT_BELOW = {2: 7.0, 3: 20.0}  # SPlisHSPlasH's neighbour counts at a support of 2 dx
 LOG_COLUMNS = ("density_iterations", "divergence_iterations")
 
 
@@ -93,6 +96,9 @@ def dfsph(cfg):
     b = SchemeBuilder(cfg)
     h = cfg.h
     common_consts(b, 0.0, 1.0, h)
+    # a two-sided solve's fluid fills its domain: it has no free surface to be deficient at
+    deficient = cfg.value("divergence_deficiency") and cfg.value("solver_clamp")
+    b.consts["min_neighbours"] = DEFICIENT_BELOW[cfg.dim] if deficient else 0.0
     b.add_kernel_consts(cfg.kernel, h)
     b.add_term("density", TERMS.get("dfsph_factor")(cfg))
     b.include_self("density")
