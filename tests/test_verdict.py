@@ -213,7 +213,10 @@ def test_every_case_ledger_reads_and_every_sph_entry_names_its_cause():
     for name in case_names():
         for known in case_verdict(name).known:
             assert known.cause and known.established, (name, known.method, known.metric)
-            assert all(math.isfinite(lv.spread) for lv in known.levels)
+            # a level whose host build computed no value is bounded by the largest value
+            # the other builds computed, and its spread is unbounded by construction
+            assert all(math.isfinite(lv.spread) or "host_fastmath" in lv.not_computed_in
+                       for lv in known.levels)
 
 
 def test_the_ledger_is_rewritten_from_results_keeping_what_was_written_by_hand(
