@@ -31,8 +31,10 @@ test: $(STAMP) tools
 
 # the peer SPH codes (PySPH, SPlisHSPlasH) go into their own .venv-peers, installed from
 # PyPI by the first validate that runs them; SPH_SUITE_PEERS=none leaves them out
+# CASES="a b" validates those cases only (their report in reports/a+b/)
 validate: $(STAMP) tools
-	$(PY) -m validation validate $(if $(QUICK),--quick,) $(if $(FULL),--full,)
+	$(PY) -m validation validate $(if $(QUICK),--quick,) $(if $(FULL),--full,) \
+		$(if $(CASES),--case $(CASES),)
 
 # PySPH goes into its own .venv-peers (created by the benchmark), never into .venv.
 bench: $(STAMP)

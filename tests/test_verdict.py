@@ -157,6 +157,16 @@ def test_a_ledger_level_that_no_counted_gate_meets_is_stale(monkeypatch):
     assert "at 12 across" in V.stale(judged, quick=True)[0]
 
 
+def test_a_ledger_level_of_a_run_the_job_left_out_is_not_judged(monkeypatch):
+    _ledger(monkeypatch, Level(30, "ok", 0.030, 0.001, "builds"),
+            Level(120, "ok", 0.030, 0.001, "builds"))
+    judged, _, _ = V.judge([_run(30, 0.0305, gated=True)])
+    assert V.stale(judged, outside=[("poiseuille", "sph-wcsph", 120.0)]) == []
+    # left out at another resolution, or of another method, the level is still stale
+    assert len(V.stale(judged, outside=[("poiseuille", "sph-wcsph", 60.0)])) == 1
+    assert len(V.stale(judged, outside=[("poiseuille", "sph-dfsph", 120.0)])) == 1
+
+
 def test_a_diverged_run_is_bounded_on_how_early_it_stopped(monkeypatch):
     _ledger(monkeypatch, Level(30, "diverged", 0.4, 0.01, "builds"))
     run = _run(30, 0.001, status="diverged", gated=True)

@@ -1,21 +1,32 @@
 """The main job's budget: ``make validate`` finishes in about 50 minutes on a 2-core
 machine. It runs this suite's SPH in full (every scheme, variant and resolution: the
-verdicts are judged on them), each grid solver's runs whose estimate is within
-``RUN_BUDGET_S`` or that are already finished here, and the peer SPH codes at the gate
-resolution only. The quick job (``--quick``, the CI's, which ``make test`` runs beside the
-tests) holds its grid runs to ``QUICK_RUN_BUDGET_S``. A grid run over the budget is read
-from its solver's committed summary (``validation/reference/<solver>``, named with the
-tool's version on every page), as when the tool is missing. ``make validate FULL=1``
-(``validate --full``) runs everything.
+verdicts are judged on them) down to ``FINEST_SPH`` of each case's gated spacing, each
+grid solver's runs whose estimate is within ``RUN_BUDGET_S``, the runs of either kind
+that are already finished here, and the peer SPH codes at the gate resolution only. The
+quick job (``--quick``, the CI's, which ``make test`` runs beside the tests) holds its grid
+runs to ``QUICK_RUN_BUDGET_S``. A grid run over the budget is read from its solver's
+committed summary (``validation/reference/<solver>``, named with the tool's version on
+every page), as when the tool is missing. An SPH level finer than ``FINEST_SPH`` (the
+three-dimensional tank's dx = 0.025 m) has no stand-in: it is judged where it has run,
+``make validate FULL=1 CASES=<case>``, and the main job reuses that run while the code
+and the case are unchanged. ``make validate FULL=1`` (``validate --full``) runs
+everything.
 """
 
 from __future__ import annotations
 
 from validation.case import get_case
-from validation.params import build_params
+from validation.params import as_dict, build_params
+from validation.reuse import cached, code_digest
 from validation.solvers.registry import solver
 
 RUN_BUDGET_S = 60.0  # the longest estimated grid run the main job makes
+# the main job's finest SPH spacing as a fraction of a case's gated one: the gate level
+# and one halving beyond it, where every gate is shown to hold at a finer resolution
+# too; a run at a quarter of the gated spacing costs 2^(d+1) times one at a half (8 times
+# the particles and twice the steps in 3D: the 3D tank's dx = 0.025 m, 43,000 fluid and
+# 125,000 particles in all, about 25 minutes with wcsph on one core)
+FINEST_SPH = 0.5
 # the quick job's: its grid runs check that each tool still runs each case and that its
 # reading code reads it, which a case's cheap meshes show as well as its dear ones; over
 # 10 s (the drop's and the impact's finer quick meshes, the three-dimensional tank's at 25
@@ -26,13 +37,14 @@ QUICK_RUN_BUDGET_S = 10.0
 
 def main_job(jobs: list, quick: bool = False) -> tuple:
     """(the jobs the main job (or the quick job) runs, the committed results that stand
-    in for the grid runs it does not, one note per solver on what it left out)."""
+    in for the grid runs it does not, one note per solver on what it left out, the
+    (case, method, resolution across) of each SPH run it left out)."""
     budget = QUICK_RUN_BUDGET_S if quick else RUN_BUDGET_S
-    keep, stand_ins, left = [], [], {}
+    keep, stand_ins, left, dear = [], [], {}, []
     for job in jobs:
         s = solver(job.solver)
         if s.own:
-            keep.append(job)
+            (dear if not quick and _beyond_main_job(s, job) else keep).append(job)
         elif s.family == "grid":
             committed = _over_budget(s, job, budget)
             if committed is None:
@@ -44,7 +56,44 @@ def main_job(jobs: list, quick: bool = False) -> tuple:
             keep.append(job)
         else:
             left.setdefault(s, [])
-    return keep, stand_ins, [_note(s, versions, budget) for s, versions in left.items()]
+    notes = [_note(s, versions, budget) for s, versions in left.items()]
+    return keep, stand_ins, notes + _sph_notes(dear), [_identity(j) for j in dear]
+
+
+def _beyond_main_job(s, job) -> bool:
+    """Whether SPH ``job`` is finer than ``FINEST_SPH`` of its case's gated spacing with
+    no finished run of it here."""
+    from validation.solvers.sph import key_of
+
+    case = get_case(job.case)
+    if job.size >= FINEST_SPH * s.sizes(case, False)[1] * (1 - 1e-9):
+        return False
+    params = build_params(case.Params, job.overrides)
+    return cached(job.out, key_of(job, params, code_digest(job.case))) is None
+
+
+def _identity(job) -> tuple:
+    """(case, method, resolution across) of SPH ``job``, as its result would have them."""
+    from sph.schemes import variant_of
+
+    case = get_case(job.case)
+    run = {"case": job.case, "solver": job.solver, "scheme": job.scheme,
+           "variant": variant_of(job.scheme, job.scheme_overrides),
+           "params": as_dict(build_params(case.Params, job.overrides))}
+    s = solver(job.solver)
+    return job.case, s.method(run), s.across(run)
+
+
+def _sph_notes(dear: list) -> list:
+    """One note per case on the SPH runs the main job left out."""
+    by_case: dict = {}
+    for job in dear:
+        by_case.setdefault(job.case, []).append(job)
+    return [f"{len(runs)} runs of this suite's SPH on {name} at dx "
+            f"{', '.join(sorted({f'{j.size:g}' for j in runs}))}, finer than "
+            f"{FINEST_SPH:g} of its gated spacing, are not run by the main job; "
+            f"make validate FULL=1 CASES={name} runs them, and the main job then "
+            "reuses them while the code is unchanged" for name, runs in by_case.items()]
 
 
 def _over_budget(s, job, budget: float):

@@ -194,9 +194,9 @@ def validate(quick: bool = False, report_dir: Path | None = None, workers: int =
     jobs = [j for j in jobs if cases is None or j.case in cases]
     if threads > 1:
         jobs = [replace(j, threads=threads) if j.threads == 1 else j for j in jobs]
-    stand_ins, notes = [], []
+    stand_ins, notes, outside = [], [], []
     if not full:
-        jobs, stand_ins, notes = main_job(jobs, quick)
+        jobs, stand_ins, notes, outside = main_job(jobs, quick)
         for note in notes:
             print(f"note: {note}")
     jobs, estimates, skipped = preflight(jobs, max_wall, max_memory, dry_run)
@@ -227,18 +227,20 @@ def validate(quick: bool = False, report_dir: Path | None = None, workers: int =
     from validation.rescore import against_grid_runs
 
     return finish(against_grid_runs(results), code_digest(), quick, report_dir,
-                  "; ".join(notes))
+                  "; ".join(notes), outside)
 
 
-def finish(results: list, digest: str, quick: bool, report_dir: Path, foam_note: str) -> int:
+def finish(results: list, digest: str, quick: bool, report_dir: Path, foam_note: str,
+           outside: list = ()) -> int:
     """Judge ``results``, write ``results.json`` and the report, print the gates that
-    make the suite fail; 1 when any does."""
+    make the suite fail; 1 when any does. ``outside``: the (case, method, resolution)
+    of the runs the job's budget left out, whose ledger levels it does not judge."""
     from validation.report import write_report
     from validation.verdict import RED, counted, failure_table, judge, stale, tally
 
     results, cross, second = judge(results, quick)
     found = tally(results)
-    red, unmet = counted(results, RED), stale(results, quick)
+    red, unmet = counted(results, RED), stale(results, quick, outside)
     summary = {"code": digest, "quick": quick, "runs": len(results),
                "gates": sum(found.values()), "verdicts": found,
                "gates_failed": sum(v for k, v in found.items() if k != "pass"),

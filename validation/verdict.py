@@ -157,10 +157,12 @@ def counted(results: list, verdicts=None) -> list:
             and (verdicts is None or g["verdict"] in verdicts)]
 
 
-def stale(results: list, quick: bool = False) -> list:
+def stale(results: list, quick: bool = False, outside=()) -> list:
     """Ledger levels of this suite (full or ``quick``) that no counted gate of judged
     ``results`` meets, for the cases in them: each a line saying what to remove (a
-    changed sweep, or a gate that no longer counts, leaves the ledger wrong)."""
+    changed sweep, or a gate that no longer counts, leaves the ledger wrong). A level of
+    a run in ``outside`` ((case, method, resolution across): a run the job left out)
+    is not judged."""
     suite = "quick" if quick else "full"
     seen: dict = {}
     for r, g in counted(results):
@@ -170,7 +172,11 @@ def stale(results: list, quick: bool = False) -> list:
         for k in case_verdict(name).known:
             for lv in k.levels:
                 met = seen.get((name, k.method, k.metric), [])
-                if lv.suite == suite and not any(same_level(lv.across, a) for a in met):
+                if lv.suite != suite or any(c == name and m == k.method and
+                                            same_level(lv.across, a)
+                                            for c, m, a in outside):
+                    continue
+                if not any(same_level(lv.across, a) for a in met):
                     lines.append(f"{name} {k.method} {k.metric} at {lv.across:g} across: "
                                  "in the ledger, but no counted gate of this suite is there")
     return lines

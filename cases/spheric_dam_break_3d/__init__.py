@@ -27,9 +27,12 @@ Gauges H1 and H3: the distributed series labelled H1 and H3 are read as each oth
 gauge (``scene.COLUMNS``): at the description's positions the one labelled H3 stays dry
 until 0.9 s, after the surge has passed it and hit the box, in interFoam and in every SPH
 scheme here alike.
-Levels: the SPH sweep is dx = 0.1, 0.075 and 0.05 m (5.5 to 11 particles over the depth),
-interFoam's 6, 8 and 12 cells over the depth (its impact time errs 16%, 6.3% and 3.0%
-at 4, 8 and 12 cells), Gerris's levels 3 and 4 (4.4 and 8.8 cells over the depth; level
+Levels: the SPH sweep is dx = 0.1, 0.075, 0.05 and 0.025 m (5.5 to 22 particles over the
+depth, a factor of 4); a run at 0.025 m (125,000 particles, 43,000 of them water) costs
+10 to 16 times one at 0.05 m, so it is beyond the main job (``validation.budget``) and runs in
+``make validate FULL=1 CASES=spheric_dam_break_3d``. interFoam's 6, 8 and 12 cells over
+the depth (its impact time errs 16%, 6.3% and 3.0% at 4, 8 and 12 cells), Gerris's
+levels 3 and 4 (4.4 and 8.8 cells over the depth; level
 5 would take about two hours, see ``gerris.py``).
 Runtime: about 30 s with wcsph at the default dx = 0.1 m (5.5 particles over the depth,
 6,900 particles with the walls, 3,600 steps) on 2 cores; dx = 0.05 m is 27,000 particles
@@ -61,7 +64,7 @@ ORDER = 60  # after the two-dimensional dam breaks in lists
 TABLE = Path(__file__).resolve().with_name("spheric_test2_kleefsman_2005.csv")
 REFERENCES = (TABLE,)
 SCALE = "depth"  # resolutions are counted over the water's depth
-SWEEP = (1.0, 0.75, 0.5)  # dx = 0.1 (gated), 0.075, 0.05 m
+SWEEP = (1.0, 0.75, 0.5, 0.25)  # dx = 0.1 (gated), 0.075, 0.05, 0.025 m
 SWEEP_QUICK = (1.0,)  # one coarse level, dx = 0.1 m
 PRIMARY = "h4_error"
 TANK_TOP = 1.5  # m: the SPH tank's walls (see above)
