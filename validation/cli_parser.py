@@ -130,8 +130,9 @@ def parser() -> argparse.ArgumentParser:
     val = sub.add_parser("validate", help="every case with both schemes, gates checked")
     val.add_argument("--quick", action="store_true", help="coarser CI-size resolutions")
     val.add_argument("--full", action="store_true",
-                     help="every run: the grid runs over the main job's budget and the "
-                          "peers at every resolution too (default: the main job)")
+                     help="every run: the SPH levels finer than half a case's gated "
+                          "spacing, the grid runs over the main job's budget and the peers "
+                          "at every resolution too (default: the main job)")
     cases_arg(val)
     bounds_args(val)
     scheduler_arg(val)
