@@ -25,7 +25,7 @@ RUN_BUDGET_S = 60.0  # the longest estimated grid run the main job makes
 # and one halving beyond it, where every gate is shown to hold at a finer resolution
 # too; a run at a quarter of the gated spacing costs 2^(d+1) times one at a half (8 times
 # the particles and twice the steps in 3D: the 3D tank's dx = 0.025 m, 43,000 fluid and
-# 125,000 particles in all, about 25 minutes with wcsph on one core)
+# 125,000 particles in all, over half an hour with wcsph on one core)
 FINEST_SPH = 0.5
 # the quick job's: its grid runs check that each tool still runs each case and that its
 # reading code reads it, which a case's cheap meshes show as well as its dear ones; over

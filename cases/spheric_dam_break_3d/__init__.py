@@ -28,12 +28,12 @@ gauge (``scene.COLUMNS``): at the description's positions the one labelled H3 st
 until 0.9 s, after the surge has passed it and hit the box, in interFoam and in every SPH
 scheme here alike.
 Levels: the SPH sweep is dx = 0.1, 0.075, 0.05 and 0.025 m (5.5 to 22 particles over the
-depth, a factor of 4); a run at 0.025 m (125,000 particles, 43,000 of them water) costs
-10 to 16 times one at 0.05 m, so it is beyond the main job (``validation.budget``) and runs in
-``make validate FULL=1 CASES=spheric_dam_break_3d``. interFoam's 6, 8 and 12 cells over
-the depth (its impact time errs 16%, 6.3% and 3.0% at 4, 8 and 12 cells), Gerris's
-levels 3 and 4 (4.4 and 8.8 cells over the depth; level
-5 would take about two hours, see ``gerris.py``).
+depth, a factor of 4); a run at 0.025 m (125,000 particles, 43,000 of them water) costs 16
+times one at 0.05 m or more (8 times the water, twice the steps), so it is beyond the main
+job (``validation.budget``) and runs in ``make validate FULL=1
+CASES=spheric_dam_break_3d``. interFoam's 6, 8 and 12 cells over the depth (its impact
+time errs 16%, 6.3% and 3.0% at 4, 8 and 12 cells), Gerris's levels 3 and 4 (4.4 and 8.8
+cells over the depth; level 5 would take about two hours, see ``gerris.py``).
 Runtime: about 30 s with wcsph at the default dx = 0.1 m (5.5 particles over the depth,
 6,900 particles with the walls, 3,600 steps) on 2 cores; dx = 0.05 m is 27,000 particles
 and 7,100 steps; interFoam takes 7 minutes at 12 cells over the depth on one core,
