@@ -1,7 +1,8 @@
 """The main job's budget (``validation.budget``): ``make validate`` runs this suite's SPH
-in full but for a run estimated over its budget, the grid runs estimated within the
-budget (the others read from the committed summaries, which the notes name with their
-version) and the peers at the gate resolution; ``FULL=1`` runs everything."""
+in full down to half each case's gated spacing (a finer level only when finished here),
+the grid runs estimated within the budget (the others read from the committed summaries,
+which the notes name with their version) and the peers at the gate resolution;
+``FULL=1`` runs everything."""
 
 from pathlib import Path
 

@@ -170,13 +170,11 @@ def stale(results: list, quick: bool = False, outside=()) -> list:
     lines = []
     for name in sorted({r["case"] for r in results if r.get("group") == "sweep"}):
         for k in case_verdict(name).known:
+            left = [a for c, m, a in outside if (c, m) == (name, k.method)]
+            met = seen.get((name, k.method, k.metric), [])
             for lv in k.levels:
-                met = seen.get((name, k.method, k.metric), [])
-                if lv.suite != suite or any(c == name and m == k.method and
-                                            same_level(lv.across, a)
-                                            for c, m, a in outside):
-                    continue
-                if not any(same_level(lv.across, a) for a in met):
+                if lv.suite == suite and not any(same_level(lv.across, a)
+                                                 for a in met + left):
                     lines.append(f"{name} {k.method} {k.metric} at {lv.across:g} across: "
                                  "in the ledger, but no counted gate of this suite is there")
     return lines
