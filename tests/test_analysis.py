@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from validation.report import analysis as A
+from validation.report.accuracy import cheapest_to
 from validation.stability import StabilityMap, stability_maps, thinned
 
 pytestmark = pytest.mark.unit
@@ -71,9 +72,9 @@ def test_pareto_front():
 def test_cheapest_to():
     runs = [_run(10, 0.1, wall=1), _run(20, 0.03, wall=4), _run(40, 0.01, wall=9),
             _run(30, 0.02, wall=3, status="diverged")]
-    assert A.cheapest_to(runs, 0.05) is runs[1]
-    assert A.cheapest_to(runs, 0.5) is runs[0]
-    assert A.cheapest_to(runs, 0.001) is None
+    assert cheapest_to(runs, 0.05) is runs[1]
+    assert cheapest_to(runs, 0.5) is runs[0]
+    assert cheapest_to(runs, 0.001) is None
 
 
 @pytest.mark.parametrize("status,value,cls", [

@@ -151,7 +151,7 @@ def test_report_command_rewrites_the_pages_from_results_json(quick_report):
 
 
 def test_time_to_accuracy_takes_each_methods_cheapest_run_within_the_gate():
-    from validation.report.analysis import time_to_accuracy
+    from validation.report.accuracy import time_to_accuracy
 
     def run(scheme, dx, err, wall, status="ok"):
         return {"case": "hydrostatic_column", "solver": "sph", "scheme": scheme,
@@ -169,6 +169,55 @@ def test_time_to_accuracy_takes_each_methods_cheapest_run_within_the_gate():
     # a diverged run does not count, however small its error
     assert rows["sph-dfsph"]["wall_s"] is None and rows["sph-dfsph"]["best_error"] == 0.2
     assert t["fastest"] == "sph-wcsph"
+
+
+@pytest.mark.unit
+def test_time_to_every_gate_needs_one_resolution_that_meets_them_all():
+    from cases.hydrostatic_column import GATES
+    from validation.report.accuracy import time_to_accuracy
+
+    engineering = [g for g in GATES if g.engineering][:3]
+
+    def run(solver, dx, err, wall, passes, status="ok"):
+        gates = [{"metric": g.metric, "limit": g.limit, "pass": ok}
+                 for g, ok in zip(engineering[:len(passes)], passes, strict=True)]
+        return {"case": "hydrostatic_column", "solver": solver, "scheme": "wcsph",
+                "params": {"H": 1.0, "dx": dx}, "status": status, "wall_s": wall,
+                "metrics": {"pressure_l2": err}, "group": "sweep", "gates": gates}
+
+    # the cheapest run within the main gate misses another gate; the next meets them all
+    sweep = [run("sph", 1 / 15, 0.005, 1.0, (True, False, True)),
+             run("sph", 1 / 30, 0.004, 5.0, (True, True, True)),
+             run("sph", 1 / 20, 0.003, 2.0, (True, True, True), status="diverged"),
+             run("pysph", 1 / 30, 0.002, 3.0, (True, True, False)),
+             dict(run("gerris", 1 / 30, 0.002, 4.0, ()), cells_across=32),
+             run("sph", 1 / 30, 0.001, 0.5, ())]
+    # a graphics scheme judged on a gate of its own (another limit) meets no engineering one
+    sweep[-1].update(scheme="muller",
+                     gates=[{"metric": "pressure_l2", "limit": 0.3, "pass": True}])
+    [t] = time_to_accuracy(sweep)
+    rows = {r["method"]: r for r in t["rows"]}
+    assert rows["sph-wcsph"]["wall_s"] == 1.0 and rows["sph-wcsph"]["every_gate_s"] == 5.0
+    assert round(rows["sph-wcsph"]["every_gate_across"]) == 30
+    assert rows["pysph-wcsph"]["every_gate_s"] is None and rows["pysph-wcsph"]["gated"]
+    assert rows["gerris"]["every_gate_s"] is None and not rows["gerris"]["gated"]
+    assert not rows["sph-muller"]["gated"] and rows["sph-muller"]["wall_s"] == 0.5
+    assert t["fastest"] == "sph-muller" and t["fastest_every_gate"] == "sph-wcsph"
+    # a grid solver whose output is the main error's reference is listed for the gates
+    reference = dict(run("interfoam", 1 / 30, None, 0.2, (True, True)), cells_across=30)
+    reference["metrics"] = {}
+    [t] = time_to_accuracy([*sweep, reference])
+    assert t["fastest_every_gate"] == "interfoam" and t["fastest"] == "sph-muller"
+    assert not {r["method"]: r for r in t["rows"]}["interfoam"]["reported"]
+    # a gate whose reference is unconfirmed is not one of the gates to meet
+    sweep[3]["gates"][2]["verdict"] = "not a gate"
+    assert sweep[3]["gates"][2]["pass"] is False
+    [t] = time_to_accuracy(sweep)
+    assert t["fastest_every_gate"] == "pysph-wcsph"
+    # a coarse level that meets every gate where a finer one fails does not count
+    sweep.append(run("pysph", 1 / 60, 0.002, 9.0, (True, False)))
+    [t] = time_to_accuracy(sweep)
+    assert t["fastest_every_gate"] == "sph-wcsph"
 
 
 @pytest.mark.unit

@@ -16,6 +16,7 @@ from validation.case import case_names, get_case, optional_part
 from validation.diagnosis import past_wall, sentence
 from validation.ledger import chaotic
 from validation.references import source_of
+from validation.report import accuracy
 from validation.report import analysis as A
 from validation.report import plots as P
 from validation.report.prose import prose
@@ -73,7 +74,7 @@ def case_page(name: str, runs: list, folder: Path) -> dict:
     finite = [A.error(r) for r in runs if math.isfinite(A.error(r))]
     targets = sorted({float(f"{t:.2g}") for t in
                       (np.percentile(finite, [25, 50, 90]) if finite else [])})
-    cheapest = [(t, {m: A.cheapest_to(rs, t) for m, rs in groups.items()}) for t in targets]
+    cheapest = [(t, {m: accuracy.cheapest_to(rs, t) for m, rs in groups.items()}) for t in targets]
     return {
         "name": name,
         "doc": prose(case.__doc__ or ""),
@@ -172,6 +173,6 @@ def write_report(results: list, summary: dict, folder: Path, cross: list,
         known=A.known_groups(sweep),
         matrix=matrix,
         variants=A.variants_table(results, folder),
-        time_to_accuracy=A.time_to_accuracy(sweep),
+        time_to_accuracy=accuracy.time_to_accuracy(sweep),
         provenance=prov))
     return index

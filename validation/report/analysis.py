@@ -131,50 +131,6 @@ def pareto(points: list) -> list:
     return front
 
 
-def cheapest_to(runs: list, target: float):
-    """The run with the least wall time among those with error <= target, or None."""
-    good = [r for r in runs if error(r) <= target]
-    return min(good, key=lambda r: r["wall_s"]) if good else None
-
-
-def primary_gate(name: str):
-    """The engineering gate on case ``name``'s primary error, or None."""
-    case = get_case(name)
-    return next((g for g in case.GATES if g.metric == case.PRIMARY and g.engineering),
-                None)
-
-
-def time_to_accuracy(sweep: list) -> list:
-    """For each case with a gate on its primary error, every method's least wall time to
-    an error within that gate's limit, read from the sweep (None where no resolution
-    reached it, with the method's best error), and the fastest method; ``note`` says why
-    the limit is no gate where its reference is not confirmed."""
-    out = []
-    for name in case_names(sets=True):
-        runs = [r for r in sweep if r["case"] == name]
-        gate = primary_gate(name)
-        if not runs or gate is None:
-            continue
-        rows = []
-        for m, rs in by_method(runs).items():
-            if not reported(rs):
-                continue
-            best = cheapest_to(rs, gate.limit)
-            errors = [error(r) for r in rs if math.isfinite(error(r))]
-            rows.append({"method": m, "wall_s": best["wall_s"] if best else None,
-                         "across": across(best) if best else None,
-                         "best_error": min(errors) if errors else math.nan})
-        rows.sort(key=lambda row: (row["wall_s"] is None, row["wall_s"] or 0.0))
-        unconfirmed = next((g["note"] for r in runs for g in r.get("gates", [])
-                            if g["metric"] == gate.metric and g.get("verdict") == "not a gate"),
-                           "")
-        out.append({"case": name, "metric": gate.metric, "limit": gate.limit, "rows": rows,
-                    "note": unconfirmed,
-                    "fastest": rows[0]["method"] if rows and rows[0]["wall_s"] is not None
-                    else None})
-    return out
-
-
 def classify(r: dict, metric: str, limit: float) -> str:
     """Stability class of a map run (see :data:`CLASSES`)."""
     status = r.get("status")

@@ -13,6 +13,7 @@ import shutil
 from pathlib import Path
 
 from validation.case import get_case
+from validation.report import accuracy
 from validation.report import analysis as A
 from validation.solvers.registry import of
 
@@ -274,17 +275,34 @@ def variants_block(data: dict) -> str:
         "Stability maps (runs in each class):", "", *_maps(data)])
 
 
+def _main_error(row: dict) -> str:
+    if not row["reported"]:
+        return "(the main error's reference)"
+    if row["wall_s"] is None:
+        return f"not reached (best {_num(row['best_error'])})"
+    return f"{_num(row['wall_s'])} s ({_num(row['across'])})"
+
+
+def _every_gate(row: dict) -> str:
+    if not row["gated"]:
+        return "no gate"
+    if row["every_gate_s"] is None:
+        return "not met"
+    return f"{_num(row['every_gate_s'])} s ({_num(row['every_gate_across'])})"
+
+
 def _time_to_accuracy(sweep: list) -> list[str]:
-    lines = ["| case | error within | fastest | every method: wall s (across) |",
-             "| --- | --- | --- | --- |"]
-    for t in A.time_to_accuracy(sweep):
-        cells = "; ".join(
-            f"{row['method']} {_num(row['wall_s'])} s ({_num(row['across'])})"
-            if row["wall_s"] is not None else
-            f"{row['method']} not reached (best {_num(row['best_error'])})" for row in t["rows"])
+    """The time-to-accuracy table: per case the fastest method to the main error's gate
+    and to every gate, and every method's times to each (wall s, resolution across)."""
+    lines = ["| case | error within | fastest | fastest to every gate | every method: wall s "
+             "(across); every gate |", "| --- | --- | --- | --- | --- |"]
+    for t in accuracy.time_to_accuracy(sweep):
+        cells = "; ".join(f"{row['method']} {_main_error(row)}, every gate "
+                          f"{_every_gate(row)}" for row in t["rows"])
         note = " (reported, not a gate: its reference is unconfirmed)" if t["note"] else ""
         lines.append(f"| {t['case']} | {t['metric']} <= {_num(t['limit'])}{note} | "
-                     f"{t['fastest'] or 'none reached it'} | {cells} |")
+                     f"{t['fastest'] or 'none reached it'} | "
+                     f"{t['fastest_every_gate'] or 'none met them'} | {cells} |")
     return lines
 
 
