@@ -98,7 +98,7 @@ def _no_pysph(monkeypatch, tmp_path):
 @pytest.mark.smoke
 def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     _no_pysph(monkeypatch, tmp_path)
-    tiny = Size(pysph_dx=(0.1,), threads=(1, 2), repeats=1,
+    tiny = Size(pysph_dx=(0.1, 0.08), threads=(1, 2), repeats=1,
                 scaling=((2, 2e3), (2, 8e3), (3, 1e3), (3, 3e3)), roofline_3d=(1e3, 0.002),
                 roofline_segments=2,
                 scaling_steps=2, startup_repeats=1, ceiling_t_end=0.01,
@@ -124,7 +124,12 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
         assert roof["phases"][t]["forces"]["flops_per_s"] == \
             roof["pair_loop_flops_per_s"][t]["forces"]
         assert roof["step_multiple_peak"][t] > 0
-    assert "roofline_multiple" in data["verdicts"]
+    [fine] = on_disk["roofline_finer"]  # the same bound at the scene's finer spacing
+    assert fine["dx"] == 0.08 and fine["fluid_particles"] > roof["fluid_particles"]
+    assert set(fine["step_multiple"]) == {"1", "2"}
+    worst = data["verdicts"]["roofline_multiple"]
+    assert worst["value"] == max(*roof["step_multiple"].values(),
+                                 *fine["step_multiple"].values())
     roof3 = on_disk["roofline_3d"]  # the extruded scene, counted with 3D vectors and pairs
     assert roof3["dim"] == 3 and 0 < roof3["fluid_particles"] < roof3["particles"]
     assert roof3["counts"]["forces"]["bytes_per_particle"] > roof["counts"]["forces"][
@@ -204,6 +209,28 @@ def test_bench_pipeline_without_pysph(monkeypatch, tmp_path, capsys):
     for img in ("bench_front.png", "bench_scaling.png", "bench_phases.png",
                 "bench_roofline.png"):
         assert (tmp_path / img).stat().st_size > 1000
+
+
+@pytest.mark.unit
+def test_speed_verdicts_take_the_worst_thread_count_and_spacing():
+    from validation.bench.suite import _roofline_verdict, _splishsplash_verdict
+
+    coarse = {"dx": 0.03, "step_multiple": {"1": 1.9, "2": 2.1}}
+    fine = {"dx": 0.015, "step_multiple": {"1": 2.3, "2": 1.8}}
+    v = _roofline_verdict([coarse, fine], "roofline_multiple")
+    assert (v["value"], v["threads"], v["dx"], v["met"]) == (2.3, 1, 0.015, False)
+    v = _roofline_verdict([coarse], "roofline_multiple_3d", most=True)
+    assert (v["value"], v["threads"], v["met"]) == (2.1, 2, True)
+
+    def row(t, speedup, ours, theirs):
+        return {"threads": t, "speedup": speedup, "ours": {"front_err": ours},
+                "theirs": {"front_err": theirs}}
+
+    v = _splishsplash_verdict([row(1, 1.2, 0.14, 0.15), row(2, 0.95, 0.14, 0.15)])
+    assert (v["value"], v["threads"], v["met"]) == (0.95, 2, False)
+    v = _splishsplash_verdict([row(1, 1.2, 0.14, 0.15), row(2, 1.1, 0.16, 0.15)])
+    assert not v["met"] and not v["front_no_worse"]
+    assert _splishsplash_verdict([row(1, 1.2, 0.14, 0.15), row(2, 1.1, 0.14, 0.15)])["met"]
 
 
 def test_roofline_counts_and_bounds():

@@ -9,6 +9,7 @@ repetitions) for checking the pipeline, not for quoting.
 from __future__ import annotations
 
 import json
+import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -73,12 +74,14 @@ TARGETS = {
     "pysph_speedup": (3.0, "the same end time at least 3x faster than PySPH at "
                            "2 threads, with a front error no worse"),
     "ceiling_ratio": (2.0, "the full step within 2x of the hand-written loops"),
-    "roofline_multiple": (3.0, "the full step within 3x of its roofline bound at the most "
-                               "threads, max(bytes / bandwidth, flops / flop rate) summed "
-                               "over its phases, a pair loop's flop rate that of a kernel "
-                               "gathering the same neighbour data"),
+    "roofline_multiple": (2.0, "the full step within 2x of its roofline bound at every "
+                               "thread count and at each of the scene's spacings, "
+                               "max(bytes / bandwidth, flops / flop rate) summed over its "
+                               "phases, a pair loop's flop rate that of a kernel gathering "
+                               "the same neighbour data"),
     "splishsplash_speedup": (1.0, "dfsph at least as fast as SPlisHSPlasH's DFSPH on the "
-                                  "same scene at 2 threads, with a front error no worse"),
+                                  "same scene at every thread count, with a front error no "
+                                  "worse"),
     "roofline_multiple_3d": (3.0, "the 3D step within 3x of its roofline bound at the most "
                                   "threads, on the 3D scene of 1e5 fluid particles"),
     "scaling_exponent": (1.05, "cost grows no faster than N^1.05"),
@@ -143,6 +146,8 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
     top = max(ceil, key=lambda c: c["threads"])
     roof = roofline.run(size.scene_dx, size.threads, size.ceiling_t_end,
                         size.roofline_segments, size.repeats, log)
+    finer = [roofline.run(dx, size.threads, size.ceiling_t_end, size.roofline_segments,
+                          size.repeats, log) for dx in size.pysph_dx if dx < size.scene_dx]
     fluid_3d, t_end_3d = size.roofline_3d
     roof_3d = roofline.run(scaling.fluid_dx(fluid_3d, 3), size.threads, t_end_3d,
                            size.roofline_segments, size.repeats, log, dim=3)
@@ -169,6 +174,7 @@ def run_bench(quick: bool = False, out: Path = Path("reports"), log=print,
         "ceiling": {k: top[k] for k in ("pairs_per_s_ceiling", "pairs_per_s_step", "ratio",
                                         "phases", "threads")} | {"by_threads": ceil},
         "roofline": roof,
+        "roofline_finer": finer,
         "roofline_3d": roof_3d,
         "scaling": scaling.run(size.scaling, size.scaling_steps, log, size.cell_order,
                                size.scaling_rounds, size.tile_size),
@@ -218,6 +224,27 @@ def rerun_part(part: str, quick: bool = False, out: Path = Path("reports"), log=
     return data
 
 
+def _splishsplash_verdict(rows: list) -> dict:
+    """dfsph against SPlisHSPlasH's DFSPH: the smallest speed-up over the thread counts,
+    met where it is at least the target and the front error is no worse at every one."""
+    worst = min(rows, key=lambda r: math.inf if r["speedup"] is None else r["speedup"])
+    no_worse = all(r["theirs"].get("front_err") is not None
+                   and r["ours"]["front_err"] <= r["theirs"]["front_err"] for r in rows)
+    return {"value": worst["speedup"], "threads": worst["threads"], "front_no_worse": no_worse,
+            "met": all(r["speedup"] is not None for r in rows) and no_worse
+            and worst["speedup"] >= TARGETS["splishsplash_speedup"][0]}
+
+
+def _roofline_verdict(roofs: list, name: str, most: bool = False) -> dict:
+    """The largest step multiple over the thread counts (``most``: at the most threads
+    only) and over the spacings of ``roofs``, with where it was measured."""
+    cells = [(m, int(t), roof.get("dx")) for roof in roofs
+             for t, m in roof["step_multiple"].items()
+             if not most or int(t) == max(map(int, roof["step_multiple"]))]
+    value, threads, dx = max(cells)
+    return {"value": value, "threads": threads, "dx": dx, "met": value <= TARGETS[name][0]}
+
+
 def verdicts(d: dict) -> dict:
     """Each target, met or not, with the measured figure."""
     out = {}
@@ -228,21 +255,15 @@ def verdicts(d: dict) -> dict:
                     and r["ours_front_err"] <= r["pysph_front_err"])
         out[f"pysph_speedup dx={r['dx']:g}"] = {"value": r["speedup"], "met": ok and no_worse,
                                                  "front_no_worse": no_worse}
-    top = max(d["splishsplash"]["rows"], key=lambda r: r["threads"])
-    no_worse = (top["theirs"].get("front_err") is not None
-                and top["ours"]["front_err"] <= top["theirs"]["front_err"])
-    out["splishsplash_speedup"] = {
-        "value": top["speedup"], "threads": top["threads"], "front_no_worse": no_worse,
-        "met": top["speedup"] is not None and no_worse
-        and top["speedup"] >= TARGETS["splishsplash_speedup"][0]}
+    out["splishsplash_speedup"] = _splishsplash_verdict(d["splishsplash"]["rows"])
     out["ceiling_ratio"] = {"value": d["ceiling"]["ratio"],
                             "met": d["ceiling"]["ratio"] <= TARGETS["ceiling_ratio"][0]}
-    for key, name in (("roofline", "roofline_multiple"), ("roofline_3d", "roofline_multiple_3d")):
-        if key in d:
-            roof = d[key]["step_multiple"]
-            most = max(roof, key=int)
-            out[name] = {"value": roof[most], "threads": int(most),
-                         "met": roof[most] <= TARGETS[name][0]}
+    if "roofline" in d:
+        out["roofline_multiple"] = _roofline_verdict(
+            [d["roofline"], *d.get("roofline_finer", [])], "roofline_multiple")
+    if "roofline_3d" in d:
+        out["roofline_multiple_3d"] = _roofline_verdict([d["roofline_3d"]],
+                                                        "roofline_multiple_3d", most=True)
     exp = d["scaling"]["exponent"]
     out["scaling_exponent"] = {"value": exp,
                                "met": exp is not None and exp <= TARGETS["scaling_exponent"][0]}

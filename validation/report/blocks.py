@@ -67,8 +67,9 @@ def speed_block(bench: dict) -> str:
 
 def _roofline_lines(bench: dict) -> list:
     """The roofline's bandwidth, flop rates and step multiple at each thread count, on the
-    2D scene and on the 3D one."""
-    roofs = [bench[k] for k in ("roofline", "roofline_3d") if bench.get(k)]
+    2D scene at each of its spacings and on the 3D one."""
+    roofs = [r for r in (bench.get("roofline"), *bench.get("roofline_finer", []),
+                         bench.get("roofline_3d")) if r]
     if not roofs:
         return []
     lines = ["", "| scene | threads | bandwidth (GB/s) | peak flop rate (GFLOP/s) | pair loops' "
