@@ -17,6 +17,13 @@ scheme's default 1.3 the lattice's kernel-gradient moment is 0.974, so the press
 gradient holding the water up must be 2.7% steeper, and once released the square lattice
 rearranges; at 1.5 the moment is 0.997. Masses of rho0 dx^2 instead of rho dx^2 would
 leave the column holding the density of the top at every depth, a steady pressure error.
+Implicit solve: dfsph's Jacobi iteration needs more sweeps the deeper the column is in
+particles (its slowest mode spans the depth). At H/60 the constant-density solve takes
+123 iterations a step on average after the first 200 steps and up to 218 (731 in the
+first steps from the start); at the cap of 100 that dfsph takes from SPlisHSPlasH the
+run ends unconverged in 79% of its steps. The column runs dfsph with a cap of
+``DFSPH_MAX_ITERATIONS``, which no level reaches after the start; the tolerance is
+dfsph's own.
 Modelled: gravity, pressure, walls, laminar viscosity of water; no surface tension.
 Runtime: about 5 s with wcsph at the default dx on 2 cores (1,278 particles, 5,800 steps).
 """
@@ -32,7 +39,7 @@ from cases.hydrostatic_column.analytic import hydrostatic_pressure
 from sph import Domain
 from sph.particles import block
 from validation import metrics as M
-from validation.case import Companion, Gate, Metrics, Setup
+from validation.case import Companion, Gate, Metrics, Setup, scheme_options
 from validation.geometry import lattice_smoothing, with_walls
 from validation.params import (
     InputError,
@@ -99,12 +106,16 @@ GATES = [
 ]
 
 
+DFSPH_MAX_ITERATIONS = 1000  # above the 731 of H/60's start (see the docstring)
+
+
 def setup(p: Params, scheme: str, options: dict | None = None) -> Setup:
     lo, hi = (0.0, 0.0), (p.width, p.H * 1.5)
     fluid = block((0.0, 0.0), (p.width, p.H), p.dx, p.rho0)
     U = math.sqrt(p.g * p.H)
-    opts = dict(rho0=p.rho0, nu=p.nu, gravity=(0.0, -p.g), U=U,
-                **lattice_smoothing(scheme, p.hdx))
+    opts = scheme_options(scheme, dict(rho0=p.rho0, nu=p.nu, gravity=(0.0, -p.g), U=U,
+                                       **lattice_smoothing(scheme, p.hdx)),
+                          {"dfsph": {"max_iterations": DFSPH_MAX_ITERATIONS}})
     # the runner turns this pressure into each particle's density with the built scheme's
     # EOS, keeping its volume dx^2: its mass becomes rho dx^2, that of its lattice cell
     if p.start == "hydrostatic":
