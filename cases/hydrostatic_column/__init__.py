@@ -19,7 +19,7 @@ rearranges; at 1.5 the moment is 0.997. Masses of rho0 dx^2 instead of rho dx^2 
 leave the column holding the density of the top at every depth, a steady pressure error.
 Implicit solve: dfsph's Jacobi iteration needs more sweeps the deeper the column is in
 particles (its slowest mode spans the depth). At H/60 the constant-density solve takes
-123 iterations a step on average after the first 200 steps and up to 218 (731 in the
+123 iterations a step on average after the first 200 steps and up to 205 (828 in the
 first steps from the start); at the cap of 100 that dfsph takes from SPlisHSPlasH the
 run ends unconverged in 79% of its steps. The column runs dfsph with a cap of
 ``DFSPH_MAX_ITERATIONS``, which no level reaches after the start; the tolerance is
@@ -106,7 +106,7 @@ GATES = [
 ]
 
 
-DFSPH_MAX_ITERATIONS = 1000  # above the 731 of H/60's start (see the docstring)
+DFSPH_MAX_ITERATIONS = 1000  # above the 828 of H/60's start (see the docstring)
 
 
 def setup(p: Params, scheme: str, options: dict | None = None) -> Setup:

@@ -1,11 +1,10 @@
 """Time to accuracy: for each case, the least wall time in which each method reached an
 error within the case's gate on its main error, and the least in which it met every
 engineering gate of the case at a resolution and at every finer one, read from the
-sweep. The engineering
-gates are one set for every method (SPH's engineering schemes, the grid solvers and the
-peers); a graphics method judged on gates of its own takes no part in that column. The
-sweep's runs each ran on one thread (SPH) or on the ranks their results list (grid), so
-the times compare methods at the same core count."""
+sweep. The engineering gates are one set for every method (SPH's engineering schemes,
+the grid solvers and the peers); a graphics method judged on gates of its own takes no
+part in that column. The sweep's runs each ran on one thread (SPH) or on the ranks their
+results list (grid), so the times compare methods at the same core count."""
 
 from __future__ import annotations
 
